@@ -1,0 +1,9 @@
+#pragma once
+// Everything a vehicle-software user needs: #include <bevplan/bevplan.hpp>.
+#include "bevplan/config.hpp"
+#include "bevplan/errors.hpp"
+#include "bevplan/grid_view.hpp"
+#include "bevplan/plan_result.hpp"
+#include "bevplan/planner.hpp"
+#include "bevplan/safety_field.hpp"
+#include "bevplan/search.hpp"

@@ -1,0 +1,32 @@
+#pragma once
+// Planner configuration with the paper's defaults.
+#include <cstdint>
+#include <string>
+
+namespace bevplan {
+
+/// Which search the planner runs.
+enum class Profile {
+  AStar,  ///< plain 8-connected A* on (row, col): the paper's baseline, minimum length
+  Paper,  ///< the paper's search on (row, col, heading) with steering penalty, pruning and potential
+};
+
+const char* to_string(Profile profile) noexcept;
+/// Parses "astar" or "paper"; throws InvalidConfig otherwise.
+Profile profile_from_string(const std::string& name);
+
+struct PlannerConfig {
+  Profile profile = Profile::Paper;
+  double alpha = 1.0;               ///< safety weight of the potential alpha / (d * r + eps)
+  double eps = 1.0;                 ///< keeps the potential finite next to obstacles (> 0)
+  double steer_weight = 0.5;        ///< cost per 45-degree heading index of turning
+  double max_steer_diff_deg = 45.0; ///< a step turning by more than this is pruned
+  double goal_tolerance = 0.0;      ///< metres; 0 = the goal cell itself
+  std::int64_t max_expansions = 0;  ///< 0 = no limit
+  double max_planning_time = 5.0;   ///< seconds, > 0
+
+  /// Throws InvalidConfig naming the first bad value.
+  void validate() const;
+};
+
+}  // namespace bevplan

@@ -1,0 +1,55 @@
+#pragma once
+// A read-only view over the caller's occupancy buffer: nothing is copied to plan.
+#include <cstddef>
+#include <cstdint>
+
+namespace bevplan {
+
+/// A grid cell: row (down the image) and column.
+struct Cell {
+  int row = 0;
+  int col = 0;
+  friend bool operator==(const Cell& a, const Cell& b) { return a.row == b.row && a.col == b.col; }
+  friend bool operator!=(const Cell& a, const Cell& b) { return !(a == b); }
+};
+
+/// Largest map a planner accepts, in cells: the paper search keeps 8 states per cell and the
+/// refusal up front is clearer than a failed allocation half-way through a plan.
+constexpr std::int64_t kMaxCells = std::int64_t{1} << 27;
+
+/// Occupancy grid borrowed from the caller: `data[row * row_stride + col]` is nonzero for an
+/// obstacle. The buffer must outlive every planner built on the view.
+class GridView {
+ public:
+  GridView() = default;
+  /// Throws InvalidMap for a null buffer, an empty or oversized grid, a row stride shorter than a
+  /// row, or a resolution that is not a positive finite number.
+  GridView(const std::uint8_t* data, int rows, int cols, double resolution,
+           std::ptrdiff_t row_stride = -1);
+
+  int rows() const noexcept { return rows_; }
+  int cols() const noexcept { return cols_; }
+  double resolution() const noexcept { return resolution_; }
+  std::ptrdiff_t row_stride() const noexcept { return row_stride_; }
+  const std::uint8_t* data() const noexcept { return data_; }
+  std::int64_t cell_count() const noexcept { return std::int64_t{rows_} * cols_; }
+
+  bool contains(int row, int col) const noexcept {
+    return row >= 0 && col >= 0 && row < rows_ && col < cols_;
+  }
+  bool contains(const Cell& c) const noexcept { return contains(c.row, c.col); }
+  /// True for an obstacle cell; the cell must be inside the map.
+  bool occupied(int row, int col) const noexcept {
+    return data_[static_cast<std::ptrdiff_t>(row) * row_stride_ + col] != 0;
+  }
+  bool occupied(const Cell& c) const noexcept { return occupied(c.row, c.col); }
+
+ private:
+  const std::uint8_t* data_ = nullptr;
+  int rows_ = 0;
+  int cols_ = 0;
+  double resolution_ = 0.0;
+  std::ptrdiff_t row_stride_ = 0;
+};
+
+}  // namespace bevplan

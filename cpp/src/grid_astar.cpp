@@ -1,0 +1,81 @@
+// Plain 8-connected A* on (row, col): the paper's baseline.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "bevplan/moves.hpp"
+#include "bevplan/search.hpp"
+#include "search_common.hpp"
+
+namespace bevplan {
+
+SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goal_tolerance,
+                         const SearchLimits& limits, SearchWorkspace& ws) {
+  using detail::kClosed;
+  using detail::kNoParent;
+  const int cols = grid.cols();
+  const auto n = static_cast<std::size_t>(grid.cell_count());
+  const double r = grid.resolution();
+  const detail::GoalTest at_goal(goal, goal_tolerance, r);
+  const auto heuristic = [&](int row, int col) {
+    if (goal_tolerance > 0.0)
+      return std::max(0.0, std::hypot(row - goal.row, col - goal.col) * r - goal_tolerance);
+    return moves::octile(row - goal.row, col - goal.col) * r;
+  };
+
+  ws.g.assign(n, std::numeric_limits<double>::infinity());
+  ws.came_from.assign(n, kNoParent);
+  detail::OpenList open(ws.open);
+
+  SearchOutcome out;
+  const auto start_index = static_cast<std::uint32_t>(start.row * cols + start.col);
+  ws.g[start_index] = 0.0;
+  open.push({heuristic(start.row, start.col), 0.0, start_index});
+  detail::LimitCheck limit(limits);
+
+  while (!open.empty()) {
+    const auto node = open.pop();
+    const std::uint32_t s = node.state;
+    if (ws.came_from[s] & kClosed) continue;  // a stale duplicate
+    const int row = static_cast<int>(s / cols);
+    const int col = static_cast<int>(s % cols);
+    if (at_goal(row, col)) {
+      out.status = Status::Success;
+      out.cost = ws.g[s];
+      for (Cell c{row, col};;) {
+        out.path.push_back(c);
+        const int dir = ws.came_from[c.row * cols + c.col] & ~kClosed;
+        if (dir == kNoParent) break;
+        c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]};
+      }
+      std::reverse(out.path.begin(), out.path.end());
+      out.expansions = limit.expansions();
+      return out;
+    }
+    if (limit.exhausted(out.message)) {
+      out.status = Status::Timeout;
+      out.expansions = limit.expansions();
+      return out;
+    }
+    ws.came_from[s] |= kClosed;
+    for (int dir = 0; dir < moves::kCount; ++dir) {
+      if (!moves::can_move(grid, row, col, dir)) continue;
+      const int nr = row + moves::kRow[dir];
+      const int nc = col + moves::kCol[dir];
+      const auto ns = static_cast<std::uint32_t>(nr * cols + nc);
+      if (ws.came_from[ns] & kClosed) continue;
+      const double ng = node.g + moves::length_cells(dir) * r;
+      if (ng < ws.g[ns]) {
+        ws.g[ns] = ng;
+        ws.came_from[ns] = static_cast<std::uint8_t>(dir);
+        open.push({ng + heuristic(nr, nc), ng, ns});
+      }
+    }
+  }
+  out.status = Status::NoPath;
+  out.message = "goal is not reachable from start: every reachable cell was expanded";
+  out.expansions = limit.expansions();
+  return out;
+}
+
+}  // namespace bevplan

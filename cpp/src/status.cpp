@@ -1,0 +1,14 @@
+#include "bevplan/plan_result.hpp"
+
+namespace bevplan {
+
+const char* to_string(Status status) noexcept {
+  switch (status) {
+    case Status::Success: return "Success";
+    case Status::NoPath: return "NoPath";
+    case Status::Timeout: return "Timeout";
+  }
+  return "Unknown";
+}
+
+}  // namespace bevplan

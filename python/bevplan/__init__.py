@@ -1,0 +1,41 @@
+"""bevplan: safe, smooth paths for mining trucks on BEV occupancy grids.
+
+>>> import numpy as np, bevplan
+>>> grid = np.zeros((50, 80), dtype=bool); grid[:35, 40] = True
+>>> result = bevplan.plan(grid, (5, 5), (5, 75))
+>>> result.status
+<Status.SUCCESS: 0>
+"""
+
+from ._core import (
+    InvalidConfigError,
+    InvalidInputError,
+    InvalidMapError,
+    OccupiedError,
+    OutOfBoundsError,
+    Status,
+    __version__,
+)
+from . import metrics, scenarios
+from .config import PlannerConfig
+from .metrics import PathMetrics
+from .planner import Plan, Planner, plan
+from .trajectory import Trajectory
+
+__all__ = [
+    "InvalidConfigError",
+    "InvalidInputError",
+    "InvalidMapError",
+    "OccupiedError",
+    "OutOfBoundsError",
+    "PathMetrics",
+    "Plan",
+    "Planner",
+    "PlannerConfig",
+    "Status",
+    "Trajectory",
+    "__version__",
+    "metrics",
+    "plan",
+    "scenarios",
+]

@@ -1,0 +1,95 @@
+"""Path quality measures of the paper's Table 2: length, clearance, heading changes, curvature."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.ndimage import map_coordinates
+
+from .trajectory import Trajectory
+
+
+@dataclasses.dataclass(frozen=True)
+class PathMetrics:
+    """Measures of one plan. ``path_*`` describe the discrete search path, the rest the smoothed
+    trajectory (the two coincide for a profile without smoothing)."""
+
+    length: float
+    min_clearance: float
+    max_curvature: float
+    path_length: float
+    path_min_clearance: float
+    max_heading_change_deg: float
+    heading_changes: int
+
+    def to_dict(self) -> dict[str, float | int]:
+        return dataclasses.asdict(self)
+
+
+def path_length(points: NDArray[np.float64]) -> float:
+    """Sum of segment lengths (m)."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    return float(np.hypot(*np.diff(pts, axis=0).T).sum()) if len(pts) > 1 else 0.0
+
+
+def densify(points: NDArray[np.float64], max_step: float) -> NDArray[np.float64]:
+    """The polyline through ``points`` resampled with at most ``max_step`` between samples."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if len(pts) < 2:
+        return pts
+    out = [pts[:1]]
+    for a, b in zip(pts[:-1], pts[1:]):
+        n = max(1, math.ceil(float(np.hypot(*(b - a))) / max_step))
+        t = np.arange(1, n + 1)[:, None] / n
+        out.append(a + t * (b - a))
+    return np.vstack(out)
+
+
+def min_clearance(points: NDArray[np.float64], distance: NDArray[np.float32],
+                  resolution: float) -> float:
+    """Smallest distance (m) to an obstacle along the path: the EDT times the resolution,
+    sampled at most resolution/2 apart and bilinearly interpolated between cell centres."""
+    samples = densify(points, resolution / 2.0)
+    if len(samples) == 0:
+        return math.inf
+    field = np.asarray(distance, dtype=np.float64)
+    if np.isinf(field).all():
+        return math.inf  # a map without obstacles
+    coords = np.vstack([samples[:, 1] / resolution, samples[:, 0] / resolution])
+    values = map_coordinates(field, coords, order=1, mode="nearest")
+    return float(values.min() * resolution)
+
+
+def heading_changes(cells: NDArray[np.int_]) -> tuple[float, int]:
+    """Largest heading change between consecutive steps (deg) and how many steps turn."""
+    cells = np.asarray(cells).reshape(-1, 2)
+    if len(cells) < 3:
+        return 0.0, 0
+    steps = np.diff(cells, axis=0).astype(np.float64)
+    heading = np.arctan2(steps[:, 0], steps[:, 1])
+    change = np.abs(np.angle(np.exp(1j * np.diff(heading))))
+    change_deg = np.degrees(change)
+    return float(change_deg.max()), int(np.count_nonzero(change_deg > 1e-6))
+
+
+def max_curvature(trajectory: Trajectory) -> float:
+    """Largest |curvature| (1/m) along the trajectory."""
+    return float(np.abs(trajectory.curvature).max()) if len(trajectory) else 0.0
+
+
+def evaluate(cells: NDArray[np.int_], points: NDArray[np.float64], trajectory: Trajectory,
+             distance: NDArray[np.float32], resolution: float) -> PathMetrics:
+    """All measures of a plan."""
+    max_change, n_changes = heading_changes(cells)
+    return PathMetrics(
+        length=trajectory.length,
+        min_clearance=min_clearance(trajectory.points, distance, resolution),
+        max_curvature=max_curvature(trajectory),
+        path_length=path_length(points),
+        path_min_clearance=min_clearance(points, distance, resolution),
+        max_heading_change_deg=max_change,
+        heading_changes=n_changes,
+    )

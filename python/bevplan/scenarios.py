@@ -1,0 +1,163 @@
+"""Seeded haul-road scenarios in the paper's setting: a winding unstructured road through
+obstacle, irregular obstacles intruding into it, start near one end and a goal near the other."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+from PIL import Image, ImageDraw
+from scipy import ndimage
+
+from ._core import InvalidInputError
+
+MIN_SIZE, MAX_SIZE = 200, 4000
+MIN_WIDTH_M, MAX_WIDTH_M = 6.0, 12.0
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """A map and a query. ``grid`` is True on obstacles; ``start``/``goal`` are (row, col);
+    ``centreline`` is the road's centre (x, y) in metres and ``road_width`` its width there."""
+
+    name: str
+    seed: int
+    grid: NDArray[np.bool_]
+    resolution: float
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    centreline: NDArray[np.float64]
+    road_width: NDArray[np.float64]
+
+
+@dataclasses.dataclass(frozen=True)
+class RoadStyle:
+    """Shape knobs of a generated road."""
+
+    winding: float = 1.0          # amplitude of the bends, relative to the room the map leaves
+    intrusions_per_100m: float = 8.0
+    max_intrusion: float = 0.45   # deepest intrusion, as a fraction of the local road width
+
+
+#: The three typical scenarios of the paper's Fig. 3: (a) obstacles intruding from both edges of
+#: a gently winding road, (b) a strongly winding road with few intrusions, (c) dense intrusions.
+TYPICAL = {
+    "a": (11, RoadStyle(winding=0.5, intrusions_per_100m=8.0)),
+    "b": (22, RoadStyle(winding=1.0, intrusions_per_100m=5.0)),
+    "c": (33, RoadStyle(winding=0.7, intrusions_per_100m=12.0, max_intrusion=0.4)),
+}
+
+
+def typical(name: str, size: int = 400, resolution: float = 0.1) -> Scenario:
+    """One of the named scenarios ``a``, ``b``, ``c``."""
+    if name not in TYPICAL:
+        raise InvalidInputError(f"unknown scenario {name!r}; choose one of {', '.join(TYPICAL)}")
+    seed, style = TYPICAL[name]
+    return generate(seed, size=size, resolution=resolution, style=style, name=name)
+
+
+def generate(seed: int, size: int = 400, resolution: float = 0.1,
+             style: RoadStyle | None = None, name: str | None = None) -> Scenario:
+    """A random haul-road scenario, the same for the same arguments.
+
+    The map is ``size`` x ``size`` cells (200 to 4000) of ``resolution`` metres.
+    """
+    if not (isinstance(size, int) and MIN_SIZE <= size <= MAX_SIZE):
+        raise InvalidInputError(f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}")
+    if not (math.isfinite(resolution) and resolution > 0):
+        raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
+    extent = size * resolution
+    if extent < 3 * MAX_WIDTH_M:
+        raise InvalidInputError(
+            f"a {size}-cell map at {resolution} m is {extent:.1f} m wide; a haul road needs at "
+            f"least {3 * MAX_WIDTH_M:.0f} m")
+    style = style or RoadStyle()
+    for attempt in range(20):
+        rng = np.random.default_rng([seed, attempt])
+        scenario = _try_generate(rng, seed, size, resolution, style, name or f"seed{seed}")
+        if scenario is not None:
+            return scenario
+    raise RuntimeError(f"could not generate a connected scenario for seed {seed}")  # pragma: no cover
+
+
+def _centreline(rng: np.random.Generator, extent: float, style: RoadStyle
+                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Road centre (x, y) every 0.25 m from beyond the left edge to beyond the right one, and
+    the road width at each point."""
+    x = np.arange(-MAX_WIDTH_M, extent + MAX_WIDTH_M, 0.25)
+    room = extent / 2 - MAX_WIDTH_M / 2 - 1.0
+    wavelength = rng.uniform(0.8, 1.3) * max(extent, 30.0)
+    a1 = style.winding * rng.uniform(0.35, 0.6) * room
+    a2 = style.winding * rng.uniform(0.05, 0.15) * room
+    phase1, phase2, phase_w = rng.uniform(0, 2 * np.pi, 3)
+    y = (extent / 2 + a1 * np.sin(2 * np.pi * x / wavelength + phase1)
+         + a2 * np.sin(2 * np.pi * x / (wavelength / 2.7) + phase2))
+    y = np.clip(y, MAX_WIDTH_M / 2 + 0.5, extent - MAX_WIDTH_M / 2 - 0.5)
+    w_lo = rng.uniform(MIN_WIDTH_M, 8.0)
+    w_hi = rng.uniform(9.0, MAX_WIDTH_M)
+    width = w_lo + (w_hi - w_lo) * (0.5 + 0.5 * np.sin(2 * np.pi * x / (0.6 * wavelength) + phase_w))
+    return np.column_stack([x, y]), width
+
+
+def _star_polygon(rng: np.random.Generator, centre: NDArray[np.float64], radius: float
+                  ) -> list[tuple[float, float]]:
+    """An irregular rock outline: 7 to 12 vertices at jittered angles and radii."""
+    n = int(rng.integers(7, 13))
+    angles = np.sort(rng.uniform(0, 2 * np.pi, n))
+    radii = radius * rng.uniform(0.65, 1.0, n)
+    return [(float(centre[0] + r * np.cos(a)), float(centre[1] + r * np.sin(a)))
+            for a, r in zip(angles, radii)]
+
+
+def _try_generate(rng: np.random.Generator, seed: int, size: int, resolution: float,
+                  style: RoadStyle, name: str) -> Scenario | None:
+    extent = size * resolution
+    centre, width = _centreline(rng, extent, style)
+    to_px = 1.0 / resolution  # metres -> pixel coordinates (pixel centre = cell centre)
+
+    image = Image.new("L", (size, size), 1)  # 1 = obstacle
+    draw = ImageDraw.Draw(image)
+    for (p, q, w) in zip(centre[:-1], centre[1:], width[:-1]):
+        draw.line([tuple(p * to_px), tuple(q * to_px)], fill=0, width=max(1, round(w * to_px)))
+    for p, w in zip(centre, width):
+        r = w / 2 * to_px
+        draw.ellipse([p[0] * to_px - r, p[1] * to_px - r, p[0] * to_px + r, p[1] * to_px + r], fill=0)
+
+    # Rocks intruding from alternating (random) edges, spaced so two never close the road.
+    inside = np.flatnonzero((centre[:, 0] > 0.2 * extent) & (centre[:, 0] < extent - 0.15 * extent))
+    count = max(1, round(style.intrusions_per_100m * extent / 100.0))
+    slots = np.linspace(inside[0], inside[-1], count + 2)[1:-1]
+    jitter = (inside[-1] - inside[0]) / (count + 2) * 0.25
+    side = 1.0 if rng.random() < 0.5 else -1.0
+    for slot in slots:
+        i = int(np.clip(slot + rng.uniform(-jitter, jitter), inside[0], inside[-1]))
+        tangent = centre[min(i + 1, len(centre) - 1)] - centre[max(i - 1, 0)]
+        normal = np.array([-tangent[1], tangent[0]]) / np.hypot(*tangent)
+        depth = rng.uniform(0.25, style.max_intrusion) * width[i]
+        radius = rng.uniform(1.5, 3.5)
+        rock_centre = centre[i] + side * normal * (width[i] / 2 - depth + radius)
+        draw.polygon([(x * to_px, y * to_px) for x, y in _star_polygon(rng, rock_centre, radius)],
+                     fill=1)
+        side = -side if rng.random() < 0.75 else side
+
+    grid = np.asarray(image, dtype=np.uint8).astype(bool)
+    start_xy = centre[np.argmin(np.abs(centre[:, 0] - 1.5))]
+    goal_i = int(np.argmin(np.abs(centre[:, 0] - rng.uniform(extent - 5.0, extent - 2.0))))
+    goal_xy = centre[goal_i] + np.array([0.0, rng.uniform(-0.25, 0.25) * width[goal_i]])
+    start = _cell(start_xy, resolution, size)
+    goal = _cell(goal_xy, resolution, size)
+    if grid[start] or grid[goal]:
+        return None
+    labels, _ = ndimage.label(~grid)  # 4-connected: reachable without any diagonal
+    if labels[start] != labels[goal]:
+        return None
+    return Scenario(name=name, seed=seed, grid=grid, resolution=resolution, start=start, goal=goal,
+                    centreline=centre, road_width=width)
+
+
+def _cell(xy: NDArray[np.float64], resolution: float, size: int) -> tuple[int, int]:
+    col = int(np.clip(round(xy[0] / resolution), 0, size - 1))
+    row = int(np.clip(round(xy[1] / resolution), 0, size - 1))
+    return row, col

@@ -1,0 +1,91 @@
+"""Cubic B-spline smoothing of a discrete path (the paper's section 2.5), kept in free space."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.interpolate import splev, splprep
+
+from .trajectory import Trajectory, arc_length
+
+#: Each retry divides the smoothing factor by this, before the last try at interpolation (s = 0).
+SHRINK = 4.0
+#: Retries before interpolation.
+RETRIES = 5
+
+
+def distinct_points(points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Drop consecutive duplicates (splprep rejects them)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if len(points) < 2:
+        return points
+    keep = np.concatenate([[True], np.any(np.diff(points, axis=0) != 0, axis=1)])
+    return points[keep]
+
+
+def bspline(points: NDArray[np.float64], smoothing: float, spacing: float) -> Trajectory:
+    """B-spline through ``points`` (degree 3, or less for short paths) sampled every ~spacing m."""
+    pts = distinct_points(points)
+    if len(pts) == 1:
+        zero = np.zeros(1)
+        return Trajectory(x=pts[:, 0].copy(), y=pts[:, 1].copy(), yaw=zero, curvature=zero.copy(),
+                          s=zero.copy())
+    degree = min(3, len(pts) - 1)
+    tck, _ = splprep([pts[:, 0], pts[:, 1]], s=smoothing, k=degree)
+    length = float(arc_length(pts[:, 0], pts[:, 1])[-1])
+    u = np.linspace(0.0, 1.0, max(2, math.ceil(length / spacing) + 1))
+    x, y = (np.asarray(v) for v in splev(u, tck))
+    dx, dy = (np.asarray(v) for v in splev(u, tck, der=1))
+    if degree >= 2:
+        ddx, ddy = (np.asarray(v) for v in splev(u, tck, der=2))
+    else:
+        ddx = ddy = np.zeros_like(x)
+    return Trajectory.from_samples(x, y, dx, dy, ddx, ddy)
+
+
+def polyline(points: NDArray[np.float64], spacing: float) -> Trajectory:
+    """The discrete path itself, resampled: feasible whenever the path is."""
+    pts = distinct_points(points)
+    s_nodes = arc_length(pts[:, 0], pts[:, 1])
+    n = max(2, math.ceil(s_nodes[-1] / spacing) + 1) if len(pts) > 1 else 1
+    s = np.linspace(0.0, s_nodes[-1], n)
+    x = np.interp(s, s_nodes, pts[:, 0])
+    y = np.interp(s, s_nodes, pts[:, 1])
+    if len(pts) == 1:
+        zero = np.zeros(1)
+        return Trajectory(x=x, y=y, yaw=zero, curvature=zero.copy(), s=zero.copy())
+    # Heading of the segment each sample lies on; curvature from the heading change per metre.
+    segment = np.clip(np.searchsorted(s_nodes, s, side="right") - 1, 0, len(pts) - 2)
+    seg_yaw = np.arctan2(np.diff(pts[:, 1]), np.diff(pts[:, 0]))
+    yaw = seg_yaw[segment]
+    curvature = np.gradient(np.unwrap(yaw), s) if n > 1 else np.zeros(n)
+    return Trajectory(x=x, y=y, yaw=yaw, curvature=curvature, s=s)
+
+
+def samples_free(traj: Trajectory, occupancy: NDArray[np.uint8], resolution: float) -> bool:
+    """True when every sample lies in a free cell inside the map."""
+    rows = np.rint(traj.y / resolution).astype(np.int64)
+    cols = np.rint(traj.x / resolution).astype(np.int64)
+    inside = (rows >= 0) & (cols >= 0) & (rows < occupancy.shape[0]) & (cols < occupancy.shape[1])
+    if not inside.all():
+        return False
+    return not occupancy[rows, cols].any()
+
+
+def smooth_in_free_space(points: NDArray[np.float64], occupancy: NDArray[np.uint8],
+                         resolution: float, smoothing: float,
+                         spacing: float) -> tuple[Trajectory, float | None]:
+    """Smooth as much as ``smoothing`` allows while every sample stays in a free cell.
+
+    Returns the trajectory and the smoothing factor used: the configured one, a smaller one,
+    0.0 (interpolation), or None when even interpolation left free space and the resampled
+    discrete path was returned instead.
+    """
+    factors = [smoothing / SHRINK**i for i in range(RETRIES + 1)] if smoothing > 0 else []
+    for factor in [*factors, 0.0]:
+        traj = bspline(points, factor, spacing)
+        if samples_free(traj, occupancy, resolution):
+            return traj, factor
+    return polyline(points, spacing), None

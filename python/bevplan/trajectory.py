@@ -1,0 +1,55 @@
+"""The smoothed, sampled trajectory a plan hands to the vehicle controller."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclasses.dataclass(frozen=True)
+class Trajectory:
+    """Samples along the path, all 1-D arrays of one length, in the planning frame (metres).
+
+    ``yaw`` is the tangent heading (rad), ``curvature`` signed (1/m), ``s`` the arc length (m)
+    from the first sample.
+    """
+
+    x: FloatArray
+    y: FloatArray
+    yaw: FloatArray
+    curvature: FloatArray
+    s: FloatArray
+
+    def __len__(self) -> int:
+        return int(self.x.shape[0])
+
+    @property
+    def points(self) -> FloatArray:
+        """N x 2 array of (x, y)."""
+        return np.column_stack([self.x, self.y])
+
+    @property
+    def length(self) -> float:
+        return float(self.s[-1]) if len(self) else 0.0
+
+    def as_array(self) -> FloatArray:
+        """N x 5 array with columns x, y, yaw, curvature, s."""
+        return np.column_stack([self.x, self.y, self.yaw, self.curvature, self.s])
+
+    @classmethod
+    def from_samples(cls, x: FloatArray, y: FloatArray, dx: FloatArray, dy: FloatArray,
+                     ddx: FloatArray, ddy: FloatArray) -> "Trajectory":
+        """Build from positions and first/second derivatives along any parameter."""
+        speed_sq = dx * dx + dy * dy
+        with np.errstate(invalid="ignore", divide="ignore"):
+            curvature = np.where(speed_sq > 0, (dx * ddy - dy * ddx) / speed_sq**1.5, 0.0)
+        return cls(x=x, y=y, yaw=np.arctan2(dy, dx), curvature=curvature, s=arc_length(x, y))
+
+
+def arc_length(x: FloatArray, y: FloatArray) -> FloatArray:
+    """Cumulative chord length, starting at 0."""
+    return np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])

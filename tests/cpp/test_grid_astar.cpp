@@ -1,0 +1,87 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bevplan/search.hpp"
+#include "grid_fixtures.hpp"
+
+using namespace bevplan;
+using bevplan::test::TextMap;
+using bevplan::test::valid_grid_path;
+
+namespace {
+SearchOutcome run(const TextMap& map, Cell s, Cell g, double r = 0.1, std::int64_t max_exp = 0) {
+  SearchWorkspace ws;
+  SearchLimits limits;
+  limits.max_expansions = max_exp;
+  return grid_astar(map.view(r), s, g, 0.0, limits, ws);
+}
+}  // namespace
+
+TEST(GridAStar, DiagonalOnEmptyMap) {
+  const TextMap map({".....", ".....", ".....", ".....", "....."});
+  const auto out = run(map, {0, 0}, {4, 4});
+  ASSERT_EQ(out.status, Status::Success);
+  EXPECT_NEAR(out.cost, 4 * std::sqrt(2.0) * 0.1, 1e-12);
+  ASSERT_EQ(out.path.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(out.path[i], (Cell{i, i}));
+  // Octile heuristic is exact on an empty map: only the diagonal is expanded.
+  EXPECT_EQ(out.expansions, 4);
+}
+
+TEST(GridAStar, NeverCutsACorner) {
+  const TextMap blocked({".#", "#."});
+  EXPECT_EQ(run(blocked, {0, 0}, {1, 1}).status, Status::NoPath);
+  const TextMap one({".#", ".."});
+  const auto out = run(one, {0, 0}, {1, 1});
+  ASSERT_EQ(out.status, Status::Success);
+  EXPECT_NEAR(out.cost, 0.2, 1e-12);
+  EXPECT_EQ(out.path, (std::vector<Cell>{{0, 0}, {1, 0}, {1, 1}}));
+}
+
+TEST(GridAStar, AroundAWallThroughTheGap) {
+  const TextMap map({"......",
+                     "####..",
+                     "......"});
+  const auto out = run(map, {0, 0}, {2, 0}, 1.0);
+  ASSERT_EQ(out.status, Status::Success);
+  // The diagonals past the wall's end would cut its corner, so: 4 east, 2 south, 4 west.
+  EXPECT_NEAR(out.cost, 10.0, 1e-12);
+  EXPECT_TRUE(valid_grid_path(map.view(1.0), out.path));
+  EXPECT_EQ(out.path.front(), (Cell{0, 0}));
+  EXPECT_EQ(out.path.back(), (Cell{2, 0}));
+}
+
+TEST(GridAStar, EnclosedGoalIsNoPath) {
+  const TextMap map({".....", "..###", "..#.#", "..###"});
+  const auto out = run(map, {0, 0}, {2, 3});
+  EXPECT_EQ(out.status, Status::NoPath);
+  EXPECT_FALSE(out.message.empty());
+  // Every free cell outside the box is expanded once: 20 cells - 8 walls - 1 goal.
+  EXPECT_EQ(out.expansions, 11);
+}
+
+TEST(GridAStar, MaxExpansionsGivesTimeout) {
+  const TextMap map({"..........", "..........", ".........."});
+  const auto out = run(map, {0, 0}, {2, 9}, 0.1, 3);
+  EXPECT_EQ(out.status, Status::Timeout);
+  EXPECT_EQ(out.expansions, 3);
+  EXPECT_NE(out.message.find("max_expansions"), std::string::npos);
+}
+
+TEST(GridAStar, StartEqualsGoal) {
+  const TextMap map({"..", ".."});
+  const auto out = run(map, {1, 1}, {1, 1});
+  ASSERT_EQ(out.status, Status::Success);
+  EXPECT_EQ(out.cost, 0.0);
+  EXPECT_EQ(out.path, (std::vector<Cell>{{1, 1}}));
+}
+
+TEST(GridAStar, GoalToleranceStopsEarly) {
+  const TextMap map({"..........", "..........", ".........."});
+  SearchWorkspace ws;
+  const auto out = grid_astar(map.view(0.1), {1, 0}, {1, 9}, 0.3, {}, ws);
+  ASSERT_EQ(out.status, Status::Success);
+  EXPECT_EQ(out.path.back(), (Cell{1, 6}));
+  EXPECT_NEAR(out.cost, 0.6, 1e-12);
+}
