@@ -46,7 +46,7 @@ class RoadStyle:
 TYPICAL = {
     "a": (11, RoadStyle(winding=0.5, intrusions_per_100m=8.0)),
     "b": (22, RoadStyle(winding=1.0, intrusions_per_100m=5.0)),
-    "c": (33, RoadStyle(winding=0.7, intrusions_per_100m=12.0, max_intrusion=0.4)),
+    "c": (32, RoadStyle(winding=0.7, intrusions_per_100m=12.0, max_intrusion=0.4)),
 }
 
 

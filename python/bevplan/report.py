@@ -1,0 +1,82 @@
+"""The paper's comparison (Table 2): each profile planned on one scenario, measured alike."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Sequence
+
+from .config import PlannerConfig
+from .planner import Plan, Planner
+from .scenarios import Scenario
+
+DEFAULT_PROFILES = ("astar", "paper")
+
+
+@dataclasses.dataclass(frozen=True)
+class Row:
+    """One profile's line of the table. The baseline is measured on its raw path (as in the
+    paper), every other profile on the smoothed trajectory it hands to the vehicle."""
+
+    profile: str
+    ok: bool
+    length: float
+    min_clearance: float
+    max_heading_change_deg: float
+    heading_changes: int
+    max_curvature: float | None
+    time_ms: float
+    expansions: int
+    status: str
+
+
+def run_profiles(scenario: Scenario, profiles: Sequence[str] = DEFAULT_PROFILES,
+                 base: PlannerConfig | None = None) -> dict[str, Plan]:
+    """Plan the scenario's query with each profile."""
+    base = base or PlannerConfig(resolution=scenario.resolution)
+    plans = {}
+    for profile in profiles:
+        planner = Planner(scenario.grid, base.replace(profile=profile))
+        plans[profile] = planner.plan(scenario.start, scenario.goal)
+    return plans
+
+
+def row(profile: str, plan: Plan) -> Row:
+    nan = float("nan")
+    time_ms = 1e3 * plan.timings["total"]
+    if not plan.ok or plan.metrics is None:
+        return Row(profile, False, nan, nan, nan, 0, None, time_ms, plan.expansions,
+                   plan.status.name)
+    m = plan.metrics
+    raw = profile == "astar"
+    return Row(profile=profile, ok=True,
+               length=m.path_length if raw else m.length,
+               min_clearance=m.path_min_clearance if raw else m.min_clearance,
+               max_heading_change_deg=m.max_heading_change_deg,
+               heading_changes=m.heading_changes,
+               max_curvature=None if raw else m.max_curvature,
+               time_ms=time_ms, expansions=plan.expansions, status=plan.status.name)
+
+
+def markdown_table(rows: Sequence[Row]) -> str:
+    """Table 2 as Markdown: indicators down, profiles across."""
+    def fmt(value: float | int | None, digits: int) -> str:
+        if value is None:
+            return "n/a"
+        return f"{value:.{digits}f}" if isinstance(value, float) else str(value)
+
+    indicators = [
+        ("Path length (m)", lambda r: fmt(r.length, 2)),
+        ("Minimum clearance (m)", lambda r: fmt(r.min_clearance, 2)),
+        ("Max heading change (deg)", lambda r: fmt(r.max_heading_change_deg, 0)),
+        ("Heading changes (count)", lambda r: fmt(r.heading_changes, 0)),
+        ("Max curvature (1/m)", lambda r: fmt(r.max_curvature, 2)),
+        ("Planning time (ms)", lambda r: fmt(r.time_ms, 1)),
+        ("Expansions", lambda r: fmt(r.expansions, 0)),
+        ("Status", lambda r: r.status),
+    ]
+    head = "| Indicator | " + " | ".join(r.profile for r in rows) + " |"
+    rule = "|---|" + "---|" * len(rows)
+    lines = [head, rule]
+    for name, cell in indicators:
+        lines.append(f"| {name} | " + " | ".join(cell(r) for r in rows) + " |")
+    return "\n".join(lines)
