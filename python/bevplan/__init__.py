@@ -16,7 +16,7 @@ from ._core import (
     Status,
     __version__,
 )
-from . import metrics, scenarios
+from . import maps, metrics, scenarios
 from .config import PlannerConfig
 from .metrics import PathMetrics
 from .planner import Plan, Planner, plan
@@ -35,6 +35,7 @@ __all__ = [
     "Status",
     "Trajectory",
     "__version__",
+    "maps",
     "metrics",
     "plan",
     "scenarios",

@@ -40,12 +40,12 @@ def densify(points: NDArray[np.float64], max_step: float) -> NDArray[np.float64]
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if len(pts) < 2:
         return pts
-    out = [pts[:1]]
-    for a, b in zip(pts[:-1], pts[1:]):
-        n = max(1, math.ceil(float(np.hypot(*(b - a))) / max_step))
-        t = np.arange(1, n + 1)[:, None] / n
-        out.append(a + t * (b - a))
-    return np.vstack(out)
+    seg = np.diff(pts, axis=0)
+    pieces = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / max_step)).astype(np.int64)
+    owner = np.repeat(np.arange(len(seg)), pieces)  # segment of each new sample
+    first = np.cumsum(pieces) - pieces
+    t = (np.arange(owner.size) - first[owner] + 1) / pieces[owner]
+    return np.vstack([pts[:1], pts[owner] + t[:, None] * seg[owner]])
 
 
 def min_clearance(points: NDArray[np.float64], distance: NDArray[np.float32],
