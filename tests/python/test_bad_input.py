@@ -1,0 +1,96 @@
+"""Bad input gets a typed error that says what was wrong."""
+
+import numpy as np
+import pytest
+
+import bevplan
+from bevplan import (InvalidConfigError, InvalidInputError, InvalidMapError, OccupiedError,
+                     OutOfBoundsError, PlannerConfig, Status, scenarios)
+from bevplan import _core
+
+GRID = np.zeros((10, 12), dtype=bool)
+GRID[4, 4] = True
+
+
+@pytest.mark.parametrize("grid, problem", [
+    (np.zeros((10, 12), dtype=np.float64), "dtype bool or uint8"),
+    (np.zeros((10, 12), dtype=np.int32), "dtype bool or uint8"),
+    (np.zeros((2, 3, 4), dtype=bool), "2-D"),
+    (np.zeros(5, dtype=bool), "2-D"),
+    (np.zeros((0, 5), dtype=bool), "empty"),
+    ([[0, 1], [2, 3]], "dtype"),
+])
+def test_bad_grids(grid: object, problem: str) -> None:
+    with pytest.raises(InvalidMapError, match=problem):
+        bevplan.plan(grid, (0, 0), (1, 1))
+
+
+def test_core_refuses_a_strided_grid_the_package_copies_it() -> None:
+    strided = np.zeros((10, 24), dtype=bool)[:, ::2]
+    with pytest.raises(InvalidMapError, match="contiguous"):
+        _core.Planner(strided, 0.1, _core.PlannerConfig())
+    assert bevplan.plan(strided, (0, 0), (9, 11)).ok
+
+
+@pytest.mark.parametrize("start, goal, error, problem", [
+    ((-1, 0), (9, 11), OutOfBoundsError, r"start \(-1, 0\) is outside"),
+    ((0, 0), (10, 0), OutOfBoundsError, r"goal \(10, 0\) is outside"),
+    ((0, 12), (9, 11), OutOfBoundsError, "outside"),
+    ((0, 0), (2**40, 0), OutOfBoundsError, "outside"),
+    ((4, 4), (9, 11), OccupiedError, r"start \(4, 4\) is on an obstacle"),
+    ((0, 0), (4, 4), OccupiedError, r"goal \(4, 4\) is on an obstacle"),
+    ((0.5, 0), (9, 11), InvalidInputError, "two integers"),
+    ((0, 0, 0), (9, 11), InvalidInputError, r"\(row, col\) pair"),
+    ("ab", (9, 11), InvalidInputError, "two integers"),
+    (None, (9, 11), InvalidInputError, "pair"),
+])
+def test_bad_endpoints(start: object, goal: object, error: type, problem: str) -> None:
+    with pytest.raises(error, match=problem):
+        bevplan.plan(GRID, start, goal)
+
+
+def test_error_hierarchy() -> None:
+    for error in (InvalidMapError, InvalidConfigError, OutOfBoundsError, OccupiedError):
+        assert issubclass(error, InvalidInputError)
+    assert issubclass(InvalidInputError, ValueError)
+
+
+def test_config_of_the_wrong_type() -> None:
+    with pytest.raises(InvalidInputError, match="PlannerConfig"):
+        bevplan.plan(GRID, (0, 0), (9, 11), config={"alpha": 1.0})  # type: ignore[arg-type]
+
+
+def test_bad_resolution_in_the_core() -> None:
+    with pytest.raises(InvalidMapError, match="resolution"):
+        _core.Planner(GRID, 0.0, _core.PlannerConfig())
+
+
+def test_unreachable_goal_is_a_status_not_an_error() -> None:
+    grid = np.zeros((10, 10), dtype=bool)
+    grid[5, :] = True
+    result = bevplan.plan(grid, (0, 0), (9, 9))
+    assert result.status is Status.NO_PATH and result.message
+
+
+def test_tiny_budgets_give_timeout() -> None:
+    scenario = scenarios.typical("a")
+    result = bevplan.plan(scenario.grid, scenario.start, scenario.goal,
+                          PlannerConfig(max_expansions=100))
+    assert result.status is Status.TIMEOUT
+    assert result.expansions == 100
+    assert "max_expansions" in result.message
+
+
+@pytest.mark.parametrize("kwargs, problem", [
+    ({"size": 100}, "size must be"), ({"size": 5000}, "size must be"),
+    ({"size": 400, "resolution": 0.0}, "resolution"),
+    ({"size": 200, "resolution": 0.05}, "haul road needs"),
+])
+def test_bad_scenario_arguments(kwargs: dict, problem: str) -> None:
+    with pytest.raises(InvalidInputError, match=problem):
+        scenarios.generate(0, **kwargs)
+
+
+def test_unknown_typical_scenario() -> None:
+    with pytest.raises(InvalidInputError, match="unknown scenario 'z'"):
+        scenarios.typical("z")

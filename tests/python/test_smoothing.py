@@ -1,0 +1,71 @@
+"""B-spline smoothing: sampling, short paths, and staying in free space."""
+
+import math
+
+import numpy as np
+import pytest
+
+import bevplan
+from bevplan import PlannerConfig
+from bevplan.smoothing import bspline, distinct_points, samples_free, smooth_in_free_space
+
+
+def test_duplicates_removed() -> None:
+    pts = np.array([[0, 0], [0, 0], [1, 0], [1, 0], [2, 1.0]])
+    np.testing.assert_array_equal(distinct_points(pts), [[0, 0], [1, 0], [2, 1]])
+
+
+@pytest.mark.parametrize("points", [
+    [[1.0, 2.0]], [[1.0, 2.0], [1.0, 2.0]], [[0, 0], [1.0, 0]], [[0, 0], [1.0, 0], [2.0, 1.0]],
+])
+def test_short_paths(points: list) -> None:
+    traj = bspline(np.array(points, dtype=float), 1.0, 0.1)
+    assert len(traj) >= 1
+    assert traj.x[0] == pytest.approx(points[0][0]) and traj.y[-1] == pytest.approx(points[-1][1])
+    assert np.all(np.isfinite(traj.curvature))
+
+
+def test_samples_are_about_sample_spacing_apart() -> None:
+    x = np.linspace(0, 10, 101)
+    traj = bspline(np.column_stack([x, np.sin(x / 3)]), 0.0, 0.2)
+    steps = np.diff(traj.s)
+    assert steps.mean() == pytest.approx(0.2, rel=0.05)
+    assert traj.s[-1] == pytest.approx(np.hypot(np.diff(x), np.diff(np.sin(x / 3))).sum(), rel=1e-3)
+
+
+def test_curvature_of_a_circle() -> None:
+    t = np.linspace(0, math.pi, 200)
+    traj = bspline(np.column_stack([5 * np.cos(t), 5 * np.sin(t)]), 0.0, 0.05)
+    np.testing.assert_allclose(traj.curvature[5:-5], 0.2, rtol=1e-3)
+    # Halfway round, at (0, 5), the tangent points along -x (yaw pi, wrapped).
+    assert abs(np.angle(np.exp(1j * (traj.yaw[len(traj) // 2] - math.pi)))) < 1e-2
+
+
+def corner_map() -> np.ndarray:
+    """A one-cell-wide L corridor: a smooth spline cuts the corner into the wall."""
+    grid = np.ones((30, 30), dtype=bool)
+    grid[5, 5:25] = False
+    grid[5:25, 24] = False
+    return grid
+
+
+def test_smoothing_factor_is_reduced_until_samples_are_free() -> None:
+    grid = corner_map()
+    pts = np.array([(c, 5) for c in range(5, 25)] + [(24, r) for r in range(6, 25)], float) * 0.1
+    traj, factor = smooth_in_free_space(pts, grid.view(np.uint8), 0.1, 5.0, 0.05)
+    assert samples_free(traj, grid.view(np.uint8), 0.1)
+    assert factor is None or factor < 5.0
+    # With generous smoothing the first try would have left the corridor.
+    assert not samples_free(bspline(pts, 5.0, 0.05), grid.view(np.uint8), 0.1)
+
+
+def test_plans_report_the_factor_and_stay_free() -> None:
+    grid = np.zeros((40, 40), dtype=bool)
+    grid[10:30, 20] = True
+    result = bevplan.plan(grid, (20, 2), (20, 38), PlannerConfig(smoothing=50.0))
+    assert result.ok
+    traj = result.trajectory
+    rows = np.rint(traj.y / 0.1).astype(int)
+    cols = np.rint(traj.x / 0.1).astype(int)
+    assert not grid[rows, cols].any()
+    assert result.smoothing_factor is None or result.smoothing_factor <= 50.0
