@@ -1,0 +1,55 @@
+"""Times each stage (safety field, search, smoothing) of both profiles on haul-road scenarios.
+
+Run: ``make bench`` or ``.venv/bin/python benchmarks/stage_timing.py [--sizes 400 1000 2000]``.
+Figures are medians over ``--repeats`` runs in one process, so ratios between columns are fair
+even on a shared, noisy machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import bevplan
+from bevplan import PlannerConfig, scenarios
+
+
+def time_stages(size: int, profile: str, repeats: int) -> dict[str, float]:
+    scenario = scenarios.generate(0, size=size)
+    config = PlannerConfig(profile=profile, resolution=scenario.resolution,
+                           max_planning_time=30.0)
+    field, search, smooth, expansions = [], [], [], 0
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        planner = bevplan.Planner(scenario.grid, config)
+        field.append(planner.field_time)
+        plan = planner.plan(scenario.start, scenario.goal)
+        assert plan.ok, plan.message
+        search.append(plan.timings["search"])
+        smooth.append(plan.timings["smoothing"])
+        expansions = plan.expansions
+        del t0
+    return {"field": statistics.median(field) * 1e3, "search": statistics.median(search) * 1e3,
+            "smoothing": statistics.median(smooth) * 1e3, "expansions": expansions}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--sizes", type=int, nargs="+", default=[400, 1000, 2000])
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    print(f"bevplan {bevplan.__version__}, {time.strftime('%Y-%m-%d')}, medians of "
+          f"{args.repeats} runs (ms)\n")
+    print("| map | profile | field | search | smoothing | total | expansions |")
+    print("|---|---|---|---|---|---|---|")
+    for size in args.sizes:
+        for profile in ("astar", "paper"):
+            t = time_stages(size, profile, args.repeats)
+            total = t["field"] + t["search"] + t["smoothing"]
+            print(f"| {size}² | {profile} | {t['field']:.1f} | {t['search']:.1f} | "
+                  f"{t['smoothing']:.1f} | {total:.1f} | {t['expansions']} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
