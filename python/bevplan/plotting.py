@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 import matplotlib
 
@@ -12,13 +13,37 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
+from matplotlib.transforms import Affine2D  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
-from .planner import Plan  # noqa: E402
+from .planner import Plan, Planner  # noqa: E402
+
+if TYPE_CHECKING:
+    from .maps import GridMap
+    from .scenarios import Scenario
 
 PROFILE_COLOURS = {"astar": "tab:red", "paper": "tab:green", "kinematic": "tab:blue"}
-PROFILE_LABELS = {"astar": "Baseline A*", "paper": "Ours (paper, smoothed)",
-                  "kinematic": "Kinematic"}
+PROFILE_LABELS = {"astar": "Baseline A* (raw)", "paper": "Ours: paper (smoothed)",
+                  "kinematic": "Kinematic (smoothed)"}
+
+
+@dataclasses.dataclass(frozen=True)
+class Panel:
+    """One scenario's picture: map, field, plans, start and goal (grid frame)."""
+
+    title: str
+    grid: NDArray[np.bool_]
+    potential: NDArray[np.float32]
+    plans: Mapping[str, Plan]
+    start: tuple[int, int]
+    goal: tuple[int, int]
+
+    @classmethod
+    def of(cls, title: str, scenario: "Scenario", plans: Mapping[str, Plan]) -> "Panel":
+        from .config import PlannerConfig
+
+        potential = Planner(scenario.grid, PlannerConfig(resolution=scenario.resolution)).potential
+        return cls(title, scenario.grid, potential, plans, scenario.start, scenario.goal)
 
 
 def _extent(shape: tuple[int, ...], resolution: float) -> tuple[float, float, float, float]:
@@ -27,16 +52,28 @@ def _extent(shape: tuple[int, ...], resolution: float) -> tuple[float, float, fl
     return (-half, shape[1] * resolution - half, shape[0] * resolution - half, -half)
 
 
+def _save(fig: plt.Figure, path: str | Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def draw_obstacles(ax: Axes, grid: NDArray[np.bool_], resolution: float) -> None:
+    ax.imshow(np.ma.masked_where(~grid, grid), cmap=ListedColormap(["black"]),
+              extent=_extent(grid.shape, resolution), interpolation="nearest")
+
+
 def draw_field(ax: Axes, grid: NDArray[np.bool_], potential: NDArray[np.float32],
                resolution: float, colorbar: bool = True) -> None:
     """The potential field as a heat map with the obstacles in black."""
-    extent = _extent(grid.shape, resolution)
-    field = np.ma.masked_where(grid, potential)
-    image = ax.imshow(field, cmap="viridis_r", extent=extent, interpolation="nearest")
-    ax.imshow(np.ma.masked_where(~grid, grid), cmap=ListedColormap(["black"]), extent=extent,
-              interpolation="nearest")
+    image = ax.imshow(np.ma.masked_where(grid, potential), cmap="viridis_r",
+                      extent=_extent(grid.shape, resolution), interpolation="nearest")
+    draw_obstacles(ax, grid, resolution)
     if colorbar:
-        ax.figure.colorbar(image, ax=ax, shrink=0.8, label="safety potential alpha/(d r + eps)")
+        ax.figure.colorbar(image, ax=ax, shrink=0.8, label="safety potential α/(d·r + ε)")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
 
@@ -47,13 +84,9 @@ def draw_plans(ax: Axes, plans: Mapping[str, Plan], start: Sequence[int], goal: 
     for name, plan in plans.items():
         if not plan.ok or plan.trajectory is None:
             continue
-        colour = PROFILE_COLOURS.get(name, None)
-        if name == "astar":
-            ax.plot(plan.points[:, 0], plan.points[:, 1], color=colour, lw=1.8,
-                    label=PROFILE_LABELS.get(name, name))
-        else:
-            ax.plot(plan.trajectory.x, plan.trajectory.y, color=colour, lw=2.2,
-                    label=PROFILE_LABELS.get(name, name))
+        xy = plan.points if name == "astar" else plan.trajectory.points
+        ax.plot(xy[:, 0], xy[:, 1], color=PROFILE_COLOURS.get(name), lw=2.0,
+                label=PROFILE_LABELS.get(name, name))
     ax.plot(start[1] * resolution, start[0] * resolution, "o", color="white", mec="black", ms=9,
             label="start")
     ax.plot(goal[1] * resolution, goal[0] * resolution, "*", color="gold", mec="black", ms=14,
@@ -61,18 +94,57 @@ def draw_plans(ax: Axes, plans: Mapping[str, Plan], start: Sequence[int], goal: 
     ax.legend(loc="lower right", fontsize=8, framealpha=0.9)
 
 
-def comparison_figure(panels: Sequence[tuple[str, NDArray[np.bool_], NDArray[np.float32],
-                                               Mapping[str, Plan], Sequence[int], Sequence[int]]],
-                      resolution: float, path: str | Path) -> Path:
+def comparison_figure(panels: Sequence[Panel], resolution: float, path: str | Path) -> Path:
     """One panel per scenario: field, obstacles, every plan, start and goal. Saved as PNG."""
     fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 6), squeeze=False)
-    for ax, (title, grid, potential, plans, start, goal) in zip(axes[0], panels):
-        draw_field(ax, grid, potential, resolution)
-        draw_plans(ax, plans, start, goal, resolution)
-        ax.set_title(title)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    for ax, panel in zip(axes[0], panels):
+        draw_field(ax, panel.grid, panel.potential, resolution)
+        draw_plans(ax, panel.plans, panel.start, panel.goal, resolution)
+        ax.set_title(panel.title)
+    return _save(fig, path)
+
+
+def field_figure(panel: Panel, resolution: float, path: str | Path) -> Path:
+    """The paper's Fig. 2: (a) the drivable area, (b) the safety potential field."""
+    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 6))
+    left.imshow(~panel.grid, cmap="gray", extent=_extent(panel.grid.shape, resolution),
+                interpolation="nearest")
+    left.set_title("(a) Drivable area (white) and obstacles (black)")
+    left.set_xlabel("x (m)")
+    left.set_ylabel("y (m)")
+    draw_field(right, panel.grid, panel.potential, resolution)
+    right.set_title("(b) Safety potential field")
+    return _save(fig, path)
+
+
+def map_figure(grid_map: "GridMap", plan: Plan, path: str | Path) -> Path:
+    """A loaded map in its own frame (origin pose applied) with the planned trajectory."""
+    fig, ax = plt.subplots(figsize=(8, 8))
+    rows, cols = grid_map.shape
+    r = grid_map.resolution
+    shade = np.where(grid_map.occupancy, 0.0, 1.0)
+    if grid_map.unknown is not None:
+        shade = np.where(grid_map.unknown, 0.6, shade)
+    ox, oy, yaw = grid_map.origin
+    to_map = Affine2D().rotate(yaw).translate(ox, oy) + ax.transData
+    ax.imshow(shade, cmap="gray", vmin=0, vmax=1, extent=(0, cols * r, 0, rows * r),
+              interpolation="nearest", transform=to_map)
+    corners = np.array([grid_map.to_world(rr, cc) for rr, cc in
+                        [(-0.5, -0.5), (-0.5, cols - 0.5), (rows - 0.5, -0.5), (rows - 0.5, cols - 0.5)]])
+    ax.set_xlim(corners[:, 0].min(), corners[:, 0].max())
+    ax.set_ylim(corners[:, 1].min(), corners[:, 1].max())
+    if plan.trajectory is not None:
+        colour = PROFILE_COLOURS.get(plan.profile, "tab:green")
+        ax.plot(plan.trajectory.x, plan.trajectory.y, color=colour, lw=2,
+                label=PROFILE_LABELS.get(plan.profile, plan.profile))
+        ax.plot(plan.trajectory.x[0], plan.trajectory.y[0], "o", color="white", mec="black",
+                ms=9, label="start")
+        ax.plot(plan.trajectory.x[-1], plan.trajectory.y[-1], "*", color="gold", mec="black",
+                ms=14, label="goal")
+        ax.legend(loc="best", fontsize=8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m, map frame)")
+    ax.set_ylabel("y (m, map frame)")
+    ax.set_title(f"{grid_map.source.name if grid_map.source else 'map'}: obstacles black, "
+                 "unknown grey")
+    return _save(fig, path)

@@ -14,6 +14,8 @@ from .trajectory import Trajectory, arc_length
 SHRINK = 4.0
 #: Retries before interpolation.
 RETRIES = 5
+#: Weight of the first and last point in the fit, relative to 1 for the others.
+END_WEIGHT = 1000.0
 
 
 def distinct_points(points: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -33,7 +35,11 @@ def bspline(points: NDArray[np.float64], smoothing: float, spacing: float) -> Tr
         return Trajectory(x=pts[:, 0].copy(), y=pts[:, 1].copy(), yaw=zero, curvature=zero.copy(),
                           s=zero.copy())
     degree = min(3, len(pts) - 1)
-    tck, _ = splprep([pts[:, 0], pts[:, 1]], s=smoothing, k=degree)
+    # Heavy weights on the end points pin the curve to the start and goal (residual there is
+    # at most sqrt(s) / END_WEIGHT) while the interior is smoothed.
+    weights = np.ones(len(pts))
+    weights[[0, -1]] = END_WEIGHT
+    tck, _ = splprep([pts[:, 0], pts[:, 1]], w=weights, s=smoothing, k=degree)
     length = float(arc_length(pts[:, 0], pts[:, 1])[-1])
     u = np.linspace(0.0, 1.0, max(2, math.ceil(length / spacing) + 1))
     x, y = (np.asarray(v) for v in splev(u, tck))

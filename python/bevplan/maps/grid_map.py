@@ -1,14 +1,21 @@
-"""A loaded map: occupancy, optional unknown mask, resolution and the pose of its origin."""
+"""A loaded map: occupancy, optional unknown mask, resolution and the pose of its origin, with
+the ROS map frame: ``origin`` is the pose of the lower-left cell, image row 0 is the top row."""
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .._core import InvalidInputError
+from .._core import InvalidInputError, OccupiedError, OutOfBoundsError
+
+if TYPE_CHECKING:
+    from ..config import PlannerConfig
+    from ..planner import Plan
 
 
 class MapFormatError(InvalidInputError):
@@ -22,9 +29,9 @@ class MapFormatError(InvalidInputError):
 
 @dataclasses.dataclass(frozen=True)
 class GridMap:
-    """``occupancy`` is True on obstacles, row 0 the image's top row; ``unknown`` marks cells of
-    unknown state (None where the format has no such notion); ``origin`` is the (x, y, yaw) pose
-    of the lower-left cell's outer corner, as in ROS map_server."""
+    """``occupancy`` is True on obstacles (unknown cells included unless loaded as free), row 0
+    the image's top row; ``unknown`` marks cells of unknown state (None where the format has no
+    such notion); ``origin`` is the (x, y, yaw) pose of the lower-left cell's outer corner."""
 
     occupancy: NDArray[np.bool_]
     resolution: float
@@ -36,3 +43,76 @@ class GridMap:
     def shape(self) -> tuple[int, int]:
         rows, cols = self.occupancy.shape
         return int(rows), int(cols)
+
+    # --- frames ---------------------------------------------------------------------------
+    def _rotation(self) -> NDArray[np.float64]:
+        c, s = math.cos(self.origin[2]), math.sin(self.origin[2])
+        return np.array([[c, -s], [s, c]])
+
+    def to_world(self, row: float, col: float) -> tuple[float, float]:
+        """Map-frame (x, y) of the centre of cell (row, col)."""
+        rows = self.shape[0]
+        local = np.array([(col + 0.5) * self.resolution, (rows - row - 0.5) * self.resolution])
+        x, y = self._rotation() @ local + np.array(self.origin[:2])
+        return float(x), float(y)
+
+    def to_cell(self, x: float, y: float) -> tuple[int, int]:
+        """The (row, col) of the cell containing map-frame point (x, y); OutOfBoundsError when
+        the point is outside the map."""
+        local = self._rotation().T @ (np.array([x, y], dtype=np.float64) - np.array(self.origin[:2]))
+        if not np.all(np.isfinite(local)):
+            raise OutOfBoundsError(f"point ({x}, {y}) is not a finite position")
+        col = math.floor(local[0] / self.resolution)
+        row = self.shape[0] - 1 - math.floor(local[1] / self.resolution)
+        if not (0 <= row < self.shape[0] and 0 <= col < self.shape[1]):
+            lo = self.to_world(self.shape[0] - 1, 0)
+            raise OutOfBoundsError(
+                f"point ({x:.3f}, {y:.3f}) is outside the {self.shape[1]} x {self.shape[0]}-cell "
+                f"map (lower-left cell centre at ({lo[0]:.3f}, {lo[1]:.3f}), "
+                f"{self.resolution} m cells)")
+        return row, col
+
+    def grid_to_world_points(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Grid-frame points (x = col * r, y = row * r) to map-frame points, N x 2."""
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        rows = self.shape[0]
+        local = np.column_stack([pts[:, 0] + 0.5 * self.resolution,
+                                 (rows - 0.5) * self.resolution - pts[:, 1]])
+        return local @ self._rotation().T + np.array(self.origin[:2])
+
+    # --- planning -------------------------------------------------------------------------
+    def plan(self, start: Sequence[float], goal: Sequence[float],
+             config: "PlannerConfig | None" = None) -> "Plan":
+        """Plan between map-frame poses (x, y) or (x, y, yaw); the returned plan's ``points``
+        and ``trajectory`` are in the map frame. (The grid profiles do not use the yaws.)"""
+        from ..config import PlannerConfig
+        from ..planner import Planner
+        from .world_plan import to_map_frame
+
+        config = (config or PlannerConfig()).replace(resolution=self.resolution)
+        start_cell = self._free_cell(start, "start")
+        goal_cell = self._free_cell(goal, "goal")
+        plan = Planner(self.occupancy, config).plan(start_cell, goal_cell)
+        return to_map_frame(plan, self)
+
+
+    def _free_cell(self, pose: Sequence[float], name: str) -> tuple[int, int]:
+        x, y = _position(pose, name)
+        row, col = self.to_cell(x, y)
+        if self.occupancy[row, col]:
+            kind = "unknown" if self.unknown is not None and self.unknown[row, col] else "an obstacle"
+            raise OccupiedError(f"{name} ({x:.3f}, {y:.3f}) lies in cell ({row}, {col}), which is "
+                                f"{kind}" + (" (see unknown_is_free)" if kind == "unknown" else ""))
+        return row, col
+
+
+def _position(pose: Sequence[float], name: str) -> tuple[float, float]:
+    try:
+        values = [float(v) for v in pose]
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be (x, y) or (x, y, yaw) numbers, got {pose!r}") from None
+    if len(values) not in (2, 3):
+        raise InvalidInputError(f"{name} must be (x, y) or (x, y, yaw), got {len(values)} values")
+    if not all(math.isfinite(v) for v in values):
+        raise InvalidInputError(f"{name} must be finite, got {pose!r}")
+    return values[0], values[1]

@@ -1,0 +1,60 @@
+"""Images as maps (PNG, PGM; grey or colour), read with Pillow."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+from PIL import Image, UnidentifiedImageError
+
+from .grid_map import GridMap, MapFormatError
+
+#: Pixels are at most this many: larger images are refused before decoding.
+MAX_PIXELS = 1 << 27
+
+
+def read_image(path: Path, referenced_from: Path | None = None) -> NDArray[np.uint8]:
+    """The image as 8-bit grey levels; colour channels are averaged as map_server does (alpha is
+    ignored). Errors name the image and, when given, the file that referenced it."""
+    where = f" (referenced from {referenced_from})" if referenced_from else ""
+    if not path.is_file():
+        raise MapFormatError(path, f"image file not found{where}")
+    try:
+        with Image.open(path) as im:
+            if im.width * im.height > MAX_PIXELS:
+                raise MapFormatError(path, f"image of {im.width} x {im.height} pixels is too large")
+            if im.width == 0 or im.height == 0:
+                raise MapFormatError(path, "image is empty")
+            im.load()
+            if im.mode.startswith("I") or im.mode == "F":
+                raise MapFormatError(path, f"image mode {im.mode} (more than 8 bits) is not supported")
+            if im.mode == "L":
+                return np.asarray(im, dtype=np.uint8)
+            if im.mode == "LA":
+                return np.asarray(im, dtype=np.uint8)[..., 0]
+            if im.mode == "1":
+                return np.asarray(im.convert("L"), dtype=np.uint8)
+            rgb = np.asarray(im.convert("RGB"), dtype=np.int64)  # palette and colour images
+            return (rgb.sum(axis=2) // 3).astype(np.uint8)
+    except MapFormatError:
+        raise
+    except (UnidentifiedImageError, OSError, ValueError, SyntaxError) as exc:
+        raise MapFormatError(path, f"unreadable image{where}: {exc}") from exc
+
+
+def read_plain_image(path: str | Path, resolution: float | None, threshold: int = 128,
+                     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> GridMap:
+    """An image without metadata: pixels darker than ``threshold`` are obstacles. The
+    resolution (m/pixel) must be given; nothing is guessed."""
+    path = Path(path)
+    if resolution is None:
+        raise MapFormatError(path, "a plain image needs a resolution (m per pixel); pass resolution=")
+    if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution > 0):
+        raise MapFormatError(path, f"resolution must be a positive number, got {resolution!r}")
+    if not (isinstance(threshold, int) and 0 <= threshold <= 256):
+        raise MapFormatError(path, f"threshold must be an integer grey level 0-256, got {threshold!r}")
+    grey = read_image(path)
+    return GridMap(occupancy=grey < threshold, resolution=float(resolution), origin=origin,
+                   unknown=None, source=path)

@@ -1,0 +1,27 @@
+"""Carrying a plan from the grid frame (x = col * r, y = row * r, y down) to the map frame."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..trajectory import Trajectory
+
+if TYPE_CHECKING:
+    from ..planner import Plan
+    from .grid_map import GridMap
+
+
+def to_map_frame(plan: "Plan", grid_map: "GridMap") -> "Plan":
+    """The same plan with points and trajectory in ``grid_map``'s frame. The grid frame's y axis
+    points down the image, so headings mirror (yaw -> origin_yaw - yaw) and curvature changes sign."""
+    points = grid_map.grid_to_world_points(plan.points)
+    trajectory = plan.trajectory
+    if trajectory is not None:
+        xy = grid_map.grid_to_world_points(trajectory.points)
+        yaw = np.angle(np.exp(1j * (grid_map.origin[2] - trajectory.yaw)))
+        trajectory = Trajectory(x=xy[:, 0], y=xy[:, 1], yaw=yaw, curvature=-trajectory.curvature,
+                                s=trajectory.s)
+    return dataclasses.replace(plan, points=points, trajectory=trajectory)

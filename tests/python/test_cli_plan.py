@@ -1,0 +1,107 @@
+"""``bevplan plan`` and ``bevplan bench`` from the shell."""
+
+import csv
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from bevplan.cli import main
+
+from conftest import REPO
+
+
+def readme_plan_lines() -> list[str]:
+    text = (REPO / "README.md").read_text()
+    return re.findall(r"^bevplan plan \.\./shared/data/ros_maps/.*$", text, flags=re.M)
+
+
+def run(args: list[str]) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "bevplan.cli", *args], capture_output=True,
+                          text=True)
+
+
+def test_readme_shows_a_line_for_every_ros_map(shared_data: Path) -> None:
+    lines = readme_plan_lines()
+    named = {re.search(r"ros_maps/(\S+)\.yaml", line).group(1) for line in lines}
+    assert named == {p.stem for p in (shared_data / "ros_maps").glob("*.yaml")}
+
+
+@pytest.mark.parametrize("line", readme_plan_lines())
+def test_readme_plan_lines_work(shared_data: Path, tmp_path: Path, line: str) -> None:
+    args = line.split()[1:]
+    args[1] = str(shared_data / "ros_maps" / Path(args[1]).name)
+    proc = run([*args, "--out", str(tmp_path / "t.csv"), "--json"])
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["status"] == "SUCCESS"
+    assert (tmp_path / "t.csv").stat().st_size > 100
+
+
+def make_map(tmp_path: Path) -> Path:
+    pixels = np.full((60, 80), 255, dtype=np.uint8)
+    pixels[:45, 40] = 0
+    path = tmp_path / "m.png"
+    Image.fromarray(pixels).save(path)
+    return path
+
+
+def test_csv_json_and_plot(tmp_path: Path, capsys) -> None:
+    path = make_map(tmp_path)
+    common = [str(path), "--resolution", "0.1", "--start", "0.5", "5.5", "--goal", "7.5", "5.5"]
+    assert main(["plan", *common, "--out", str(tmp_path / "t.csv"),
+                 "--plot", str(tmp_path / "f.png")]) == 0
+    assert "SUCCESS" in capsys.readouterr().out
+    text = (tmp_path / "t.csv").read_text().splitlines()
+    assert any(line.startswith("# min_clearance:") for line in text)
+    rows = list(csv.reader(line for line in text if not line.startswith("#")))
+    assert rows[0] == ["x", "y", "yaw", "curvature", "s"] and len(rows) > 50
+    assert (tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"
+    assert main(["plan", *common, "--profile", "astar", "--out", str(tmp_path / "t.json")]) == 0
+    data = json.loads((tmp_path / "t.json").read_text())
+    assert data["profile"] == "astar" and len(data["trajectory"]["x"]) > 50
+    assert data["metrics"]["length"] > 7.0
+
+
+def test_exit_codes_and_one_line_reasons(tmp_path: Path) -> None:
+    path = make_map(tmp_path)
+    base = [str(path), "--resolution", "0.1"]
+    bad = run(["plan", *base, "--start", "4.0", "3.0", "--goal", "7.5", "5.5"])  # on the wall
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "obstacle" in bad.stderr
+    outside = run(["plan", *base, "--start", "50", "5", "--goal", "7.5", "5.5"])
+    assert outside.returncode == 2 and "outside" in outside.stderr
+    no_res = run(["plan", str(path), "--start", "1", "1", "--goal", "2", "2"])
+    assert no_res.returncode == 2 and "needs a resolution" in no_res.stderr
+    missing = run(["plan", str(tmp_path / "none.yaml"), "--start", "1", "1", "--goal", "2", "2"])
+    assert missing.returncode == 2 and "cannot read" in missing.stderr
+    arity = run(["plan", *base, "--start", "1", "--goal", "2", "2"])
+    assert arity.returncode == 2 and "X Y" in arity.stderr
+    pixels = np.full((20, 20), 255, dtype=np.uint8)
+    pixels[:, 10] = 0
+    Image.fromarray(pixels).save(tmp_path / "split.png")
+    none = run(["plan", str(tmp_path / "split.png"), "--resolution", "0.1", "--start", "0.2",
+                "1.0", "--goal", "1.8", "1.0", "--json"])
+    assert none.returncode == 1 and "NO_PATH" in none.stderr
+    assert json.loads(none.stdout)["status"] == "NO_PATH"
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("alpha = -1\n")
+    bad_cfg = run(["plan", *base, "--config", str(cfg), "--start", "0.5", "5.5", "--goal", "7.5", "5.5"])
+    assert bad_cfg.returncode == 2 and "alpha" in bad_cfg.stderr
+
+
+def test_bench_writes_table_and_figures(tmp_path: Path) -> None:
+    proc = run(["bench", "--n", "2", "--out", str(tmp_path), "--quiet"])
+    assert proc.returncode == 0, proc.stderr
+    assert "mean ± sd" in proc.stdout
+    table = (tmp_path / "table2.md").read_text()
+    for scenario in ("| a |", "| b |", "| c |", "| seed0 |", "| seed1 |"):
+        assert scenario in table
+    with (tmp_path / "table2.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 5 * 2 and {r["profile"] for r in rows} == {"astar", "paper"}
+    for figure in ("fig2_potential_field.png", "fig3_paths.png"):
+        assert (tmp_path / figure).stat().st_size > 20_000
