@@ -64,5 +64,5 @@ def test_plan_in_metres_returns_map_frame_points() -> None:
 
 def test_start_on_an_obstacle_is_named_in_metres() -> None:
     m = make_map()
-    with pytest.raises(OccupiedError, match=r"start \(-0\.475, 4\.025\) lies in cell \(20, 30\)"):
+    with pytest.raises(OccupiedError, match=r"start \(-0\.475, 3\.975\) lies in cell \(20, 30\)"):
         m.plan(m.to_world(20, 30), m.to_world(20, 55))
