@@ -32,6 +32,10 @@ add_library(bevplan
   cpp/src/paper_search.cpp
   cpp/src/planner.cpp
   cpp/src/status.cpp
+  cpp/src/footprint.cpp
+  cpp/src/curves.cpp
+  cpp/src/obstacle_heuristic.cpp
+  cpp/src/kinematic_search.cpp
 )
 add_library(bevplan::bevplan ALIAS bevplan)
 target_compile_features(bevplan PUBLIC cxx_std_17)

@@ -10,6 +10,7 @@ const char* to_string(Profile profile) noexcept {
   switch (profile) {
     case Profile::AStar: return "astar";
     case Profile::Paper: return "paper";
+    case Profile::Kinematic: return "kinematic";
   }
   return "unknown";
 }
@@ -17,7 +18,8 @@ const char* to_string(Profile profile) noexcept {
 Profile profile_from_string(const std::string& name) {
   if (name == "astar") return Profile::AStar;
   if (name == "paper") return Profile::Paper;
-  throw InvalidConfig("unknown profile '" + name + "'; expected 'astar' or 'paper'");
+  if (name == "kinematic") return Profile::Kinematic;
+  throw InvalidConfig("unknown profile '" + name + "'; expected 'astar', 'paper' or 'kinematic'");
 }
 
 namespace {
@@ -43,6 +45,43 @@ void PlannerConfig::validate() const {
           ">= 0 (0 = no limit)");
   require(std::isfinite(max_planning_time) && max_planning_time > 0.0, "max_planning_time",
           max_planning_time, "finite and > 0 seconds");
+  vehicle.validate();
+  kinematic.validate();
+}
+
+void VehicleConfig::validate() const {
+  require(std::isfinite(length) && length > 0.0, "vehicle.length", length, "finite and > 0 m");
+  require(std::isfinite(width) && width > 0.0, "vehicle.width", width, "finite and > 0 m");
+  require(std::isfinite(wheelbase) && wheelbase > 0.0 && wheelbase <= length, "vehicle.wheelbase",
+          wheelbase, "finite, > 0 and at most the length");
+  require(std::isfinite(rear_overhang) && rear_overhang >= 0.0 && rear_overhang + wheelbase <= length,
+          "vehicle.rear_overhang", rear_overhang, ">= 0 with rear_overhang + wheelbase <= length");
+  require(std::isfinite(max_steer_deg) && max_steer_deg > 0.0 && max_steer_deg < 80.0,
+          "vehicle.max_steer_deg", max_steer_deg, "in (0, 80) degrees");
+}
+
+void KinematicConfig::validate() const {
+  require(heading_bins >= 8 && heading_bins <= 720, "kinematic.heading_bins", heading_bins,
+          "an integer in [8, 720]");
+  require(steering_samples >= 0 && steering_samples <= 10, "kinematic.steering_samples",
+          steering_samples, "an integer in [0, 10]");
+  require(std::isfinite(step_length) && step_length >= 0.0, "kinematic.step_length", step_length,
+          ">= 0 m (0 = automatic)");
+  for (const auto& [name, value] : {std::pair{"kinematic.reverse_penalty", reverse_penalty},
+                                    {"kinematic.gear_switch_penalty", gear_switch_penalty},
+                                    {"kinematic.min_segment_length", min_segment_length},
+                                    {"kinematic.steer_penalty", steer_penalty},
+                                    {"kinematic.steer_change_penalty", steer_change_penalty},
+                                    {"kinematic.safety_weight", safety_weight},
+                                    {"kinematic.footprint_margin", footprint_margin},
+                                    {"kinematic.goal_position_tolerance", goal_position_tolerance},
+                                    {"kinematic.goal_heading_tolerance_deg", goal_heading_tolerance_deg}})
+    require(std::isfinite(value) && value >= 0.0, name, value, "finite and >= 0");
+  require(reverse_penalty >= 1.0, "kinematic.reverse_penalty", reverse_penalty, ">= 1");
+  require(std::isfinite(analytic_max_length) && analytic_max_length > 0.0,
+          "kinematic.analytic_max_length", analytic_max_length, "finite and > 0 m");
+  require(std::isfinite(collision_step) && collision_step > 0.0 && collision_step <= 0.1 + 1e-12,
+          "kinematic.collision_step", collision_step, "in (0, 0.1] m");
 }
 
 }  // namespace bevplan

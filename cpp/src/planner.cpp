@@ -1,9 +1,11 @@
 #include "bevplan/planner.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include "bevplan/errors.hpp"
+#include "bevplan/kinematic_search.hpp"
 
 namespace bevplan {
 
@@ -27,7 +29,84 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
   const auto t0 = std::chrono::steady_clock::now();
   // Built for every profile: the paper search pays it, and clearance metrics read it.
   field_ = SafetyField(grid_, config_.alpha, config_.eps);
+  footprint_ = std::make_unique<FootprintChecker>(grid_, field_, config_.vehicle,
+                                                  config_.kinematic.footprint_margin);
+  if (config_.profile == Profile::Kinematic) {
+    // Coarse blocks of about half a metre: fine enough for a truck-sized body.
+    const int block = std::max(1, static_cast<int>(std::lround(0.5 / grid_.resolution())));
+    obstacle_heuristic_ = ObstacleHeuristic(grid_, field_, block, config_.alpha, config_.eps,
+                                            config_.kinematic.safety_weight);
+  }
   field_time_s_ = seconds_since(t0);
+}
+
+SearchLimits Planner::limits_from_now() const {
+  SearchLimits limits;
+  limits.max_expansions = config_.max_expansions;
+  limits.deadline = std::chrono::steady_clock::now() +
+                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(config_.max_planning_time));
+  return limits;
+}
+
+Cell Planner::cell_of(const Pose& pose, const char* name) const {
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw))
+    throw OutOfBounds(std::string(name) + " pose is not finite");
+  const double r = grid_.resolution();
+  const double row = std::round(pose.y / r), col = std::round(pose.x / r);
+  if (row < 0 || col < 0 || row >= grid_.rows() || col >= grid_.cols())
+    throw OutOfBounds(std::string(name) + " (" + std::to_string(pose.x) + ", " +
+                      std::to_string(pose.y) + ") m is outside the " +
+                      std::to_string(grid_.cols() * r) + " x " + std::to_string(grid_.rows() * r) +
+                      " m map");
+  return Cell{static_cast<int>(row), static_cast<int>(col)};
+}
+
+PlanResult Planner::plan_poses(const Pose& start, const Pose& goal) const {
+  const Cell start_cell = cell_of(start, "start");
+  const Cell goal_cell = cell_of(goal, "goal");
+  if (config_.profile != Profile::Kinematic) return plan(start_cell, goal_cell);
+  check_endpoint(start_cell, "start");
+  check_endpoint(goal_cell, "goal");
+  if (footprint_->collides(start))
+    throw Occupied("start pose: the vehicle footprint (grown by footprint_margin) covers an "
+                   "obstacle or leaves the map");
+  if (footprint_->collides(goal))
+    throw Occupied("goal pose: the vehicle footprint (grown by footprint_margin) covers an "
+                   "obstacle or leaves the map");
+  const auto t0 = std::chrono::steady_clock::now();
+  KinematicOutcome outcome;
+  {
+    const std::lock_guard<std::mutex> lock(workspace_mutex_);
+    outcome = kinematic_search(grid_, *footprint_, obstacle_heuristic_, config_, start, goal,
+                               limits_from_now());
+  }
+  PlanResult result;
+  result.status = outcome.status;
+  result.message = std::move(outcome.message);
+  result.cost = outcome.cost;
+  result.expansions = outcome.expansions;
+  result.analytic = outcome.analytic;
+  const auto n = static_cast<Eigen::Index>(outcome.samples.size());
+  result.poses.resize(n, 3);
+  result.directions.resize(n);
+  result.points.resize(n, 2);
+  std::vector<Cell> cells;
+  const double r = grid_.resolution();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const PathSample& s = outcome.samples[static_cast<std::size_t>(i)];
+    result.poses.row(i) << s.pose.x, s.pose.y, s.pose.yaw;
+    result.points.row(i) << s.pose.x, s.pose.y;
+    result.directions(i) = s.direction;
+    const Cell c{static_cast<int>(std::lround(s.pose.y / r)), static_cast<int>(std::lround(s.pose.x / r))};
+    if (cells.empty() || cells.back() != c) cells.push_back(c);
+  }
+  result.cells.resize(static_cast<Eigen::Index>(cells.size()), 2);
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    result.cells.row(static_cast<Eigen::Index>(i)) << cells[i].row, cells[i].col;
+  result.timings.field_s = field_time_s_;
+  result.timings.search_s = seconds_since(t0);
+  return result;
 }
 
 void Planner::check_endpoint(const Cell& cell, const char* name) const {
@@ -40,14 +119,12 @@ void Planner::check_endpoint(const Cell& cell, const char* name) const {
 }
 
 PlanResult Planner::plan(Cell start, Cell goal) const {
+  if (config_.profile == Profile::Kinematic)
+    throw InvalidConfig("the kinematic profile plans between poses (x, y, yaw): use plan_poses");
   check_endpoint(start, "start");
   check_endpoint(goal, "goal");
   const auto t0 = std::chrono::steady_clock::now();
-  SearchLimits limits;
-  limits.max_expansions = config_.max_expansions;
-  limits.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                             std::chrono::duration<double>(config_.max_planning_time));
-
+  const SearchLimits limits = limits_from_now();
   SearchOutcome outcome;
   {
     const std::lock_guard<std::mutex> lock(workspace_mutex_);
@@ -55,6 +132,10 @@ PlanResult Planner::plan(Cell start, Cell goal) const {
                   ? grid_astar(grid_, start, goal, config_.goal_tolerance, limits, workspace_)
                   : paper_search(grid_, field_, config_, start, goal, limits, workspace_);
   }
+  return finish(std::move(outcome), t0);
+}
+
+PlanResult Planner::finish(SearchOutcome&& outcome, std::chrono::steady_clock::time_point t0) const {
 
   PlanResult result;
   result.status = outcome.status;

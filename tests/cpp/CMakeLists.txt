@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-foreach(component safety_field grid_astar paper_search planner config)
+foreach(component safety_field grid_astar paper_search planner config curves footprint kinematic_search)
   add_executable(test_${component} test_${component}.cpp)
   target_link_libraries(test_${component} PRIVATE bevplan::bevplan GTest::gtest GTest::gtest_main)
   gtest_discover_tests(test_${component} DISCOVERY_TIMEOUT 30)

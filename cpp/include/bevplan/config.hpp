@@ -3,16 +3,20 @@
 #include <cstdint>
 #include <string>
 
+#include "bevplan/kinematic_config.hpp"
+#include "bevplan/vehicle.hpp"
+
 namespace bevplan {
 
 /// Which search the planner runs.
 enum class Profile {
   AStar,  ///< plain 8-connected A* on (row, col): the paper's baseline, minimum length
   Paper,  ///< the paper's search on (row, col, heading) with steering penalty, pruning and potential
+  Kinematic,  ///< Hybrid A* for the truck: footprint, turning radius, optional reverse
 };
 
 const char* to_string(Profile profile) noexcept;
-/// Parses "astar" or "paper"; throws InvalidConfig otherwise.
+/// Parses "astar", "paper" or "kinematic"; throws InvalidConfig otherwise.
 Profile profile_from_string(const std::string& name);
 
 struct PlannerConfig {
@@ -24,6 +28,8 @@ struct PlannerConfig {
   double goal_tolerance = 0.0;      ///< metres; 0 = the goal cell itself
   std::int64_t max_expansions = 0;  ///< 0 = no limit
   double max_planning_time = 5.0;   ///< seconds, > 0
+  VehicleConfig vehicle;            ///< the truck (kinematic profile)
+  KinematicConfig kinematic;        ///< Hybrid A* settings (kinematic profile)
 
   /// Throws InvalidConfig naming the first bad value.
   void validate() const;

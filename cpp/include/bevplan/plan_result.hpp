@@ -17,6 +17,7 @@ const char* to_string(Status status) noexcept;
 
 using CellMatrix = Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>;
 using PointMatrix = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+using PoseMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 struct Timings {
   double field_s = 0.0;   ///< building the safety field (once per planner)
@@ -28,6 +29,9 @@ struct PlanResult {
   std::string message;        ///< why, for a non-success; empty on success
   CellMatrix cells;           ///< N x 2 (row, col), start first
   PointMatrix points;         ///< N x 2 (x, y) in metres: x = col * r, y = row * r
+  PoseMatrix poses;           ///< kinematic: M x 3 (x, y, yaw) samples of the raw path, <= 0.1 m apart
+  Eigen::VectorXi directions; ///< kinematic: +1 forward / -1 reverse per pose
+  bool analytic = false;      ///< kinematic: the path ends with a Dubins / Reeds-Shepp shot
   double cost = 0.0;          ///< total path cost (metres of length plus penalties)
   std::int64_t expansions = 0;///< states taken off the open list and expanded
   Timings timings;

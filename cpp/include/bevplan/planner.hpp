@@ -1,9 +1,14 @@
 #pragma once
 // One planner holds a map view and its safety field and answers many queries.
+#include <chrono>
 #include <mutex>
 
+#include <memory>
+
 #include "bevplan/config.hpp"
+#include "bevplan/footprint.hpp"
 #include "bevplan/grid_view.hpp"
+#include "bevplan/obstacle_heuristic.hpp"
 #include "bevplan/plan_result.hpp"
 #include "bevplan/safety_field.hpp"
 #include "bevplan/search.hpp"
@@ -18,15 +23,25 @@ class Planner {
   /// Plans from `start` to `goal` (row, col). Throws OutOfBounds or Occupied for a bad start or
   /// goal; every other outcome is a Status. Safe to call from several threads: calls on one
   /// planner take turns on its buffers, separate planners run in parallel.
-  PlanResult plan(Cell start, Cell goal) const;
+  PlanResult plan(Cell start, Cell goal) const;  // astar and paper
+  /// Plans between poses in the grid frame (metres, x = col * r, y = row * r). The kinematic
+  /// profile needs poses; the grid profiles use the cells containing them. Throws OutOfBounds
+  /// for a pose outside the map, Occupied for a cell on an obstacle or (kinematic) a footprint
+  /// that collides.
+  PlanResult plan_poses(const Pose& start, const Pose& goal) const;
 
   const GridView& grid() const noexcept { return grid_; }
   const PlannerConfig& config() const noexcept { return config_; }
   const SafetyField& field() const noexcept { return field_; }
+  /// The footprint checker of the kinematic profile (built for every profile).
+  const FootprintChecker& footprint() const noexcept { return *footprint_; }
   double field_time_s() const noexcept { return field_time_s_; }
 
  private:
   void check_endpoint(const Cell& cell, const char* name) const;
+  Cell cell_of(const Pose& pose, const char* name) const;
+  SearchLimits limits_from_now() const;
+  PlanResult finish(SearchOutcome&& outcome, std::chrono::steady_clock::time_point t0) const;
 
   GridView grid_;
   PlannerConfig config_;
@@ -34,6 +49,8 @@ class Planner {
   double field_time_s_ = 0.0;
   mutable std::mutex workspace_mutex_;
   mutable SearchWorkspace workspace_;
+  std::unique_ptr<FootprintChecker> footprint_;   // points into grid_ and field_
+  mutable ObstacleHeuristic obstacle_heuristic_;  // cached per goal, guarded by the mutex
 };
 
 }  // namespace bevplan
