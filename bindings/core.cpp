@@ -49,6 +49,28 @@ class PyPlanner {
     return planner_.plan({start[0], start[1]}, {goal[0], goal[1]});
   }
 
+  bevplan::PlanResult plan_poses(std::array<double, 3> start, std::array<double, 3> goal) const {
+    return planner_.plan_poses({start[0], start[1], start[2]}, {goal[0], goal[1], goal[2]});
+  }
+
+  /// Applies `check` to every row (x, y, yaw) of an N x 3 array.
+  template <typename T, typename Check>
+  py::array_t<T> per_pose(const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
+                          Check check) const {
+    if (poses.ndim() != 2 || poses.shape(1) != 3)
+      throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidMap,
+                                  "poses must be an N x 3 array of (x, y, yaw)");
+    const auto n = poses.shape(0);
+    py::array_t<T> out(n);
+    auto in = poses.unchecked<2>();
+    auto o = out.template mutable_unchecked<1>();
+    {
+      py::gil_scoped_release release;
+      for (py::ssize_t i = 0; i < n; ++i) o(i) = check(bevplan::Pose{in(i, 0), in(i, 1), in(i, 2)});
+    }
+    return out;
+  }
+
   const bevplan::Planner& planner() const { return planner_; }
 
  private:
@@ -92,7 +114,40 @@ PYBIND11_MODULE(_core, m) {
       .value("ASTAR", bevplan::Profile::AStar, "Plain 8-connected A*, minimum length.")
       .value("PAPER", bevplan::Profile::Paper,
              "The paper's (row, col, heading) search with steering and potential costs.")
+      .value("KINEMATIC", bevplan::Profile::Kinematic,
+             "Hybrid A* for the truck: footprint, turning radius, optional reverse.")
       .finalize();
+
+  py::class_<bevplan::VehicleConfig>(m, "VehicleConfig", "The truck's body and steering.")
+      .def(py::init<>())
+      .def_readwrite("length", &bevplan::VehicleConfig::length)
+      .def_readwrite("width", &bevplan::VehicleConfig::width)
+      .def_readwrite("wheelbase", &bevplan::VehicleConfig::wheelbase)
+      .def_readwrite("rear_overhang", &bevplan::VehicleConfig::rear_overhang)
+      .def_readwrite("max_steer_deg", &bevplan::VehicleConfig::max_steer_deg)
+      .def("min_turning_radius", &bevplan::VehicleConfig::min_turning_radius)
+      .def("validate", &bevplan::VehicleConfig::validate);
+
+  py::class_<bevplan::KinematicConfig>(m, "KinematicConfig", "Hybrid A* settings.")
+      .def(py::init<>())
+      .def_readwrite("heading_bins", &bevplan::KinematicConfig::heading_bins)
+      .def_readwrite("steering_samples", &bevplan::KinematicConfig::steering_samples)
+      .def_readwrite("steer_fraction", &bevplan::KinematicConfig::steer_fraction)
+      .def_readwrite("step_length", &bevplan::KinematicConfig::step_length)
+      .def_readwrite("allow_reverse", &bevplan::KinematicConfig::allow_reverse)
+      .def_readwrite("reverse_penalty", &bevplan::KinematicConfig::reverse_penalty)
+      .def_readwrite("gear_switch_penalty", &bevplan::KinematicConfig::gear_switch_penalty)
+      .def_readwrite("min_segment_length", &bevplan::KinematicConfig::min_segment_length)
+      .def_readwrite("steer_penalty", &bevplan::KinematicConfig::steer_penalty)
+      .def_readwrite("steer_change_penalty", &bevplan::KinematicConfig::steer_change_penalty)
+      .def_readwrite("safety_weight", &bevplan::KinematicConfig::safety_weight)
+      .def_readwrite("footprint_margin", &bevplan::KinematicConfig::footprint_margin)
+      .def_readwrite("goal_position_tolerance", &bevplan::KinematicConfig::goal_position_tolerance)
+      .def_readwrite("goal_heading_tolerance_deg", &bevplan::KinematicConfig::goal_heading_tolerance_deg)
+      .def_readwrite("heuristic_weight", &bevplan::KinematicConfig::heuristic_weight)
+      .def_readwrite("analytic_max_length", &bevplan::KinematicConfig::analytic_max_length)
+      .def_readwrite("collision_step", &bevplan::KinematicConfig::collision_step)
+      .def("validate", &bevplan::KinematicConfig::validate);
 
   py::class_<bevplan::PlannerConfig>(m, "PlannerConfig", "C++ planner configuration.")
       .def(py::init<>())
@@ -104,6 +159,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("goal_tolerance", &bevplan::PlannerConfig::goal_tolerance)
       .def_readwrite("max_expansions", &bevplan::PlannerConfig::max_expansions)
       .def_readwrite("max_planning_time", &bevplan::PlannerConfig::max_planning_time)
+      .def_readwrite("vehicle", &bevplan::PlannerConfig::vehicle)
+      .def_readwrite("kinematic", &bevplan::PlannerConfig::kinematic)
       .def("validate", &bevplan::PlannerConfig::validate,
            "Raise InvalidConfigError naming the first bad value.");
 
@@ -114,6 +171,10 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("points", &bevplan::PlanResult::points)
       .def_readonly("cost", &bevplan::PlanResult::cost)
       .def_readonly("expansions", &bevplan::PlanResult::expansions)
+      .def_readonly("poses", &bevplan::PlanResult::poses)
+      .def_readonly("directions", &bevplan::PlanResult::directions)
+      .def_readonly("curvatures", &bevplan::PlanResult::curvatures)
+      .def_readonly("analytic", &bevplan::PlanResult::analytic)
       .def_property_readonly("field_time",
                              [](const bevplan::PlanResult& r) { return r.timings.field_s; })
       .def_property_readonly("search_time",
@@ -145,6 +206,26 @@ Raises
 ------
 OutOfBoundsError, OccupiedError
 )doc")
+      .def("plan_poses", &PyPlanner::plan_poses, py::arg("start"), py::arg("goal"),
+           py::call_guard<py::gil_scoped_release>(),
+           R"doc(Plan between grid-frame poses (x, y, yaw), metres and radians. The GIL is released.
+
+Raises
+------
+OutOfBoundsError, OccupiedError
+)doc")
+      .def("footprint_collides",
+           [](const PyPlanner& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) {
+             const auto& fp = p.planner().footprint();
+             return p.per_pose<bool>(poses, [&](const bevplan::Pose& q) { return fp.collides(q); });
+           },
+           py::arg("poses"), "For each (x, y, yaw) row: does the grown footprint collide?")
+      .def("footprint_clearance",
+           [](const PyPlanner& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) {
+             const auto& fp = p.planner().footprint();
+             return p.per_pose<double>(poses, [&](const bevplan::Pose& q) { return fp.clearance(q); });
+           },
+           py::arg("poses"), "For each (x, y, yaw) row: metres from the body outline to the nearest obstacle.")
       .def_property_readonly(
           "distance",
           [](const py::object& self) {

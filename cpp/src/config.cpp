@@ -65,6 +65,8 @@ void KinematicConfig::validate() const {
           "an integer in [8, 720]");
   require(steering_samples >= 0 && steering_samples <= 10, "kinematic.steering_samples",
           steering_samples, "an integer in [0, 10]");
+  require(std::isfinite(steer_fraction) && steer_fraction > 0.0 && steer_fraction <= 1.0,
+          "kinematic.steer_fraction", steer_fraction, "in (0, 1]");
   require(std::isfinite(step_length) && step_length >= 0.0, "kinematic.step_length", step_length,
           ">= 0 m (0 = automatic)");
   for (const auto& [name, value] : {std::pair{"kinematic.reverse_penalty", reverse_penalty},
@@ -78,6 +80,8 @@ void KinematicConfig::validate() const {
                                     {"kinematic.goal_heading_tolerance_deg", goal_heading_tolerance_deg}})
     require(std::isfinite(value) && value >= 0.0, name, value, "finite and >= 0");
   require(reverse_penalty >= 1.0, "kinematic.reverse_penalty", reverse_penalty, ">= 1");
+  require(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0 && heuristic_weight <= 10.0,
+          "kinematic.heuristic_weight", heuristic_weight, "in [1, 10]");
   require(std::isfinite(analytic_max_length) && analytic_max_length > 0.0,
           "kinematic.analytic_max_length", analytic_max_length, "finite and > 0 m");
   require(std::isfinite(collision_step) && collision_step > 0.0 && collision_step <= 0.1 + 1e-12,

@@ -327,19 +327,21 @@ std::vector<PathSample> sample_path(const Pose& start, const CurvePath& path, do
                                     double step) {
   std::vector<PathSample> out;
   int first_dir = 1;
+  double first_curvature = 0.0;
   for (const auto& seg : path.segments)
     if (std::abs(seg.length) > 1e-12) {
       first_dir = seg.length < 0 ? -1 : 1;
+      first_curvature = seg.steer / radius;
       break;
     }
-  out.push_back({start, first_dir});
+  out.push_back({start, first_dir, first_curvature});
   Pose at = start;
   for (const auto& seg : path.segments) {
     if (std::abs(seg.length) <= 1e-12) continue;
     const int n = std::max(1, static_cast<int>(std::ceil(std::abs(seg.length) / step)));
     const double curvature = seg.steer / radius;
     for (int i = 1; i <= n; ++i)
-      out.push_back({drive(at, curvature, seg.length * i / n), seg.length < 0 ? -1 : 1});
+      out.push_back({drive(at, curvature, seg.length * i / n), seg.length < 0 ? -1 : 1, curvature});
     at = out.back().pose;
   }
   return out;

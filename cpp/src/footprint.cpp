@@ -10,6 +10,7 @@ namespace {
 constexpr double kHalfDiagonal = 0.70710678118654757;  // cell centre to corner, in cells
 constexpr double kBoundaryEps = 1e-9;                  // points on the boundary are inside
 constexpr double kOutlineSpacing = 0.5;                // metres between clearance samples
+constexpr int kDiscs = 5;                              // discs covering the body for the shortcut
 }  // namespace
 
 FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& field,
@@ -49,19 +50,29 @@ void FootprintChecker::centre_cells(const Pose& pose, double& col, double& row) 
 }
 
 bool FootprintChecker::collides(const Pose& pose) const {
+  // The grown rectangle is covered by kDiscs discs along its axis: when no obstacle centre lies
+  // in any of them (EDT at the nearest cell, less half a cell diagonal) the pose is free; an
+  // obstacle in a disc round an axis point that fits inside the body is a collision. Otherwise: the exact test.
   double cx, cy;
   centre_cells(pose, cx, cy);
-  const int nc = static_cast<int>(std::lround(cx));
-  const int nr = static_cast<int>(std::lround(cy));
-  if (grid_->contains(nr, nc)) {
+  const double ux = std::cos(pose.yaw), uy = std::sin(pose.yaw);
+  const double piece = half_length_cells_ / kDiscs;
+  const double disc = std::hypot(piece, half_width_cells_);
+  bool all_clear = true;
+  for (int i = 0; i < kDiscs; ++i) {
+    const double along = -half_length_cells_ + piece * (2 * i + 1);
+    const double px = cx + ux * along, py = cy + uy * along;
+    const int nc = static_cast<int>(std::lround(px)), nr = static_cast<int>(std::lround(py));
+    if (!grid_->contains(nr, nc)) return true;  // the body's axis leaves the map
     const double d = field_->distance_at(nr, nc);  // cells; +inf on an obstacle-free map
-    const double outer = std::hypot(half_length_cells_, half_width_cells_);
-    const bool inside_map = cx - outer > -1.0 && cy - outer > -1.0 &&
-                            cx + outer < grid_->cols() && cy + outer < grid_->rows();
-    if (inside_map && d - kHalfDiagonal > outer) return false;  // nothing within the circumcircle
-    if (d + kHalfDiagonal < half_width_cells_) return true;     // an obstacle in the incircle
+    // The largest disc round this axis point that stays inside the rectangle.
+    const double inner = std::min(half_width_cells_, half_length_cells_ - std::abs(along));
+    if (d + kHalfDiagonal < inner) return true;
+    const bool inside_map = px - disc > -1.0 && py - disc > -1.0 && px + disc < grid_->cols() &&
+                            py + disc < grid_->rows();
+    if (!inside_map || d - kHalfDiagonal <= disc) all_clear = false;
   }
-  return collides_exact(pose);
+  return all_clear ? false : collides_exact(pose);
 }
 
 bool FootprintChecker::collides_exact(const Pose& pose) const {

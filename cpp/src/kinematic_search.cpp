@@ -45,8 +45,8 @@ class HybridAStar {
   HybridAStar(const GridView& grid, const FootprintChecker& footprint, ObstacleHeuristic& h,
               const PlannerConfig& config, const Pose& goal)
       : grid_(grid), fp_(footprint), obstacle_h_(h), cfg_(config), k_(config.kinematic),
-        goal_(goal), radius_(config.vehicle.min_turning_radius()),
-        kmax_(config.vehicle.max_curvature()), step_(primitive_length(config, grid.resolution())) {
+        goal_(goal), radius_(planning_radius(config)), kmax_(1.0 / radius_),
+        step_(primitive_length(config, grid.resolution())) {
     const int n = std::max(0, k_.steering_samples);
     curvatures_.push_back(0.0);
     for (int i = n + 1; i >= 1; --i) {
@@ -75,7 +75,7 @@ class HybridAStar {
     return path.length;
   }
   double heuristic(const Pose& p) const {
-    return std::max(obstacle_h_(p.x, p.y), curve_length(p));
+    return k_.heuristic_weight * std::max(obstacle_h_(p.x, p.y), curve_length(p));
   }
   bool at_goal(const Pose& p) const {
     return std::hypot(p.x - goal_.x, p.y - goal_.y) <= k_.goal_position_tolerance &&
@@ -150,16 +150,17 @@ void HybridAStar::reconstruct(int index, KinematicOutcome& out) const {
   std::vector<int> chain;
   for (int i = index; i >= 0; i = nodes_[i].parent) chain.push_back(i);
   std::reverse(chain.begin(), chain.end());
-  const int first_dir = chain.size() > 1 ? nodes_[chain[1]].direction
-                        : (!shot_.empty() ? shot_.front().direction : 1);
-  out.samples.push_back({nodes_[chain[0]].pose, first_dir});
+  const PathSample first = chain.size() > 1
+                               ? PathSample{{}, nodes_[chain[1]].direction, nodes_[chain[1]].curvature}
+                               : (!shot_.empty() ? shot_.front() : PathSample{});
+  out.samples.push_back({nodes_[chain[0]].pose, first.direction, first.curvature});
   for (std::size_t c = 1; c < chain.size(); ++c) {
     const Node& from = nodes_[chain[c - 1]];
     const Node& to = nodes_[chain[c]];
     const double distance = to.direction * step_;
     const int n = std::max(1, static_cast<int>(std::ceil(step_ / k_.collision_step)));
     for (int i = 1; i <= n; ++i)
-      out.samples.push_back({drive(from.pose, to.curvature, distance * i / n), to.direction});
+      out.samples.push_back({drive(from.pose, to.curvature, distance * i / n), to.direction, to.curvature});
   }
   for (std::size_t i = 1; i < shot_.size(); ++i) out.samples.push_back(shot_[i]);
 }
@@ -246,9 +247,13 @@ KinematicOutcome HybridAStar::run(const Pose& start, const SearchLimits& limits)
 
 }  // namespace
 
+double planning_radius(const PlannerConfig& config) {
+  return config.vehicle.min_turning_radius() / config.kinematic.steer_fraction;
+}
+
 double primitive_length(const PlannerConfig& config, double resolution) {
   if (config.kinematic.step_length > 0) return config.kinematic.step_length;
-  const double one_bin = config.vehicle.min_turning_radius() * 2 * M_PI / config.kinematic.heading_bins;
+  const double one_bin = planning_radius(config) * 2 * M_PI / config.kinematic.heading_bins;
   return std::max(one_bin, 1.5 * M_SQRT2 * resolution);
 }
 

@@ -18,7 +18,8 @@ constexpr double kOctileOverEuclid = 1.0823922002923940;
 }  // namespace
 
 ObstacleHeuristic::ObstacleHeuristic(const GridView& grid, const SafetyField& field, int block,
-                                     double alpha, double eps, double safety_weight)
+                                     double alpha, double eps, double safety_weight,
+                                     double reference_clearance, double body_inradius)
     : block_(std::max(1, block)), r_(grid.resolution()) {
   rows_ = (grid.rows() + block_ - 1) / block_;
   cols_ = (grid.cols() + block_ - 1) / block_;
@@ -26,15 +27,19 @@ ObstacleHeuristic::ObstacleHeuristic(const GridView& grid, const SafetyField& fi
   free_.assign(static_cast<std::size_t>(rows_) * cols_, 0);
   step_cost_.assign(free_.size(), kInf);
   std::vector<double> best_clearance(free_.size(), -1.0);
+  const double needed = reference_clearance - 0.5 * M_SQRT2 * r_;
   for (int row = 0; row < grid.rows(); ++row)
     for (int col = 0; col < grid.cols(); ++col) {
-      if (grid.occupied(row, col)) continue;
+      const double clearance = static_cast<double>(field.distance_at(row, col)) * r_;
+      if (grid.occupied(row, col) || clearance < needed) continue;
       const std::size_t b = static_cast<std::size_t>(row / block_) * cols_ + col / block_;
       free_[b] = 1;
-      best_clearance[b] = std::max(best_clearance[b], static_cast<double>(field.distance_at(row, col)) * r_);
+      best_clearance[b] = std::max(best_clearance[b], clearance);
     }
   for (std::size_t b = 0; b < free_.size(); ++b)
-    if (free_[b]) step_cost_[b] = 1.0 + safety_weight * alpha / (best_clearance[b] + eps);
+    if (free_[b])
+      step_cost_[b] = 1.0 + safety_weight * alpha /
+                                (std::max(0.0, best_clearance[b] + 0.5 * M_SQRT2 * r_ - body_inradius) + eps);
 }
 
 void ObstacleHeuristic::set_goal(double x, double y) {

@@ -1,5 +1,6 @@
 #include "bevplan/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -34,8 +35,12 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
   if (config_.profile == Profile::Kinematic) {
     // Coarse blocks of about half a metre: fine enough for a truck-sized body.
     const int block = std::max(1, static_cast<int>(std::lround(0.5 / grid_.resolution())));
+    // Every point of the body, the rear axle centre included, lies at least this far inside it.
+    const VehicleConfig& v = config_.vehicle;
+    const double inradius = std::min({v.width / 2, v.rear_overhang, v.length - v.rear_overhang});
     obstacle_heuristic_ = ObstacleHeuristic(grid_, field_, block, config_.alpha, config_.eps,
-                                            config_.kinematic.safety_weight);
+                                            config_.kinematic.safety_weight,
+                                            inradius + config_.kinematic.footprint_margin, inradius);
   }
   field_time_s_ = seconds_since(t0);
 }
@@ -90,6 +95,7 @@ PlanResult Planner::plan_poses(const Pose& start, const Pose& goal) const {
   const auto n = static_cast<Eigen::Index>(outcome.samples.size());
   result.poses.resize(n, 3);
   result.directions.resize(n);
+  result.curvatures.resize(n);
   result.points.resize(n, 2);
   std::vector<Cell> cells;
   const double r = grid_.resolution();
@@ -98,6 +104,7 @@ PlanResult Planner::plan_poses(const Pose& start, const Pose& goal) const {
     result.poses.row(i) << s.pose.x, s.pose.y, s.pose.yaw;
     result.points.row(i) << s.pose.x, s.pose.y;
     result.directions(i) = s.direction;
+    result.curvatures(i) = s.curvature;
     const Cell c{static_cast<int>(std::lround(s.pose.y / r)), static_cast<int>(std::lround(s.pose.x / r))};
     if (cells.empty() || cells.back() != c) cells.push_back(c);
   }

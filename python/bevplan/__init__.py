@@ -17,7 +17,7 @@ from ._core import (
     __version__,
 )
 from . import maps, metrics, scenarios
-from .config import PlannerConfig
+from .config import KinematicConfig, PlannerConfig, VehicleConfig
 from .metrics import PathMetrics
 from .planner import Plan, Planner, plan
 from .trajectory import Trajectory
@@ -26,6 +26,7 @@ __all__ = [
     "InvalidConfigError",
     "InvalidInputError",
     "InvalidMapError",
+    "KinematicConfig",
     "OccupiedError",
     "OutOfBoundsError",
     "PathMetrics",
@@ -34,6 +35,7 @@ __all__ = [
     "PlannerConfig",
     "Status",
     "Trajectory",
+    "VehicleConfig",
     "__version__",
     "maps",
     "metrics",

@@ -17,8 +17,102 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - exercised only on Python 3.10
     import tomli as tomllib
 
-PROFILES = ("astar", "paper")
-_CORE_PROFILE = {"astar": _core.Profile.ASTAR, "paper": _core.Profile.PAPER}
+PROFILES = ("astar", "paper", "kinematic")
+_CORE_PROFILE = {"astar": _core.Profile.ASTAR, "paper": _core.Profile.PAPER,
+                 "kinematic": _core.Profile.KINEMATIC}
+
+
+def _check_numbers(obj: Any, prefix: str = "") -> None:
+    """Every field of a config dataclass has the type it declares (bools are not numbers)."""
+    for field in dataclasses.fields(obj):
+        value = getattr(obj, field.name)
+        name = prefix + field.name
+        if field.type == "int":
+            if isinstance(value, bool) or not isinstance(value, Integral):
+                raise InvalidConfigError(f"{name} must be an integer, got {value!r}")
+        elif field.type == "float":
+            if isinstance(value, bool) or not isinstance(value, Real):
+                raise InvalidConfigError(f"{name} must be a number, got {value!r}")
+        elif field.type == "bool" and not isinstance(value, bool):
+            raise InvalidConfigError(f"{name} must be true or false, got {value!r}")
+
+
+def _from_mapping(cls: Any, values: Mapping[str, Any], prefix: str = "") -> Any:
+    if not isinstance(values, Mapping):
+        raise InvalidConfigError(f"{prefix.rstrip('.') or 'config'} must be a table of values")
+    known = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise InvalidConfigError(
+            f"unknown config key(s): {', '.join(prefix + u for u in unknown)}; known: "
+            f"{', '.join(sorted(known))}")
+    return values
+
+
+@dataclasses.dataclass(frozen=True)
+class VehicleConfig:
+    """The truck: body and steering. Defaults approximate a 90-100 t rigid-frame haul truck
+    (the class of the Caterpillar 777 and Komatsu HD785); use your truck's specification sheet.
+
+    The reference point is the rear axle centre; R = wheelbase / tan(max_steer_deg).
+    """
+
+    length: float = 10.5
+    width: float = 6.5
+    wheelbase: float = 4.6
+    rear_overhang: float = 2.5
+    max_steer_deg: float = 24.0
+
+    def __post_init__(self) -> None:
+        _check_numbers(self, "vehicle.")
+        self.to_core().validate()
+
+    @property
+    def min_turning_radius(self) -> float:
+        return self.wheelbase / math.tan(math.radians(self.max_steer_deg))
+
+    @property
+    def max_curvature(self) -> float:
+        return 1.0 / self.min_turning_radius
+
+    def to_core(self) -> _core.VehicleConfig:
+        core = _core.VehicleConfig()
+        for field in dataclasses.fields(self):
+            setattr(core, field.name, float(getattr(self, field.name)))
+        return core
+
+
+@dataclasses.dataclass(frozen=True)
+class KinematicConfig:
+    """Hybrid A* settings of the ``kinematic`` profile (see the C++ ``KinematicConfig``)."""
+
+    heading_bins: int = 72
+    steering_samples: int = 1
+    steer_fraction: float = 0.85
+    step_length: float = 0.0
+    allow_reverse: bool = False
+    reverse_penalty: float = 2.0
+    gear_switch_penalty: float = 10.0
+    min_segment_length: float = 3.0
+    steer_penalty: float = 0.2
+    steer_change_penalty: float = 0.5
+    safety_weight: float = 1.0
+    footprint_margin: float = 0.1
+    goal_position_tolerance: float = 0.5
+    goal_heading_tolerance_deg: float = 5.0
+    heuristic_weight: float = 1.5
+    analytic_max_length: float = 60.0
+    collision_step: float = 0.1
+
+    def __post_init__(self) -> None:
+        _check_numbers(self, "kinematic.")
+        self.to_core().validate()
+
+    def to_core(self) -> _core.KinematicConfig:
+        core = _core.KinematicConfig()
+        for field in dataclasses.fields(self):
+            setattr(core, field.name, getattr(self, field.name))
+        return core
 
 
 @dataclasses.dataclass(frozen=True)
@@ -27,8 +121,9 @@ class PlannerConfig:
 
     Attributes
     ----------
-    profile : "astar" (plain 8-connected A*, the paper's baseline) or "paper" (heading-aware
-        search with steering penalty, pruning and the safety potential).
+    profile : "astar" (plain 8-connected A*, the paper's baseline), "paper" (heading-aware
+        search with steering penalty, pruning and the safety potential) or "kinematic" (Hybrid
+        A* for the truck: footprint, turning radius, verified smoothing).
     resolution : metres per cell of the grid.
     alpha, eps : the potential ``alpha / (d * resolution + eps)``.
     steer_weight : cost per 45-degree heading index of turning.
@@ -38,6 +133,8 @@ class PlannerConfig:
     max_planning_time : seconds for the search, > 0.
     smoothing : ``scipy.interpolate.splprep`` smoothing factor ``s`` (square metres).
     sample_spacing : metres between trajectory samples.
+    vehicle : the truck (footprint, turning radius): :class:`VehicleConfig`.
+    kinematic : Hybrid A* settings of the ``kinematic`` profile: :class:`KinematicConfig`.
     """
 
     profile: str = "paper"
@@ -51,21 +148,19 @@ class PlannerConfig:
     max_planning_time: float = 5.0
     smoothing: float = 1.0
     sample_spacing: float = 0.1
+    vehicle: VehicleConfig = dataclasses.field(default_factory=VehicleConfig)
+    kinematic: KinematicConfig = dataclasses.field(default_factory=KinematicConfig)
 
     def __post_init__(self) -> None:
         if self.profile not in PROFILES:
             raise InvalidConfigError(
                 f"profile must be one of {', '.join(PROFILES)}; got {self.profile!r}"
             )
-        for field in dataclasses.fields(self):
-            value = getattr(self, field.name)
-            if field.name == "profile":
-                continue
-            if field.type == "int":
-                if isinstance(value, bool) or not isinstance(value, Integral):
-                    raise InvalidConfigError(f"{field.name} must be an integer, got {value!r}")
-            elif isinstance(value, bool) or not isinstance(value, Real):
-                raise InvalidConfigError(f"{field.name} must be a number, got {value!r}")
+        _check_numbers(self)
+        if not isinstance(self.vehicle, VehicleConfig):
+            raise InvalidConfigError(f"vehicle must be a VehicleConfig, got {self.vehicle!r}")
+        if not isinstance(self.kinematic, KinematicConfig):
+            raise InvalidConfigError(f"kinematic must be a KinematicConfig, got {self.kinematic!r}")
         if not (math.isfinite(self.resolution) and self.resolution > 0):
             raise InvalidConfigError(
                 f"resolution must be a positive finite number of metres, got {self.resolution}"
@@ -89,6 +184,8 @@ class PlannerConfig:
         core.goal_tolerance = float(self.goal_tolerance)
         core.max_expansions = int(self.max_expansions)
         core.max_planning_time = float(self.max_planning_time)
+        core.vehicle = self.vehicle.to_core()
+        core.kinematic = self.kinematic.to_core()
         return core
 
     def replace(self, **changes: Any) -> "PlannerConfig":
@@ -100,18 +197,20 @@ class PlannerConfig:
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> "PlannerConfig":
-        """Build from a mapping; unknown keys are an error, missing ones take defaults."""
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(values) - known)
-        if unknown:
-            raise InvalidConfigError(
-                f"unknown config key(s): {', '.join(unknown)}; known: {', '.join(sorted(known))}"
-            )
-        return cls(**dict(values))
+        """Build from a mapping (``vehicle`` and ``kinematic`` as nested mappings); unknown keys
+        are an error, missing ones take defaults."""
+        values = dict(_from_mapping(cls, values))
+        if "vehicle" in values and not isinstance(values["vehicle"], VehicleConfig):
+            values["vehicle"] = VehicleConfig(**_from_mapping(VehicleConfig, values["vehicle"], "vehicle."))
+        if "kinematic" in values and not isinstance(values["kinematic"], KinematicConfig):
+            values["kinematic"] = KinematicConfig(
+                **_from_mapping(KinematicConfig, values["kinematic"], "kinematic."))
+        return cls(**values)
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "PlannerConfig":
-        """Read a TOML file: keys at top level or in a ``[planner]`` table."""
+        """Read a TOML file: keys at top level or in a ``[planner]`` table, the truck in a
+        ``[vehicle]`` (or ``[planner.vehicle]``) table, Hybrid A* settings in ``[kinematic]``."""
         path = Path(path)
         try:
             with path.open("rb") as handle:
@@ -123,6 +222,10 @@ class PlannerConfig:
         table = data.get("planner", data)
         if not isinstance(table, dict):
             raise InvalidConfigError(f"{path}: [planner] must be a table")
+        table = dict(table)
+        for section in ("vehicle", "kinematic"):
+            if section in data and "planner" in data:
+                table.setdefault(section, data[section])
         try:
             return cls.from_dict(table)
         except InvalidConfigError as exc:

@@ -10,7 +10,7 @@ from typing import Any
 
 from .planner import Plan
 
-COLUMNS = ("x", "y", "yaw", "curvature", "s")
+COLUMNS = ("x", "y", "yaw", "curvature", "s", "direction")
 
 
 def _clean(value: Any) -> Any:
@@ -44,7 +44,7 @@ def to_json(plan: Plan, include_trajectory: bool = True) -> dict[str, Any]:
 
 def write_trajectory(plan: Plan, path: str | Path) -> Path:
     """``.json``: the summary with the trajectory columns; ``.csv``: one row per sample
-    (x, y, yaw, curvature, s) after ``# key: value`` lines with the metrics."""
+    (x, y, yaw, curvature, s, direction) after ``# key: value`` lines with the metrics."""
     path = Path(path)
     if plan.trajectory is None:
         raise ValueError("the plan has no trajectory to write")
@@ -58,5 +58,5 @@ def write_trajectory(plan: Plan, path: str | Path) -> Path:
         writer = csv.writer(handle)
         writer.writerow(COLUMNS)
         for row in plan.trajectory.as_array():
-            writer.writerow([f"{v:.6f}" for v in row])
+            writer.writerow([f"{v:.6f}" for v in row[:5]] + [str(int(row[5]))])
     return path

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,6 +25,11 @@ class PathMetrics:
     path_min_clearance: float
     max_heading_change_deg: float
     heading_changes: int
+    min_footprint_clearance: float
+    footprint_collisions: int
+    curvature_limit: float
+    max_curvature_rate: float
+    cusps: int
 
     def to_dict(self) -> dict[str, float | int]:
         return dataclasses.asdict(self)
@@ -80,10 +86,28 @@ def max_curvature(trajectory: Trajectory) -> float:
     return float(np.abs(trajectory.curvature).max()) if len(trajectory) else 0.0
 
 
+def max_curvature_rate(trajectory: Trajectory) -> float:
+    """Largest |d curvature / ds| (1/m^2) between samples of the same direction."""
+    if len(trajectory) < 2:
+        return 0.0
+    ds = np.diff(trajectory.s)
+    same = (np.diff(trajectory.direction) == 0) & (ds > 1e-9)
+    if not same.any():
+        return 0.0
+    return float(np.max(np.abs(np.diff(trajectory.curvature))[same] / ds[same]))
+
+
 def evaluate(cells: NDArray[np.int_], points: NDArray[np.float64], trajectory: Trajectory,
-             distance: NDArray[np.float32], resolution: float) -> PathMetrics:
-    """All measures of a plan."""
+             distance: NDArray[np.float32], resolution: float,
+             footprint_clearance: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+             footprint_collides: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
+             curvature_limit: float) -> PathMetrics:
+    """All measures of a plan; the footprint ones are of the configured vehicle driven along
+    the trajectory (for the grid profiles they show whether a truck could follow it)."""
     max_change, n_changes = heading_changes(cells)
+    poses = trajectory.poses
+    collisions = int(footprint_collides(poses).sum()) if len(poses) else 0
+    body = float(footprint_clearance(poses).min()) if len(poses) else math.inf
     return PathMetrics(
         length=trajectory.length,
         min_clearance=min_clearance(trajectory.points, distance, resolution),
@@ -92,4 +116,9 @@ def evaluate(cells: NDArray[np.int_], points: NDArray[np.float64], trajectory: T
         path_min_clearance=min_clearance(points, distance, resolution),
         max_heading_change_deg=max_change,
         heading_changes=n_changes,
+        min_footprint_clearance=0.0 if collisions else body,
+        footprint_collisions=collisions,
+        curvature_limit=curvature_limit,
+        max_curvature_rate=max_curvature_rate(trajectory),
+        cusps=trajectory.cusps,
     )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from typing import Sequence
 
@@ -12,9 +13,10 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._core import InvalidInputError, InvalidMapError, OutOfBoundsError, Status
 from .config import PlannerConfig
+from .drivable import Goal, make_drivable
 from .metrics import PathMetrics, evaluate
 from .smoothing import smooth_in_free_space
-from .trajectory import Trajectory
+from .trajectory import Trajectory, arc_length
 
 _INT32_MAX = 2**31 - 1
 
@@ -23,10 +25,13 @@ _INT32_MAX = 2**31 - 1
 class Plan:
     """Result of one query.
 
-    ``cells`` (N x 2 int, row/col) and ``points`` (N x 2 m, x = col * r, y = row * r) are the
-    discrete search path; ``trajectory`` the smoothed samples; ``timings`` in seconds with keys
-    ``field``, ``search``, ``smoothing`` and ``total``. On a non-success ``message`` says why and
-    the path fields are empty (trajectory and metrics None).
+    ``cells`` (N x 2 int, row/col) and ``points`` (N x 2 m) are the discrete search path (for
+    ``kinematic``: the cells and points of the raw path's samples); ``poses`` the raw kinematic
+    path (M x 3, x/y/yaw, empty for the grid profiles); ``trajectory`` the samples handed to the
+    vehicle; ``timings`` in seconds with keys ``field``, ``search``, ``smoothing`` and ``total``.
+    ``trajectory_source`` says what the trajectory is: "smoothed", "raw" (the kinematic path
+    itself, after every smoothing failed verification; ``smoothing_attempts`` says why) or "none".
+    On a non-success ``message`` says why and trajectory and metrics are None.
     """
 
     status: Status
@@ -40,6 +45,9 @@ class Plan:
     trajectory: Trajectory | None
     smoothing_factor: float | None
     metrics: PathMetrics | None
+    poses: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros((0, 3)))
+    trajectory_source: str = "none"
+    smoothing_attempts: tuple[str, ...] = ()
 
     @property
     def ok(self) -> bool:
@@ -77,6 +85,17 @@ def as_cell(value: Sequence[int] | NDArray[np.integer], name: str) -> tuple[int,
     return cell[0], cell[1]
 
 
+def as_pose(value: Sequence[float], name: str) -> tuple[float, float, float]:
+    """An (x, y, yaw) triple of finite numbers."""
+    try:
+        x, y, yaw = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be an (x, y, yaw) pose, got {value!r}") from None
+    if not all(math.isfinite(v) for v in (x, y, yaw)):
+        raise InvalidInputError(f"{name} pose must be finite, got {value!r}")
+    return x, y, yaw
+
+
 class Planner:
     """A map with its safety field, answering many queries (the field is built once).
 
@@ -109,31 +128,97 @@ class Planner:
     def field_time(self) -> float:
         return self._core.field_time
 
-    def plan(self, start: Sequence[int], goal: Sequence[int]) -> Plan:
-        """Plan from ``start`` to ``goal``, each (row, col)."""
+    def footprint_collides(self, poses: ArrayLike) -> NDArray[np.bool_]:
+        """For each grid-frame (x, y, yaw): does the vehicle body, grown by the footprint margin,
+        cover an obstacle cell centre or leave the map?"""
+        return self._core.footprint_collides(np.asarray(poses, dtype=np.float64).reshape(-1, 3))
+
+    def footprint_clearance(self, poses: ArrayLike) -> NDArray[np.float64]:
+        """For each grid-frame (x, y, yaw): metres from the body outline to the nearest obstacle."""
+        return self._core.footprint_clearance(np.asarray(poses, dtype=np.float64).reshape(-1, 3))
+
+    def plan(self, start: Sequence[float], goal: Sequence[float]) -> Plan:
+        """Plan from ``start`` to ``goal``: (row, col) cells for ``astar`` and ``paper``;
+        (row, col, yaw) for ``kinematic`` (the cell centre, yaw in radians in the grid frame)."""
+        if self.config.profile != "kinematic":
+            t0 = time.perf_counter()
+            raw = self._core.plan(as_cell(start, "start"), as_cell(goal, "goal"))
+            return self._finish(raw, t0)
+        r = self.config.resolution
+        poses = []
+        for value, name in ((start, "start"), (goal, "goal")):
+            if len(value) != 3:
+                raise InvalidInputError(f"the kinematic profile needs {name} as (row, col, yaw)")
+            row, col, yaw = value
+            cell = as_cell((row, col), name)
+            poses.append((cell[1] * r, cell[0] * r, as_pose((0, 0, yaw), name)[2]))
+        return self.plan_pose(poses[0], poses[1])
+
+    def plan_pose(self, start: Sequence[float], goal: Sequence[float]) -> Plan:
+        """Plan between grid-frame poses (x, y, yaw): metres with x = col * r, y = row * r.
+        The grid profiles plan between the cells containing the positions."""
         t0 = time.perf_counter()
-        raw = self._core.plan(as_cell(start, "start"), as_cell(goal, "goal"))
+        start_pose, goal_pose = as_pose(start, "start"), as_pose(goal, "goal")
+        raw = self._core.plan_poses(start_pose, goal_pose)
+        return self._finish(raw, t0, start_pose, goal_pose)
+
+    def _finish(self, raw: _core.PlanResult, t0: float,
+                start: tuple[float, float, float] | None = None,
+                goal: tuple[float, float, float] | None = None) -> Plan:
+        """Smooth (and for ``kinematic`` verify) the raw result, then measure it."""
+        config = self.config
         timings = {"field": raw.field_time, "search": raw.search_time, "smoothing": 0.0}
+        status, message = raw.status, raw.message
         trajectory: Trajectory | None = None
         factor: float | None = None
-        metrics: PathMetrics | None = None
-        if raw.status is Status.SUCCESS:
+        source, attempts = "none", ()
+        poses = np.asarray(raw.poses, dtype=np.float64).reshape(-1, 3)
+        if status is Status.SUCCESS:
             t1 = time.perf_counter()
-            trajectory, factor = smooth_in_free_space(
-                raw.points, self._occupancy, self.config.resolution, self.config.smoothing,
-                self.config.sample_spacing)
+            if config.profile == "kinematic":
+                assert start is not None and goal is not None
+                raw_traj = Trajectory(
+                    x=poses[:, 0].copy(), y=poses[:, 1].copy(), yaw=poses[:, 2].copy(),
+                    curvature=np.asarray(raw.curvatures, dtype=np.float64),
+                    s=arc_length(poses[:, 0], poses[:, 1]),
+                    direction=np.asarray(raw.directions, dtype=np.int8))
+                k = config.kinematic
+                result = make_drivable(
+                    raw_traj, config.smoothing, self.footprint_collides,
+                    config.vehicle.max_curvature,
+                    Goal(start, goal, k.goal_position_tolerance,
+                         math.radians(k.goal_heading_tolerance_deg)),
+                    deadline=t0 + config.max_planning_time)
+                trajectory, factor, source = result.trajectory, result.smoothing_factor, result.source
+                attempts = tuple(result.attempts)
+                if result.timed_out:
+                    status = Status.TIMEOUT
+                    message = "max_planning_time ran out while verifying the smoothed trajectory"
+                elif trajectory is None:  # pragma: no cover - guarded in make_drivable
+                    status, message = Status.NO_PATH, "; ".join(attempts)
+            else:
+                trajectory, factor = smooth_in_free_space(
+                    raw.points, self._occupancy, config.resolution, config.smoothing,
+                    config.sample_spacing)
+                source = "smoothed" if factor is not None else "raw"
             timings["smoothing"] = time.perf_counter() - t1
+        metrics: PathMetrics | None = None
+        if status is Status.SUCCESS and trajectory is not None:
             metrics = evaluate(raw.cells, raw.points, trajectory, self.distance,
-                               self.config.resolution)
+                               config.resolution, self.footprint_clearance,
+                               self.footprint_collides, config.vehicle.max_curvature)
+        else:
+            trajectory = None
         timings["total"] = time.perf_counter() - t0 + raw.field_time
-        return Plan(status=raw.status, message=raw.message, profile=self.config.profile,
+        return Plan(status=status, message=message, profile=config.profile,
                     cells=np.asarray(raw.cells, dtype=np.int32).reshape(-1, 2),
                     points=np.asarray(raw.points, dtype=np.float64).reshape(-1, 2),
                     cost=float(raw.cost), expansions=int(raw.expansions), timings=timings,
-                    trajectory=trajectory, smoothing_factor=factor, metrics=metrics)
+                    trajectory=trajectory, smoothing_factor=factor, metrics=metrics,
+                    poses=poses, trajectory_source=source, smoothing_attempts=attempts)
 
 
-def plan(grid: ArrayLike, start: Sequence[int], goal: Sequence[int],
+def plan(grid: ArrayLike, start: Sequence[float], goal: Sequence[float],
          config: PlannerConfig | None = None) -> Plan:
-    """Plan once on ``grid`` from ``start`` to ``goal`` (row, col). See :class:`Planner`."""
+    """Plan once on ``grid`` from ``start`` to ``goal``. See :meth:`Planner.plan`."""
     return Planner(grid, config).plan(start, goal)

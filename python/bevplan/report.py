@@ -5,11 +5,12 @@ from __future__ import annotations
 import dataclasses
 from typing import Sequence
 
-from .config import PlannerConfig
+from ._core import InvalidInputError
+from .config import PROFILES, PlannerConfig
 from .planner import Plan, Planner
 from .scenarios import Scenario
 
-DEFAULT_PROFILES = ("astar", "paper")
+DEFAULT_PROFILES = PROFILES
 
 
 @dataclasses.dataclass(frozen=True)
@@ -30,18 +31,27 @@ class Row:
 
 
 def run_profiles(scenario: Scenario, profiles: Sequence[str] = DEFAULT_PROFILES,
-                 base: PlannerConfig | None = None) -> dict[str, Plan]:
-    """Plan the scenario's query with each profile."""
+                 base: PlannerConfig | None = None) -> dict[str, Plan | InvalidInputError]:
+    """Plan the scenario's query with each profile. A query a profile refuses (for
+    ``kinematic``: the truck's body does not fit at the start or goal) is kept as its error."""
     base = base or PlannerConfig(resolution=scenario.resolution)
-    plans = {}
+    plans: dict[str, Plan | InvalidInputError] = {}
     for profile in profiles:
         planner = Planner(scenario.grid, base.replace(profile=profile))
-        plans[profile] = planner.plan(scenario.start, scenario.goal)
+        try:
+            if profile == "kinematic":
+                plans[profile] = planner.plan(scenario.start_pose, scenario.goal_pose)
+            else:
+                plans[profile] = planner.plan(scenario.start, scenario.goal)
+        except InvalidInputError as exc:
+            plans[profile] = exc
     return plans
 
 
-def row(profile: str, plan: Plan) -> Row:
+def row(profile: str, plan: Plan | InvalidInputError) -> Row:
     nan = float("nan")
+    if isinstance(plan, InvalidInputError):
+        return Row(profile, False, nan, nan, nan, 0, None, nan, 0, "REFUSED")
     time_ms = 1e3 * plan.timings["total"]
     if not plan.ok or plan.metrics is None:
         return Row(profile, False, nan, nan, nan, 0, None, time_ms, plan.expansions,

@@ -11,7 +11,12 @@ from numpy.typing import NDArray
 from PIL import Image, ImageDraw
 from scipy import ndimage
 
+from typing import TYPE_CHECKING
+
 from ._core import InvalidInputError
+
+if TYPE_CHECKING:
+    from .config import VehicleConfig
 
 MIN_SIZE, MAX_SIZE = 200, 4000
 MIN_WIDTH_M, MAX_WIDTH_M = 6.0, 12.0
@@ -19,8 +24,9 @@ MIN_WIDTH_M, MAX_WIDTH_M = 6.0, 12.0
 
 @dataclasses.dataclass(frozen=True)
 class Scenario:
-    """A map and a query. ``grid`` is True on obstacles; ``start``/``goal`` are (row, col);
-    ``centreline`` is the road's centre (x, y) in metres and ``road_width`` its width there."""
+    """A map and a query. ``grid`` is True on obstacles; ``start``/``goal`` are (row, col) and
+    ``start_yaw``/``goal_yaw`` the road's heading there (grid frame, radians); ``centreline`` is
+    the road's centre (x, y) in metres and ``road_width`` its width there."""
 
     name: str
     seed: int
@@ -30,6 +36,17 @@ class Scenario:
     goal: tuple[int, int]
     centreline: NDArray[np.float64]
     road_width: NDArray[np.float64]
+    start_yaw: float = 0.0
+    goal_yaw: float = 0.0
+
+    @property
+    def start_pose(self) -> tuple[int, int, float]:
+        """(row, col, yaw), as the kinematic profile takes it."""
+        return (*self.start, self.start_yaw)
+
+    @property
+    def goal_pose(self) -> tuple[int, int, float]:
+        return (*self.goal, self.goal_yaw)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -154,7 +171,116 @@ def _try_generate(rng: np.random.Generator, seed: int, size: int, resolution: fl
     if labels[start] != labels[goal]:
         return None
     return Scenario(name=name, seed=seed, grid=grid, resolution=resolution, start=start, goal=goal,
-                    centreline=centre, road_width=width)
+                    centreline=centre, road_width=width, start_yaw=_heading(centre, start_xy),
+                    goal_yaw=_heading(centre, goal_xy))
+
+
+def _heading(centre: NDArray[np.float64], xy: NDArray[np.float64]) -> float:
+    """Direction of the road (towards +x) at the centreline point nearest to ``xy``."""
+    i = int(np.argmin(np.hypot(*(centre - xy).T)))
+    a, b = centre[max(i - 2, 0)], centre[min(i + 2, len(centre) - 1)]
+    return float(np.arctan2(b[1] - a[1], b[0] - a[0]))
+
+
+# ---- drivable scenarios, sized to the truck -------------------------------------------------
+
+#: The built-in drivable scenario of ``bevplan demo``.
+HAUL_SEED = 7
+
+
+def drivable(seed: int, size: int = 1000, resolution: float = 0.1,
+             vehicle: "VehicleConfig | None" = None, margin: float = 0.1,
+             name: str | None = None) -> Scenario:
+    """A haul road the truck can drive, 100 m x 100 m by default: at least vehicle width + 3 m
+    wide, centreline radius at least 1.5 R, rocks intruding while leaving the swept width free,
+    start and goal poses on the centreline. Drivability is certified: the truck's footprint
+    (grown by ``margin``) is collision-free at every centreline pose from start to goal, a path
+    whose curvature is at most 1 / (1.5 R)."""
+    from .config import PlannerConfig, VehicleConfig
+
+    vehicle = vehicle or VehicleConfig()
+    if not (isinstance(size, int) and MIN_SIZE <= size <= MAX_SIZE):
+        raise InvalidInputError(f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}")
+    if not (math.isfinite(resolution) and resolution > 0):
+        raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
+    extent = size * resolution
+    radius = vehicle.min_turning_radius
+    needed = 4 * vehicle.length + 20.0
+    if extent < needed:
+        raise InvalidInputError(f"a drivable scenario for this truck needs a map at least "
+                                f"{needed:.0f} m wide; {size} cells at {resolution} m is {extent:.1f} m")
+    for attempt in range(30):
+        rng = np.random.default_rng([seed, 1000 + attempt])
+        scenario = _try_drivable(rng, seed, size, resolution, vehicle, margin, radius,
+                                 name or f"drive{seed}", PlannerConfig)
+        if scenario is not None:
+            return scenario
+    raise RuntimeError(f"could not generate a drivable scenario for seed {seed}")  # pragma: no cover
+
+
+def _try_drivable(rng: np.random.Generator, seed: int, size: int, resolution: float,
+                  vehicle: "VehicleConfig", margin: float, radius: float, name: str,
+                  config_type: type) -> Scenario | None:
+    from .planner import Planner
+
+    extent = size * resolution
+    x = np.arange(-2 * vehicle.length, extent + 2 * vehicle.length, 0.25)
+    wavelength = rng.uniform(0.6, 1.0) * extent
+    k = 2 * np.pi / wavelength
+    # y = a sin(k x + p): curvature at most a k^2, kept below 1 / (1.5 R).
+    amplitude = min(rng.uniform(0.3, 1.0) / (1.5 * radius * k * k),
+                    extent / 2 - vehicle.width - 8.0)
+    phase = rng.uniform(0, 2 * np.pi)
+    y = extent / 2 + amplitude * np.sin(k * x + phase)
+    centre = np.column_stack([x, y])
+    w_min = vehicle.width + 3.0
+    width = w_min + rng.uniform(0.5, 3.0) * (0.5 + 0.5 * np.sin(k * 1.7 * x + rng.uniform(0, 6.3)))
+    to_px = 1.0 / resolution
+    image = Image.new("L", (size, size), 1)
+    draw = ImageDraw.Draw(image)
+    for (p, q, w) in zip(centre[:-1], centre[1:], width[:-1]):
+        draw.line([tuple(p * to_px), tuple(q * to_px)], fill=0, width=max(1, round(w * to_px)))
+    for p, w in zip(centre, width):
+        r = w / 2 * to_px
+        draw.ellipse([p[0] * to_px - r, p[1] * to_px - r, p[0] * to_px + r, p[1] * to_px + r], fill=0)
+
+    # Rocks: each leaves at least the truck's swept width (wider on bends) plus a metre free.
+    curvature = np.abs(amplitude * k * k * np.sin(k * x + phase))
+    front = vehicle.length - vehicle.rear_overhang
+    swept = vehicle.width + 2 * margin + front**2 * curvature / 2 + 1.0
+    inside = np.flatnonzero((x > 0.25 * extent) & (x < 0.8 * extent))
+    count = int(rng.integers(3, 7))
+    side = 1.0 if rng.random() < 0.5 else -1.0
+    for slot in np.linspace(inside[0], inside[-1], count):
+        i = int(slot)
+        room = width[i] - swept[i]
+        if room <= 0.3:
+            continue
+        depth = rng.uniform(0.4, 0.9) * room
+        tangent = centre[min(i + 1, len(centre) - 1)] - centre[max(i - 1, 0)]
+        normal = np.array([-tangent[1], tangent[0]]) / np.hypot(*tangent)
+        rock_radius = rng.uniform(2.0, 5.0)
+        # The rock's offset assumes its outline reaches rock_radius at most (see _star_polygon).
+        rock_centre = centre[i] + side * normal * (width[i] / 2 - depth + rock_radius)
+        draw.polygon([(px * to_px, py * to_px) for px, py in _star_polygon(rng, rock_centre, rock_radius)],
+                     fill=1)
+        side = -side
+    grid = np.asarray(image, dtype=np.uint8).astype(bool)
+
+    start_x = vehicle.rear_overhang + margin + 4.0
+    goal_x = extent - front - margin - rng.uniform(4.0, 12.0)
+    yaw = np.arctan2(np.gradient(y), np.gradient(x))
+    along = (x >= start_x) & (x <= goal_x)
+    poses = np.column_stack([x[along], y[along], yaw[along]])
+    planner = Planner(grid, config_type(resolution=resolution, vehicle=vehicle,
+                                        kinematic=config_type().kinematic.__class__(footprint_margin=margin)))
+    if planner.footprint_collides(poses).any():
+        return None  # the certificate failed: try another draw
+    start_xy, goal_xy = poses[0, :2], poses[-1, :2]
+    return Scenario(name=name, seed=seed, grid=grid, resolution=resolution,
+                    start=_cell(start_xy, resolution, size), goal=_cell(goal_xy, resolution, size),
+                    centreline=centre, road_width=width, start_yaw=float(poses[0, 2]),
+                    goal_yaw=float(poses[-1, 2]))
 
 
 def _cell(xy: NDArray[np.float64], resolution: float, size: int) -> tuple[int, int]:

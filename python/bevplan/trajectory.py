@@ -14,8 +14,9 @@ FloatArray = NDArray[np.float64]
 class Trajectory:
     """Samples along the path, all 1-D arrays of one length, in the planning frame (metres).
 
-    ``yaw`` is the tangent heading (rad), ``curvature`` signed (1/m), ``s`` the arc length (m)
-    from the first sample.
+    ``yaw`` is the vehicle heading (rad; the tangent, turned by pi while reversing),
+    ``curvature`` the signed steering curvature (1/m), ``s`` the distance travelled (m) from the
+    first sample and ``direction`` +1 forward / -1 reverse.
     """
 
     x: FloatArray
@@ -23,6 +24,11 @@ class Trajectory:
     yaw: FloatArray
     curvature: FloatArray
     s: FloatArray
+    direction: NDArray[np.int8] = dataclasses.field(default=None)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        if self.direction is None:
+            object.__setattr__(self, "direction", np.ones(len(self.x), dtype=np.int8))
 
     def __len__(self) -> int:
         return int(self.x.shape[0])
@@ -36,9 +42,19 @@ class Trajectory:
     def length(self) -> float:
         return float(self.s[-1]) if len(self) else 0.0
 
+    @property
+    def poses(self) -> FloatArray:
+        """N x 3 array of (x, y, yaw)."""
+        return np.column_stack([self.x, self.y, self.yaw])
+
+    @property
+    def cusps(self) -> int:
+        """Number of changes between forward and reverse."""
+        return int(np.count_nonzero(np.diff(self.direction) != 0))
+
     def as_array(self) -> FloatArray:
-        """N x 5 array with columns x, y, yaw, curvature, s."""
-        return np.column_stack([self.x, self.y, self.yaw, self.curvature, self.s])
+        """N x 6 array with columns x, y, yaw, curvature, s, direction."""
+        return np.column_stack([self.x, self.y, self.yaw, self.curvature, self.s, self.direction])
 
     @classmethod
     def from_samples(cls, x: FloatArray, y: FloatArray, dx: FloatArray, dy: FloatArray,

@@ -57,7 +57,8 @@ void expect_drivable(const Planner& planner, const PlanResult& r, const Pose& go
 TEST(KinematicSearch, PrimitiveTurnsOneHeadingBinAtFullLock) {
   const PlannerConfig c = kinematic();
   const double step = primitive_length(c, 0.1);
-  EXPECT_NEAR(step * c.vehicle.max_curvature(), 2 * M_PI / c.kinematic.heading_bins, 1e-12);
+  EXPECT_NEAR(step / planning_radius(c), 2 * M_PI / c.kinematic.heading_bins, 1e-12);
+  EXPECT_NEAR(planning_radius(c), c.vehicle.min_turning_radius() / c.kinematic.steer_fraction, 1e-12);
   EXPECT_GT(step, 0.1 * M_SQRT2);  // leaves the cell
 }
 

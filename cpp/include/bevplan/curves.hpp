@@ -25,6 +25,7 @@ struct CurvePath {
 struct PathSample {
   Pose pose;
   int direction = 1;
+  double curvature = 0.0;  ///< of the motion arriving here (the first sample: leaving)
 };
 
 /// Shortest forward-only path with turning radius `radius`.

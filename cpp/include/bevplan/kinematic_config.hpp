@@ -6,6 +6,8 @@ namespace bevplan {
 struct KinematicConfig {
   int heading_bins = 72;              ///< heading discretisation of the state bins
   int steering_samples = 1;           ///< steering values per side besides full lock (0 = full lock only)
+  double steer_fraction = 0.85;       ///< the search steers at most this share of full lock, leaving
+                                      ///< headroom so that the smoothed curve stays within 1/R
   double step_length = 0.0;           ///< primitive arc length (m); 0 = one heading bin at full lock
   bool allow_reverse = false;
   double reverse_penalty = 2.0;       ///< reverse metres cost this many times forward metres
@@ -17,6 +19,8 @@ struct KinematicConfig {
   double footprint_margin = 0.1;      ///< metres the body is grown on every side for collision
   double goal_position_tolerance = 0.5;     ///< metres
   double goal_heading_tolerance_deg = 5.0;  ///< degrees
+  double heuristic_weight = 1.5;      ///< f = g + w h: above 1 trades path cost (at most w times
+                                      ///< the best binned path) for far fewer expansions
   double analytic_max_length = 60.0;  ///< longest Dubins / Reeds-Shepp shot tried (m)
   double collision_step = 0.1;        ///< largest gap (m) between footprint checks along a motion
 

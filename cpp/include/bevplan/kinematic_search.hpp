@@ -29,7 +29,10 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
                                   ObstacleHeuristic& heuristic, const PlannerConfig& config,
                                   const Pose& start, const Pose& goal, const SearchLimits& limits);
 
-/// Primitive arc length used for `config`: one heading bin at full lock, and at least 1.5 cell
+/// Tightest radius the search drives: R / steer_fraction.
+double planning_radius(const PlannerConfig& config);
+
+/// Primitive arc length used for `config`: one heading bin at the tightest planning turn, and at least 1.5 cell
 /// diagonals so that every primitive leaves its cell.
 double primitive_length(const PlannerConfig& config, double resolution);
 

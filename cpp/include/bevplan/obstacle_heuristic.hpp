@@ -12,10 +12,15 @@ namespace bevplan {
 class ObstacleHeuristic {
  public:
   ObstacleHeuristic() = default;
-  /// `block` fine cells per coarse cell side; `safety_per_metre_floor(d_m)` is applied to the
-  /// largest clearance (m) of each block.
+  /// `block` fine cells per coarse cell side. A block is passable when one of its cells is at
+  /// least `reference_clearance` metres (less half a cell diagonal) from every obstacle: the
+  /// reference point of any collision-free pose is that far from obstacles. The body holds a disc
+  /// of radius `body_inradius` round the reference point, so its clearance is at most the
+  /// reference point's less that radius; the per-metre cost of a block is therefore at least
+  /// 1 + safety_weight * alpha / (largest clearance in the block - body_inradius + eps).
   ObstacleHeuristic(const GridView& grid, const SafetyField& field, int block, double alpha,
-                    double eps, double safety_weight);
+                    double eps, double safety_weight, double reference_clearance,
+                    double body_inradius);
 
   /// Cost-to-go from every coarse cell to the goal at (x, y) metres; cached per goal block.
   void set_goal(double x, double y);

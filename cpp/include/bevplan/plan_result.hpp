@@ -31,6 +31,7 @@ struct PlanResult {
   PointMatrix points;         ///< N x 2 (x, y) in metres: x = col * r, y = row * r
   PoseMatrix poses;           ///< kinematic: M x 3 (x, y, yaw) samples of the raw path, <= 0.1 m apart
   Eigen::VectorXi directions; ///< kinematic: +1 forward / -1 reverse per pose
+  Eigen::VectorXd curvatures; ///< kinematic: curvature (1/m) of the motion arriving at each pose
   bool analytic = false;      ///< kinematic: the path ends with a Dubins / Reeds-Shepp shot
   double cost = 0.0;          ///< total path cost (metres of length plus penalties)
   std::int64_t expansions = 0;///< states taken off the open list and expanded

@@ -1,0 +1,172 @@
+"""Smoothing that keeps a kinematic path drivable: a B-spline per forward/reverse segment,
+verified (curvature within 1/R, footprint collision-free at <= 0.1 m spacing, heading continuous,
+end poses kept) before it is returned; smooth less on failure; finally the raw path."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from typing import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.interpolate import splev, splprep
+
+from .trajectory import Trajectory, arc_length
+
+#: Largest gap between checked samples (m), as the footprint definition requires.
+CHECK_SPACING = 0.1
+#: Samples are laid this far apart so that no gap exceeds CHECK_SPACING.
+SAMPLE_SPACING = 0.08
+#: Relative slack on the curvature limit (numerical noise of the samples).
+CURVATURE_SLACK = 1e-4
+SHRINK = 4.0
+RETRIES = 4
+END_WEIGHT = 1.0e4
+
+Collides = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
+
+
+@dataclasses.dataclass(frozen=True)
+class Goal:
+    """Where the trajectory must start and end, and how closely."""
+
+    start: tuple[float, float, float]
+    goal: tuple[float, float, float]
+    position_tolerance: float
+    heading_tolerance: float  # radians
+
+
+def wrap(angle: NDArray[np.float64] | float) -> NDArray[np.float64]:
+    return np.angle(np.exp(1j * np.asarray(angle)))
+
+
+def menger_curvature(x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Curvature of the circle through each three consecutive samples (0 where degenerate)."""
+    if len(x) < 3:
+        return np.zeros(0)
+    ax, ay = x[:-2], y[:-2]
+    bx, by = x[1:-1], y[1:-1]
+    cx, cy = x[2:], y[2:]
+    cross = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    denominator = np.hypot(bx - ax, by - ay) * np.hypot(cx - bx, cy - by) * np.hypot(cx - ax, cy - ay)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(denominator > 1e-15, 2.0 * np.abs(cross) / denominator, 0.0)
+
+
+def segments(direction: NDArray[np.int8]) -> list[slice]:
+    """Index ranges of constant direction; neighbouring ranges share the cusp sample."""
+    cuts = np.flatnonzero(np.diff(direction) != 0) + 1
+    bounds = [0, *cuts.tolist(), len(direction)]
+    return [slice(max(a - 1, 0) if i else a, b) for i, (a, b) in enumerate(zip(bounds[:-1], bounds[1:]))]
+
+
+def check(traj: Trajectory, collides: Collides, max_curvature: float, goal: Goal) -> str | None:
+    """None when the trajectory is drivable, else the first reason it is not."""
+    if len(traj) == 0:
+        return "empty trajectory"
+    limit = max_curvature * (1 + CURVATURE_SLACK)
+    steps = np.hypot(np.diff(traj.x), np.diff(traj.y))
+    if len(steps) and steps.max() > CHECK_SPACING + 1e-9:
+        return f"samples {steps.max():.3f} m apart (more than {CHECK_SPACING} m)"
+    if np.abs(traj.curvature).max() > limit:
+        return f"curvature {np.abs(traj.curvature).max():.4f} 1/m above the limit {max_curvature:.4f}"
+    for part in segments(traj.direction):
+        menger = menger_curvature(traj.x[part], traj.y[part])
+        if len(menger) and menger.max() > limit + 1e-9:
+            return f"sampled curvature {menger.max():.4f} 1/m above the limit {max_curvature:.4f}"
+    turn = np.abs(wrap(np.diff(traj.yaw)))
+    allowed = 2 * np.arcsin(np.minimum(1.0, steps * limit / 2)) + 1e-6
+    if len(turn) and np.any(turn > allowed):
+        i = int(np.argmax(turn - allowed))
+        return f"heading jumps {math.degrees(turn[i]):.2f} deg between samples {i} and {i + 1}"
+    sx, sy, syaw = goal.start
+    if math.hypot(traj.x[0] - sx, traj.y[0] - sy) > 1e-3 or abs(wrap(traj.yaw[0] - syaw)) > 1e-3:
+        return "the trajectory does not start at the start pose"
+    gx, gy, gyaw = goal.goal
+    if (math.hypot(traj.x[-1] - gx, traj.y[-1] - gy) > goal.position_tolerance + 1e-9
+            or abs(wrap(traj.yaw[-1] - gyaw)) > goal.heading_tolerance + 1e-9):
+        return "the trajectory does not end at the goal pose"
+    hits = collides(traj.poses)
+    if hits.any():
+        return f"footprint collides at {int(hits.sum())} samples"
+    return None
+
+
+def _smooth_segment(x: NDArray[np.float64], y: NDArray[np.float64], direction: int,
+                    smoothing: float) -> Trajectory | None:
+    """One forward or reverse stretch as a pinned cubic B-spline; None when too short."""
+    keep = np.concatenate([[True], np.hypot(np.diff(x), np.diff(y)) > 1e-9])
+    x, y = x[keep], y[keep]
+    if len(x) < 6:
+        return None
+    # The first two and last two points are pinned: end positions and end headings are kept.
+    weights = np.ones(len(x))
+    weights[[0, 1, -2, -1]] = END_WEIGHT
+    tck, _ = splprep([x, y], w=weights, s=smoothing, k=3)
+    length = float(arc_length(x, y)[-1])
+    u = np.linspace(0.0, 1.0, max(4, math.ceil(length / SAMPLE_SPACING) + 1))
+    px, py = (np.asarray(v) for v in splev(u, tck))
+    dx, dy = (np.asarray(v) for v in splev(u, tck, der=1))
+    ddx, ddy = (np.asarray(v) for v in splev(u, tck, der=2))
+    geometric = Trajectory.from_samples(px, py, dx, dy, ddx, ddy)
+    if direction > 0:
+        return dataclasses.replace(geometric, direction=np.ones(len(px), dtype=np.int8))
+    # Reversing: the body faces against the direction of travel, and the steering curvature
+    # (yaw change per signed metre) is minus the path's.
+    return dataclasses.replace(geometric, yaw=np.asarray(wrap(geometric.yaw + np.pi)),
+                               curvature=-geometric.curvature,
+                               direction=np.full(len(px), -1, dtype=np.int8))
+
+
+def smooth(raw: Trajectory, smoothing: float) -> Trajectory:
+    """Each segment smoothed (raw where too short), joined at the cusps."""
+    parts: list[Trajectory] = []
+    for part in segments(raw.direction):
+        d = int(raw.direction[part][-1])
+        piece = _smooth_segment(raw.x[part], raw.y[part], d, smoothing)
+        if piece is None:
+            piece = Trajectory(x=raw.x[part], y=raw.y[part], yaw=raw.yaw[part],
+                               curvature=raw.curvature[part], s=raw.s[part],
+                               direction=raw.direction[part])
+        parts.append(piece)
+    first = parts[0]
+    columns = {name: [getattr(first, name)] for name in ("x", "y", "yaw", "curvature", "direction")}
+    for piece in parts[1:]:
+        for name in columns:
+            columns[name].append(getattr(piece, name)[1:])  # the cusp sample once
+    x, y = np.concatenate(columns["x"]), np.concatenate(columns["y"])
+    return Trajectory(x=x, y=y, yaw=np.concatenate(columns["yaw"]),
+                      curvature=np.concatenate(columns["curvature"]), s=arc_length(x, y),
+                      direction=np.concatenate(columns["direction"]).astype(np.int8))
+
+
+@dataclasses.dataclass(frozen=True)
+class DrivableResult:
+    trajectory: Trajectory | None
+    smoothing_factor: float | None  # None: the raw path was returned
+    source: str                     # "smoothed", "raw" or "none"
+    attempts: list[str]             # why each rejected candidate failed
+    timed_out: bool = False
+
+
+def make_drivable(raw: Trajectory, smoothing: float, collides: Collides, max_curvature: float,
+                  goal: Goal, deadline: float) -> DrivableResult:
+    """The smoothest verified trajectory: the configured factor, smaller ones, interpolation,
+    then the raw kinematic path (feasible by construction, and verified too)."""
+    attempts: list[str] = []
+    factors = [smoothing / SHRINK**i for i in range(RETRIES + 1)] if smoothing > 0 else []
+    for factor in [*factors, 0.0]:
+        if time.perf_counter() > deadline:
+            return DrivableResult(None, None, "none", attempts, timed_out=True)
+        candidate = smooth(raw, factor)
+        reason = check(candidate, collides, max_curvature, goal)
+        if reason is None:
+            return DrivableResult(candidate, factor, "smoothed", attempts)
+        attempts.append(f"s={factor:g}: {reason}")
+    reason = check(raw, collides, max_curvature, goal)
+    if reason is not None:  # pragma: no cover - the search guarantees this; kept as a guard
+        attempts.append(f"raw: {reason}")
+        return DrivableResult(None, None, "none", attempts)
+    return DrivableResult(raw, None, "raw", attempts)
