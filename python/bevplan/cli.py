@@ -18,7 +18,7 @@ EXIT_OK, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
 def _demo(args: argparse.Namespace) -> int:
     from .plotting import Panel, comparison_figure
 
-    scenario = scenarios.typical(args.scenario)
+    scenario = report.scenario_by_name(args.scenario)
     plans = report.run_profiles(scenario)
     rows = [report.row(name, plan) for name, plan in plans.items()]
     print(f"Scenario {scenario.name}: {scenario.grid.shape[1]} x {scenario.grid.shape[0]} cells at "
@@ -28,7 +28,8 @@ def _demo(args: argparse.Namespace) -> int:
         [Panel.of(f"Scenario ({scenario.name})", scenario, plans)],
         scenario.resolution, Path(args.out) / f"demo_{scenario.name}.png")
     print(f"\nFigure: {figure}")
-    return EXIT_OK if all(r.ok for r in rows) else EXIT_NO_PLAN
+    # The truck does not fit the paper's 40 m scenarios; that is a finding, not a failure.
+    return EXIT_OK if all(r.ok for r in rows if r.profile != "kinematic") else EXIT_NO_PLAN
 
 
 def _plan(args: argparse.Namespace) -> int:
@@ -63,7 +64,7 @@ def _bench(args: argparse.Namespace) -> int:
     from .experiment import run_experiment
 
     result = run_experiment(n=args.n, size=args.size, seed=args.seed, out=Path(args.out),
-                            progress=not args.quiet)
+                            progress=not args.quiet, drivable=args.drivable)
     print(result.markdown)
     for path in result.files:
         print(f"wrote {path}")
@@ -81,8 +82,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="bevplan", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
-    demo = sub.add_parser("demo", help="compare the profiles on a built-in scenario")
-    demo.add_argument("--scenario", choices=sorted(scenarios.TYPICAL), default="a")
+    demo = sub.add_parser("demo", help="compare every profile on a built-in scenario")
+    demo.add_argument("--scenario", choices=[*sorted(scenarios.TYPICAL), "haul"], default="a",
+                      help="a, b, c: the paper's scenarios (40 m); haul: a 100 m road sized to "
+                           "the truck")
     demo.add_argument("--out", default="out", help="folder for the figure (default: out)")
     demo.set_defaults(run=_demo)
 
@@ -104,6 +107,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--n", type=int, default=20, help="seeded scenarios besides a, b, c")
     bench.add_argument("--size", type=int, default=400, help="map size in cells")
     bench.add_argument("--seed", type=int, default=0, help="first seed")
+    bench.add_argument("--drivable", type=int, default=5,
+                       help="seeded drivable 100 m scenarios besides 'haul'")
     bench.add_argument("--out", default="out/bench", help="folder for tables and figures")
     bench.add_argument("--quiet", action="store_true", help="no progress bar")
     bench.set_defaults(run=_bench)

@@ -166,7 +166,7 @@ def make_drivable(raw: Trajectory, smoothing: float, collides: Collides, max_cur
             return DrivableResult(candidate, factor, "smoothed", attempts)
         attempts.append(f"s={factor:g}: {reason}")
     reason = check(raw, collides, max_curvature, goal)
-    if reason is not None:  # pragma: no cover - the search guarantees this; kept as a guard
+    if reason is not None:  # the search guarantees the raw path; this guards the guarantee
         attempts.append(f"raw: {reason}")
         return DrivableResult(None, None, "none", attempts)
     return DrivableResult(raw, None, "raw", attempts)

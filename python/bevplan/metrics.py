@@ -101,10 +101,18 @@ def evaluate(cells: NDArray[np.int_], points: NDArray[np.float64], trajectory: T
              distance: NDArray[np.float32], resolution: float,
              footprint_clearance: Callable[[NDArray[np.float64]], NDArray[np.float64]],
              footprint_collides: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
-             curvature_limit: float) -> PathMetrics:
+             curvature_limit: float, poses: NDArray[np.float64] | None = None,
+             curvatures: NDArray[np.float64] | None = None) -> PathMetrics:
     """All measures of a plan; the footprint ones are of the configured vehicle driven along
-    the trajectory (for the grid profiles they show whether a truck could follow it)."""
-    max_change, n_changes = heading_changes(cells)
+    the trajectory (for the grid profiles they show whether a truck could follow it). With the
+    raw kinematic ``poses`` and their ``curvatures``, heading changes are those of the poses
+    and the count is of steering changes."""
+    if poses is not None and curvatures is not None and len(poses) > 1:
+        turns = np.degrees(np.abs(np.angle(np.exp(1j * np.diff(poses[:, 2])))))
+        max_change = float(turns.max())
+        n_changes = int(np.count_nonzero(np.abs(np.diff(curvatures)) > 1e-9))
+    else:
+        max_change, n_changes = heading_changes(cells)
     poses = trajectory.poses
     collisions = int(footprint_collides(poses).sum()) if len(poses) else 0
     body = float(footprint_clearance(poses).min()) if len(poses) else math.inf

@@ -204,9 +204,12 @@ class Planner:
             timings["smoothing"] = time.perf_counter() - t1
         metrics: PathMetrics | None = None
         if status is Status.SUCCESS and trajectory is not None:
+            kinematic = config.profile == "kinematic"
             metrics = evaluate(raw.cells, raw.points, trajectory, self.distance,
                                config.resolution, self.footprint_clearance,
-                               self.footprint_collides, config.vehicle.max_curvature)
+                               self.footprint_collides, config.vehicle.max_curvature,
+                               poses=poses if kinematic else None,
+                               curvatures=np.asarray(raw.curvatures) if kinematic else None)
         else:
             trajectory = None
         timings["total"] = time.perf_counter() - t0 + raw.field_time

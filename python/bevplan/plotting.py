@@ -19,6 +19,7 @@ from numpy.typing import NDArray  # noqa: E402
 from .planner import Plan, Planner  # noqa: E402
 
 if TYPE_CHECKING:
+    from .config import VehicleConfig
     from .maps import GridMap
     from .scenarios import Scenario
 
@@ -34,16 +35,19 @@ class Panel:
     title: str
     grid: NDArray[np.bool_]
     potential: NDArray[np.float32]
-    plans: Mapping[str, Plan]
+    plans: Mapping[str, object]  # Plan, or the error of a refused query
     start: tuple[int, int]
     goal: tuple[int, int]
+    vehicle: "VehicleConfig | None" = None
 
     @classmethod
-    def of(cls, title: str, scenario: "Scenario", plans: Mapping[str, Plan]) -> "Panel":
-        from .config import PlannerConfig
+    def of(cls, title: str, scenario: "Scenario", plans: Mapping[str, object],
+           vehicle: "VehicleConfig | None" = None) -> "Panel":
+        from .config import PlannerConfig, VehicleConfig
 
         potential = Planner(scenario.grid, PlannerConfig(resolution=scenario.resolution)).potential
-        return cls(title, scenario.grid, potential, plans, scenario.start, scenario.goal)
+        return cls(title, scenario.grid, potential, plans, scenario.start, scenario.goal,
+                   vehicle or VehicleConfig())
 
 
 def _extent(shape: tuple[int, ...], resolution: float) -> tuple[float, float, float, float]:
@@ -73,33 +77,77 @@ def draw_field(ax: Axes, grid: NDArray[np.bool_], potential: NDArray[np.float32]
                       extent=_extent(grid.shape, resolution), interpolation="nearest")
     draw_obstacles(ax, grid, resolution)
     if colorbar:
-        ax.figure.colorbar(image, ax=ax, shrink=0.8, label="safety potential α/(d·r + ε)")
+        ax.figure.colorbar(image, ax=ax, shrink=0.7, label="potential α/(d·r + ε)")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
 
 
-def draw_plans(ax: Axes, plans: Mapping[str, Plan], start: Sequence[int], goal: Sequence[int],
-               resolution: float) -> None:
-    """Each plan in its own colour (the baseline as its raw path, others smoothed)."""
+def body_outline(pose: Sequence[float], vehicle: "VehicleConfig") -> NDArray[np.float64]:
+    """Corners (closed, 5 x 2) of the truck's body at a reference-point pose."""
+    x, y, yaw = pose
+    back, front = -vehicle.rear_overhang, vehicle.length - vehicle.rear_overhang
+    half = vehicle.width / 2
+    local = np.array([[back, -half], [front, -half], [front, half], [back, half], [back, -half]])
+    c, s = np.cos(yaw), np.sin(yaw)
+    return local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
+
+
+def draw_footprints(ax: Axes, plan: Plan, vehicle: "VehicleConfig", colour: str | None,
+                    every: float = 8.0) -> None:
+    """The truck's outline about every ``every`` metres along the trajectory, and at the end."""
+    traj = plan.trajectory
+    if traj is None or len(traj) == 0:
+        return
+    marks = np.searchsorted(traj.s, np.arange(0.0, traj.s[-1], every))
+    for i in [*marks.tolist(), len(traj) - 1]:
+        outline = body_outline((traj.x[i], traj.y[i], traj.yaw[i]), vehicle)
+        ax.plot(outline[:, 0], outline[:, 1], color=colour, lw=0.8, alpha=0.8)
+
+
+def draw_plans(ax: Axes, plans: Mapping[str, object], start: Sequence[int], goal: Sequence[int],
+               resolution: float, vehicle: "VehicleConfig | None" = None) -> None:
+    """Each plan in its own colour (the baseline as its raw path, others smoothed); the truck's
+    footprint along the kinematic one."""
     for name, plan in plans.items():
-        if not plan.ok or plan.trajectory is None:
+        if not isinstance(plan, Plan) or not plan.ok or plan.trajectory is None:
             continue
         xy = plan.points if name == "astar" else plan.trajectory.points
-        ax.plot(xy[:, 0], xy[:, 1], color=PROFILE_COLOURS.get(name), lw=2.0,
-                label=PROFILE_LABELS.get(name, name))
+        colour = PROFILE_COLOURS.get(name)
+        ax.plot(xy[:, 0], xy[:, 1], color=colour, lw=2.0, label=PROFILE_LABELS.get(name, name))
+        if name == "kinematic" and vehicle is not None:
+            draw_footprints(ax, plan, vehicle, colour)
     ax.plot(start[1] * resolution, start[0] * resolution, "o", color="white", mec="black", ms=9,
             label="start")
     ax.plot(goal[1] * resolution, goal[0] * resolution, "*", color="gold", mec="black", ms=14,
             label="goal")
-    ax.legend(loc="lower right", fontsize=8, framealpha=0.9)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.25), ncol=3, fontsize=8, framealpha=0.9)
+
+
+def _free_box(grid: NDArray[np.bool_], resolution: float, pad: float = 3.0
+              ) -> tuple[float, float, float, float]:
+    """(x0, x1, y0, y1) of the free cells, padded by ``pad`` metres and clipped to the map."""
+    rows, cols = np.nonzero(~grid)
+    if len(rows) == 0:
+        return (0.0, grid.shape[1] * resolution, 0.0, grid.shape[0] * resolution)
+    return (max(cols.min() * resolution - pad, -resolution / 2),
+            min(cols.max() * resolution + pad, grid.shape[1] * resolution),
+            max(rows.min() * resolution - pad, -resolution / 2),
+            min(rows.max() * resolution + pad, grid.shape[0] * resolution))
 
 
 def comparison_figure(panels: Sequence[Panel], resolution: float, path: str | Path) -> Path:
-    """One panel per scenario: field, obstacles, every plan, start and goal. Saved as PNG."""
-    fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 6), squeeze=False)
+    """One panel per scenario: field, obstacles, every plan, start and goal, zoomed to the
+    road. Saved as PNG."""
+    boxes = [_free_box(p.grid, resolution) for p in panels]
+    aspect = max((y1 - y0) / (x1 - x0) for x0, x1, y0, y1 in boxes)
+    height = float(np.clip(6.5 * aspect, 2.5, 6.5)) + 1.8
+    fig, axes = plt.subplots(1, len(panels), figsize=(7.5 * len(panels), height), squeeze=False)
     for ax, panel in zip(axes[0], panels):
         draw_field(ax, panel.grid, panel.potential, resolution)
-        draw_plans(ax, panel.plans, panel.start, panel.goal, resolution)
+        draw_plans(ax, panel.plans, panel.start, panel.goal, resolution, panel.vehicle)
+        x0, x1, y0, y1 = _free_box(panel.grid, resolution)
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y1, y0)  # row 0 at the top, as in the image
         ax.set_title(panel.title)
     return _save(fig, path)
 

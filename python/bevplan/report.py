@@ -28,6 +28,11 @@ class Row:
     time_ms: float
     expansions: int
     status: str
+    footprint_collisions: int | None = None
+    min_footprint_clearance: float | None = None
+    curvature_limit: float | None = None
+    cusps: int = 0
+    note: str = ""
 
 
 def run_profiles(scenario: Scenario, profiles: Sequence[str] = DEFAULT_PROFILES,
@@ -51,11 +56,11 @@ def run_profiles(scenario: Scenario, profiles: Sequence[str] = DEFAULT_PROFILES,
 def row(profile: str, plan: Plan | InvalidInputError) -> Row:
     nan = float("nan")
     if isinstance(plan, InvalidInputError):
-        return Row(profile, False, nan, nan, nan, 0, None, nan, 0, "REFUSED")
+        return Row(profile, False, nan, nan, nan, 0, None, nan, 0, "REFUSED", note=str(plan))
     time_ms = 1e3 * plan.timings["total"]
     if not plan.ok or plan.metrics is None:
         return Row(profile, False, nan, nan, nan, 0, None, time_ms, plan.expansions,
-                   plan.status.name)
+                   plan.status.name, note=plan.message)
     m = plan.metrics
     raw = profile == "astar"
     return Row(profile=profile, ok=True,
@@ -64,7 +69,11 @@ def row(profile: str, plan: Plan | InvalidInputError) -> Row:
                max_heading_change_deg=m.max_heading_change_deg,
                heading_changes=m.heading_changes,
                max_curvature=None if raw else m.max_curvature,
-               time_ms=time_ms, expansions=plan.expansions, status=plan.status.name)
+               time_ms=time_ms, expansions=plan.expansions, status=plan.status.name,
+               footprint_collisions=m.footprint_collisions,
+               min_footprint_clearance=m.min_footprint_clearance,
+               curvature_limit=m.curvature_limit, cusps=m.cusps,
+               note=f"trajectory: {plan.trajectory_source}")
 
 
 def markdown_table(rows: Sequence[Row]) -> str:
@@ -77,9 +86,13 @@ def markdown_table(rows: Sequence[Row]) -> str:
     indicators = [
         ("Path length (m)", lambda r: fmt(r.length, 2)),
         ("Minimum clearance (m)", lambda r: fmt(r.min_clearance, 2)),
-        ("Max heading change (deg)", lambda r: fmt(r.max_heading_change_deg, 0)),
-        ("Heading changes (count)", lambda r: fmt(r.heading_changes, 0)),
-        ("Max curvature (1/m)", lambda r: fmt(r.max_curvature, 2)),
+        ("Max heading change per step (deg)", lambda r: fmt(r.max_heading_change_deg, 1)),
+        ("Heading / steering changes (count)", lambda r: fmt(r.heading_changes, 0)),
+        ("Max curvature (1/m)", lambda r: fmt(r.max_curvature, 3)),
+        ("Truck: footprint collisions (samples)", lambda r: fmt(r.footprint_collisions, 0)),
+        ("Truck: min body clearance (m)", lambda r: fmt(r.min_footprint_clearance, 2)),
+        ("Truck: curvature limit 1/R (1/m)", lambda r: fmt(r.curvature_limit, 3)),
+        ("Cusps", lambda r: fmt(r.cusps, 0)),
         ("Planning time (ms)", lambda r: fmt(r.time_ms, 1)),
         ("Expansions", lambda r: fmt(r.expansions, 0)),
         ("Status", lambda r: r.status),
@@ -89,4 +102,17 @@ def markdown_table(rows: Sequence[Row]) -> str:
     lines = [head, rule]
     for name, cell in indicators:
         lines.append(f"| {name} | " + " | ".join(cell(r) for r in rows) + " |")
+    for r in rows:
+        if not r.ok and r.note:
+            lines.append(f"\n{r.profile}: {r.status}: {r.note}")
     return "\n".join(lines)
+
+
+def scenario_by_name(name: str, size: int | None = None) -> Scenario:
+    """``a``, ``b``, ``c`` (the paper's typical scenarios, 40 m) or ``haul`` (the built-in
+    drivable scenario sized to the truck, 100 m)."""
+    from . import scenarios
+
+    if name == "haul":
+        return scenarios.drivable(scenarios.HAUL_SEED, name="haul", **({"size": size} if size else {}))
+    return scenarios.typical(name, **({"size": size} if size else {}))

@@ -94,14 +94,16 @@ def test_exit_codes_and_one_line_reasons(tmp_path: Path) -> None:
 
 
 def test_bench_writes_table_and_figures(tmp_path: Path) -> None:
-    proc = run(["bench", "--n", "2", "--out", str(tmp_path), "--quiet"])
+    proc = run(["bench", "--n", "2", "--drivable", "1", "--out", str(tmp_path), "--quiet"])
     assert proc.returncode == 0, proc.stderr
     assert "mean ± sd" in proc.stdout
     table = (tmp_path / "table2.md").read_text()
-    for scenario in ("| a |", "| b |", "| c |", "| seed0 |", "| seed1 |"):
+    for scenario in ("| a |", "| b |", "| c |", "| seed0 |", "| seed1 |", "| haul |", "| drive0 |"):
         assert scenario in table
     with (tmp_path / "table2.csv").open() as handle:
         rows = list(csv.DictReader(handle))
-    assert len(rows) == 5 * 2 and {r["profile"] for r in rows} == {"astar", "paper"}
-    for figure in ("fig2_potential_field.png", "fig3_paths.png"):
+    assert len(rows) == (5 + 2) * 3
+    assert {r["profile"] for r in rows} == {"astar", "paper", "kinematic"}
+    assert all(r["status"] == "SUCCESS" for r in rows if r["group"] == "drivable")
+    for figure in ("fig2_potential_field.png", "fig3_paths.png", "fig4_drivable.png"):
         assert (tmp_path / figure).stat().st_size > 20_000

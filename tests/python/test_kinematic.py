@@ -1,0 +1,220 @@
+"""The kinematic profile from Python: drivable scenarios, the independent drivability checks,
+verification and its fallback."""
+
+import math
+
+import numpy as np
+import pytest
+
+import bevplan
+from bevplan import KinematicConfig, PlannerConfig, Status, VehicleConfig, scenarios
+from bevplan.drivable import Goal, check, make_drivable, menger_curvature, segments
+
+N_SCENARIOS = 100
+
+
+def drivability_problems(planner: bevplan.Planner, plan: bevplan.Plan, start, goal) -> list[str]:
+    """The checks of the issue, written here from scratch on the returned samples only."""
+    traj = plan.trajectory
+    config = planner.config
+    problems = []
+    step = np.hypot(np.diff(traj.x), np.diff(traj.y))
+    if step.max() > 0.1 + 1e-9:
+        problems.append(f"samples {step.max():.3f} m apart")
+    if planner.footprint_collides(traj.poses).any():
+        problems.append("footprint collides")
+    limit = 1.0 / config.vehicle.min_turning_radius
+    for part in segments(traj.direction):
+        kappa = menger_curvature(traj.x[part], traj.y[part])
+        if len(kappa) and kappa.max() > limit * (1 + 1e-3):
+            problems.append(f"sampled curvature {kappa.max():.4f} > {limit:.4f}")
+    if np.abs(traj.curvature).max() > limit * (1 + 1e-3):
+        problems.append("reported curvature above the limit")
+    turn = np.abs(np.angle(np.exp(1j * np.diff(traj.yaw))))
+    if np.any(turn > step * limit * (1 + 1e-3) + 1e-6):
+        problems.append("heading jumps")
+    k = config.kinematic
+    for (x, y, yaw), i, tol in ((start, 0, 1e-2), (goal, -1, k.goal_position_tolerance)):
+        if math.hypot(traj.x[i] - x, traj.y[i] - y) > tol + 1e-9:
+            problems.append(f"end {i} position off by {math.hypot(traj.x[i] - x, traj.y[i] - y):.3f} m")
+        if abs(np.angle(np.exp(1j * (traj.yaw[i] - yaw)))) > math.radians(k.goal_heading_tolerance_deg) + 1e-9:
+            problems.append(f"end {i} heading off")
+    return problems
+
+
+def grid_pose(scenario, which: str):
+    row, col, yaw = getattr(scenario, f"{which}_pose")
+    return (col * scenario.resolution, row * scenario.resolution, yaw)
+
+
+def test_vehicle_defaults_and_radius() -> None:
+    v = VehicleConfig()
+    assert v.length == pytest.approx(10.5) and v.width == pytest.approx(6.5)
+    assert v.min_turning_radius == pytest.approx(4.6 / math.tan(math.radians(24.0)))
+    assert v.min_turning_radius > 10.0
+
+
+def test_drivable_scenarios_are_sized_to_the_truck() -> None:
+    v = VehicleConfig()
+    s = scenarios.drivable(3)
+    assert s.grid.shape == (1000, 1000) and s.resolution == 0.1
+    assert s.road_width.min() >= v.width + 3.0 - 1e-9
+    x, y = s.centreline[:, 0], s.centreline[:, 1]
+    kappa = menger_curvature(x, y)
+    assert kappa.max() <= 1.0 / (1.5 * v.min_turning_radius) * 1.01
+    planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
+    assert not planner.footprint_collides([grid_pose(s, "start"), grid_pose(s, "goal")]).any()
+
+
+def test_kinematic_succeeds_on_100_seeded_drivable_scenarios() -> None:
+    failures, problems = [], []
+    for seed in range(N_SCENARIOS):
+        s = scenarios.drivable(seed)
+        planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
+        plan = planner.plan(s.start_pose, s.goal_pose)
+        if not plan.ok:
+            failures.append((seed, plan.status, plan.message))
+            continue
+        found = drivability_problems(planner, plan, grid_pose(s, "start"), grid_pose(s, "goal"))
+        if found:
+            problems.append((seed, found))
+    assert len(failures) <= 2, failures
+    assert problems == []
+
+
+def test_built_in_haul_scenario_and_trajectory_columns() -> None:
+    s = scenarios.drivable(scenarios.HAUL_SEED, name="haul")
+    planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
+    plan = planner.plan(s.start_pose, s.goal_pose)
+    assert plan.ok and plan.trajectory_source in ("smoothed", "raw")
+    assert drivability_problems(planner, plan, grid_pose(s, "start"), grid_pose(s, "goal")) == []
+    m = plan.metrics
+    assert m.footprint_collisions == 0 and m.min_footprint_clearance >= 0.1 - 1e-9
+    assert m.max_curvature <= m.curvature_limit * (1 + 1e-4)
+    assert m.cusps == 0
+    assert set(np.unique(plan.trajectory.direction)) == {1}
+    assert plan.poses.shape[1] == 3 and len(plan.poses) > 100
+
+
+def test_grid_profile_paths_are_not_truck_drivable() -> None:
+    """The point of the kinematic profile: the paper's path makes the truck's body hit rock."""
+    s = scenarios.drivable(scenarios.HAUL_SEED)
+    plan = bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(profile="paper"))
+    assert plan.ok and plan.metrics.footprint_collisions > 0
+
+
+def dead_end():
+    grid = np.zeros((150, 400), dtype=bool)  # 80 m x 30 m at 0.2 m
+    grid[:51, :] = True    # y <= 10 m
+    grid[100:, :] = True   # y >= 20 m
+    grid[:, 350:] = True   # x >= 70 m
+    return grid
+
+
+def test_reverse_out_of_a_dead_end() -> None:
+    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=2.0,
+                           kinematic=KinematicConfig(allow_reverse=True))
+    planner = bevplan.Planner(dead_end(), config)
+    start, goal = (40.0, 15.0, 0.0), (15.0, 15.0, 0.0)
+    plan = planner.plan_pose(start, goal)
+    assert plan.ok, plan.message
+    assert (plan.trajectory.direction == -1).any()
+    assert drivability_problems(planner, plan, start, goal) == []
+    forward_only = bevplan.Planner(dead_end(), config.replace(kinematic=KinematicConfig()))
+    assert forward_only.plan_pose(start, goal).status is not Status.SUCCESS
+
+
+def test_cusps_respect_the_minimum_segment_length() -> None:
+    # Facing into the dead end, the goal behind and turned round: reverse, then forward.
+    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=3.0,
+                           kinematic=KinematicConfig(allow_reverse=True, min_segment_length=4.0))
+    planner = bevplan.Planner(dead_end(), config)
+    plan = planner.plan_pose((40.0, 15.0, 0.0), (20.0, 15.0, 0.0))
+    assert plan.ok
+    traj = plan.trajectory
+    for part in segments(traj.direction)[1:-1]:
+        assert traj.s[part][-1] - traj.s[part][0] >= 4.0 - 1e-6
+
+
+def test_verification_rejects_and_falls_back_to_raw() -> None:
+    s = scenarios.drivable(scenarios.HAUL_SEED)
+    planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
+    plan = planner.plan(s.start_pose, s.goal_pose)
+    from bevplan.trajectory import Trajectory, arc_length
+
+    raw = Trajectory(x=plan.poses[:, 0], y=plan.poses[:, 1], yaw=plan.poses[:, 2],
+                     curvature=np.zeros(len(plan.poses)),
+                     s=arc_length(plan.poses[:, 0], plan.poses[:, 1]))
+    goal = Goal(grid_pose(s, "start"), grid_pose(s, "goal"), 0.5, math.radians(5))
+    assert check(raw, planner.footprint_collides, 0.0969, goal) is None
+    # A curvature limit no smoothing can meet: every smoothed candidate is refused.
+    strict = make_drivable(raw, 1.0, planner.footprint_collides, 0.05, goal, deadline=math.inf)
+    assert strict.source == "none" or strict.source == "raw"
+    assert all("curvature" in a for a in strict.attempts)
+    # A collision check that refuses everything leaves nothing to return.
+    always = make_drivable(raw, 1.0, lambda p: np.ones(len(p), dtype=bool), 0.0969, goal,
+                           deadline=math.inf)
+    assert always.trajectory is None and always.source == "none"
+    assert always.attempts[-1].startswith("raw: footprint collides")
+    # An expired budget stops the smoothing.
+    late = make_drivable(raw, 1.0, planner.footprint_collides, 0.0969, goal, deadline=0.0)
+    assert late.timed_out and late.trajectory is None
+
+
+def test_check_names_each_problem() -> None:
+    x = np.linspace(0, 5, 51)
+    from bevplan.trajectory import Trajectory
+
+    ok = Trajectory(x=x, y=np.zeros_like(x), yaw=np.zeros_like(x), curvature=np.zeros_like(x),
+                    s=x.copy())
+    free = lambda p: np.zeros(len(p), dtype=bool)  # noqa: E731
+    goal = Goal((0, 0, 0), (5, 0, 0), 0.5, 0.1)
+    assert check(ok, free, 0.1, goal) is None
+    sparse = Trajectory(x=x[::3], y=np.zeros(17), yaw=np.zeros(17), curvature=np.zeros(17), s=x[::3])
+    assert "apart" in check(sparse, free, 0.1, goal)
+    bent = Trajectory(x=x, y=np.zeros_like(x), yaw=np.zeros_like(x),
+                      curvature=np.full_like(x, 0.2), s=x.copy())
+    assert "curvature" in check(bent, free, 0.1, goal)
+    jump = Trajectory(x=x, y=np.zeros_like(x), yaw=np.where(x > 2, 0.3, 0.0),
+                      curvature=np.zeros_like(x), s=x.copy())
+    assert "heading jumps" in check(jump, free, 0.1, goal)
+    assert "end at the goal" in check(ok, free, 0.1, Goal((0, 0, 0), (9, 0, 0), 0.5, 0.1))
+
+
+def test_kinematic_needs_poses_and_fitting_endpoints() -> None:
+    s = scenarios.drivable(3)
+    planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
+    with pytest.raises(bevplan.InvalidInputError, match=r"\(row, col, yaw\)"):
+        planner.plan(s.start, s.goal)
+    with pytest.raises(bevplan.OccupiedError, match="footprint"):
+        planner.plan_pose((0.5, 50.0, 0.0), grid_pose(s, "goal"))
+    with pytest.raises(bevplan.OutOfBoundsError):
+        planner.plan_pose((-5.0, 50.0, 0.0), grid_pose(s, "goal"))
+    with pytest.raises(bevplan.InvalidInputError, match="finite"):
+        planner.plan_pose((math.nan, 50.0, 0.0), grid_pose(s, "goal"))
+
+
+@pytest.mark.parametrize("section, field, value", [
+    ("vehicle", "length", 0.0), ("vehicle", "wheelbase", 50.0), ("vehicle", "max_steer_deg", 90.0),
+    ("vehicle", "rear_overhang", -1.0), ("kinematic", "heading_bins", 4),
+    ("kinematic", "steer_fraction", 1.5), ("kinematic", "collision_step", 0.5),
+    ("kinematic", "reverse_penalty", 0.5), ("kinematic", "heuristic_weight", 0.5),
+    ("kinematic", "allow_reverse", 1),
+])
+def test_bad_vehicle_and_kinematic_values(section: str, field: str, value: object) -> None:
+    cls = VehicleConfig if section == "vehicle" else KinematicConfig
+    with pytest.raises(bevplan.InvalidConfigError, match=f"{section}.{field}"):
+        cls(**{field: value})
+
+
+def test_nested_config_round_trip(tmp_path) -> None:
+    c = PlannerConfig(profile="kinematic", vehicle=VehicleConfig(width=5.0),
+                      kinematic=KinematicConfig(allow_reverse=True))
+    assert PlannerConfig.from_dict(c.to_dict()) == c
+    path = tmp_path / "truck.toml"
+    path.write_text('[planner]\nprofile = "kinematic"\n[vehicle]\nwidth = 5.5\n'
+                    '[kinematic]\nallow_reverse = true\n')
+    loaded = PlannerConfig.from_toml(path)
+    assert loaded.vehicle.width == 5.5 and loaded.kinematic.allow_reverse
+    with pytest.raises(bevplan.InvalidConfigError, match="vehicle.colour"):
+        PlannerConfig.from_dict({"vehicle": {"colour": "yellow"}})
