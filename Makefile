@@ -29,7 +29,8 @@ install: system-deps $(PY)
 	$(PY) -m pip install -q --no-build-isolation ".[test]"
 
 demo: install
-	$(VENV)/bin/bevplan demo --out out/demo
+	$(VENV)/bin/bevplan demo --scenario a --out out/demo
+	$(VENV)/bin/bevplan demo --scenario haul --out out/demo
 
 ## C++ library, gtest suites and the find_package consumer, through ctest.
 test-cpp: system-deps

@@ -49,7 +49,7 @@ def _mean_sd(values: list[float]) -> str:
 
 
 def _cell(value: object) -> str:
-    if value is None:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
         return "n/a"
     return f"{value:.2f}" if isinstance(value, float) else str(value)
 

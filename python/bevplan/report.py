@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Sequence
 
 from ._core import InvalidInputError
@@ -23,15 +24,15 @@ class Row:
     length: float
     min_clearance: float
     max_heading_change_deg: float
-    heading_changes: int
+    heading_changes: int | None
     max_curvature: float | None
     time_ms: float
-    expansions: int
+    expansions: int | None
     status: str
     footprint_collisions: int | None = None
     min_footprint_clearance: float | None = None
     curvature_limit: float | None = None
-    cusps: int = 0
+    cusps: int | None = None
     note: str = ""
 
 
@@ -56,10 +57,10 @@ def run_profiles(scenario: Scenario, profiles: Sequence[str] = DEFAULT_PROFILES,
 def row(profile: str, plan: Plan | InvalidInputError) -> Row:
     nan = float("nan")
     if isinstance(plan, InvalidInputError):
-        return Row(profile, False, nan, nan, nan, 0, None, nan, 0, "REFUSED", note=str(plan))
+        return Row(profile, False, nan, nan, nan, None, None, nan, None, "REFUSED", note=str(plan))
     time_ms = 1e3 * plan.timings["total"]
     if not plan.ok or plan.metrics is None:
-        return Row(profile, False, nan, nan, nan, 0, None, time_ms, plan.expansions,
+        return Row(profile, False, nan, nan, nan, None, None, time_ms, plan.expansions,
                    plan.status.name, note=plan.message)
     m = plan.metrics
     raw = profile == "astar"
@@ -79,7 +80,7 @@ def row(profile: str, plan: Plan | InvalidInputError) -> Row:
 def markdown_table(rows: Sequence[Row]) -> str:
     """Table 2 as Markdown: indicators down, profiles across."""
     def fmt(value: float | int | None, digits: int) -> str:
-        if value is None:
+        if value is None or (isinstance(value, float) and math.isnan(value)):
             return "n/a"
         return f"{value:.{digits}f}" if isinstance(value, float) else str(value)
 
