@@ -23,14 +23,14 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
     return moves::octile(row - goal.row, col - goal.col) * r;
   };
 
-  ws.g.assign(n, std::numeric_limits<double>::infinity());
-  ws.came_from.assign(n, kNoParent);
+  ws.begin(n, 1);
   detail::OpenList open(ws.open);
 
   SearchOutcome out;
   const auto start_index = static_cast<std::uint32_t>(start.row * cols + start.col);
-  ws.g[start_index] = 0.0;
-  open.push({heuristic(start.row, start.col), 0.0, start_index});
+  ws.touch(start_index);
+  ws.g[start_index] = 0.0f;
+  open.push({static_cast<float>(heuristic(start.row, start.col)), 0.0f, start_index});
   detail::LimitCheck limit(limits);
 
   while (!open.empty()) {
@@ -41,11 +41,12 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
     const int col = static_cast<int>(s % cols);
     if (at_goal(row, col)) {
       out.status = Status::Success;
-      out.cost = ws.g[s];
+      // The cost is summed again in double along the path: g is kept in float.
       for (Cell c{row, col};;) {
         out.path.push_back(c);
         const int dir = ws.came_from[c.row * cols + c.col] & ~kClosed;
         if (dir == kNoParent) break;
+        out.cost += moves::length_cells(dir) * r;
         c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]};
       }
       std::reverse(out.path.begin(), out.path.end());
@@ -63,12 +64,13 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
       const int nr = row + moves::kRow[dir];
       const int nc = col + moves::kCol[dir];
       const auto ns = static_cast<std::uint32_t>(nr * cols + nc);
+      ws.touch(ns);
       if (ws.came_from[ns] & kClosed) continue;
-      const double ng = node.g + moves::length_cells(dir) * r;
+      const double ng = static_cast<double>(ws.g[s]) + moves::length_cells(dir) * r;
       if (ng < ws.g[ns]) {
-        ws.g[ns] = ng;
+        ws.g[ns] = static_cast<float>(ng);
         ws.came_from[ns] = static_cast<std::uint8_t>(dir);
-        open.push({ng + heuristic(nr, nc), ng, ns});
+        open.push({static_cast<float>(ng + heuristic(nr, nc)), static_cast<float>(ng), ns});
       }
     }
   }

@@ -12,34 +12,100 @@ namespace bevplan {
 
 namespace {
 
-/// Lower bound on the cost to the goal, consistent under every move: each step covers at most
-/// its own length of octile distance and at most one Chebyshev cell, and pays at least the
-/// smallest potential of any free cell.
-struct PaperHeuristic {
-  Cell goal;
-  double r;
-  double min_potential;
-  double tolerance;
-  double operator()(int row, int col) const {
-    const int dr = std::abs(row - goal.row);
-    const int dc = std::abs(col - goal.col);
-    if (tolerance > 0.0) return std::max(0.0, std::hypot(dr, dc) * r - tolerance);
-    return moves::octile(dr, dc) * r + std::max(dr, dc) * min_potential;
+/// The exact cost-to-goal of the relaxed problem (the same moves and potential, no steering
+/// cost, no pruning), found lazily by a backward A* from the goal towards the start that is
+/// resumed whenever the forward search asks for a cell it has not closed yet ("reverse
+/// resumable A*"). It never overestimates and is consistent, and it knows the road: the
+/// forward search expands a narrow band round the best path instead of the whole road.
+class RelaxedCostToGo {
+ public:
+  RelaxedCostToGo(const GridView& grid, const float* potential, double min_potential,
+                  const detail::GoalTest& at_goal, Cell goal, double goal_tolerance, Cell start,
+                  SearchWorkspace& ws, const SearchLimits& limits)
+      : grid_(grid), pot_(potential), min_pot_(min_potential), r_(grid.resolution()),
+        start_(start), ws_(ws), open_(ws.open), limits_(limits) {
+    ws_.begin(static_cast<std::size_t>(grid.cell_count()), 1);
+    // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
+    const int reach = static_cast<int>(std::ceil(goal_tolerance / r_));
+    for (int row = goal.row - reach; row <= goal.row + reach; ++row)
+      for (int col = goal.col - reach; col <= goal.col + reach; ++col) {
+        if (!grid.contains(row, col) || grid.occupied(row, col) || !at_goal(row, col)) continue;
+        const auto cell = static_cast<std::uint32_t>(row * grid.cols() + col);
+        ws_.touch(cell);
+        ws_.g[cell] = 0.0f;
+        open_.push({static_cast<float>(towards_start(row, col)), 0.0f, cell});
+      }
   }
+
+  /// Cost-to-go of `cell` (row-major index); +inf when the goal cannot be reached from it.
+  double operator()(std::uint32_t cell) {
+    ws_.touch(cell);
+    while (!(ws_.came_from[cell] & detail::kClosed)) {
+      if (open_.empty()) return std::numeric_limits<double>::infinity();
+      if (out_of_time_) return 0.0;  // still a lower bound; the forward search stops next
+      expand_next();
+    }
+    return ws_.g[cell];
+  }
+
+  bool out_of_time() const { return out_of_time_; }
+
+ private:
+  double towards_start(int row, int col) const {
+    const int dr = std::abs(row - start_.row), dc = std::abs(col - start_.col);
+    return moves::octile(dr, dc) * r_ + std::max(dr, dc) * min_pot_;
+  }
+
+  void expand_next() {
+    const auto node = open_.pop();
+    const std::uint32_t b = node.state;
+    if (ws_.came_from[b] & detail::kClosed) return;
+    ws_.came_from[b] |= detail::kClosed;
+    if ((++expanded_ & 1023) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
+      // Out of time: stop refining. The forward search sees the deadline too and stops.
+      out_of_time_ = true;
+    }
+    const int cols = grid_.cols();
+    const int row = static_cast<int>(b / cols), col = static_cast<int>(b % cols);
+    const double enter_b = pot_[b];
+    for (int dir = 0; dir < moves::kCount; ++dir) {
+      // The forward move a -> b along dir, seen from b.
+      const int ar = row - moves::kRow[dir], ac = col - moves::kCol[dir];
+      if (!grid_.contains(ar, ac) || grid_.occupied(ar, ac) || !moves::can_move(grid_, ar, ac, dir))
+        continue;
+      const auto a = static_cast<std::uint32_t>(ar * cols + ac);
+      ws_.touch(a);
+      if (ws_.came_from[a] & detail::kClosed) continue;
+      const double ng = static_cast<double>(ws_.g[b]) + moves::length_cells(dir) * r_ + enter_b;
+      if (ng < ws_.g[a]) {
+        ws_.g[a] = static_cast<float>(ng);
+        open_.push({static_cast<float>(ng + towards_start(ar, ac)), static_cast<float>(ng), a});
+      }
+    }
+  }
+
+  const GridView& grid_;
+  const float* pot_;
+  double min_pot_, r_;
+  Cell start_;
+  SearchWorkspace& ws_;
+  detail::OpenList open_;
+  const SearchLimits& limits_;
+  std::int64_t expanded_ = 0;
+  bool out_of_time_ = false;
 };
 
 }  // namespace
 
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
-                           const SearchLimits& limits, SearchWorkspace& ws) {
+                           const SearchLimits& limits, SearchWorkspace& ws,
+                           SearchWorkspace& heuristic_ws) {
   using detail::kClosed;
   using detail::kNoParent;
   const int cols = grid.cols();
   const double r = grid.resolution();
-  const std::size_t n_states = static_cast<std::size_t>(grid.cell_count()) * moves::kCount;
   const detail::GoalTest at_goal(goal, config.goal_tolerance, r);
-  const PaperHeuristic heuristic{goal, r, field.min_free_potential(), config.goal_tolerance};
   // Turns allowed by the pruning rule, and what each costs.
   const int max_delta = std::min(
       4, static_cast<int>(std::floor(config.max_steer_diff_deg / 45.0 + 1e-9)));
@@ -53,9 +119,15 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     return out;
   }
 
-  ws.g.assign(n_states, std::numeric_limits<double>::infinity());
-  ws.came_from.assign(n_states, kNoParent);
+  ws.begin(static_cast<std::size_t>(grid.cell_count()), moves::kCount);
   detail::OpenList open(ws.open);
+  const float* pot = potential.ptr<float>(0);  // continuous: created by the field
+  RelaxedCostToGo heuristic(grid, pot, field.min_free_potential(), at_goal, goal,
+                            config.goal_tolerance, start, heuristic_ws, limits);
+  const auto step_cost = [&](int nr, int nc, int dir2, int delta) {
+    return moves::length_cells(dir2) * r + config.steer_weight * delta +
+           static_cast<double>(pot[static_cast<std::size_t>(nr) * cols + nc]);
+  };
 
   // Relaxes the move from cell (row, col) along dir2, having arrived with heading `from_dir`
   // (kNoParent at the start, where the turn is free).
@@ -64,14 +136,17 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     if (delta > max_delta || !moves::can_move(grid, row, col, dir2)) return;
     const int nr = row + moves::kRow[dir2];
     const int nc = col + moves::kCol[dir2];
-    const auto ns = static_cast<std::uint32_t>((nr * cols + nc) * moves::kCount + dir2);
+    const auto cell = static_cast<std::uint32_t>(nr * cols + nc);
+    const auto ns = cell * moves::kCount + static_cast<std::uint32_t>(dir2);
+    ws.touch(cell);
     if (ws.came_from[ns] & kClosed) return;
-    const double ng = g + moves::length_cells(dir2) * r + config.steer_weight * delta +
-                      static_cast<double>(potential.at<float>(nr, nc));
+    const double ng = g + step_cost(nr, nc, dir2, delta);
     if (ng < ws.g[ns]) {
-      ws.g[ns] = ng;
+      ws.g[ns] = static_cast<float>(ng);
       ws.came_from[ns] = static_cast<std::uint8_t>(from_dir);
-      open.push({ng + heuristic(nr, nc), ng, ns});
+      const double h = heuristic(cell);
+      if (h == std::numeric_limits<double>::infinity()) return;  // the goal is not reachable
+      open.push({static_cast<float>(ng + h), static_cast<float>(ng), ns});
     }
   };
 
@@ -92,8 +167,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     const int col = cell % cols;
     if (at_goal(row, col)) {
       out.status = Status::Success;
-      out.cost = ws.g[s];
-      // Walk back: the state's cell, then the cell it came from, until the start.
+      // Walk back: the state's cell, then the cell it came from, until the start; the cost is
+      // summed again in double on the way (g is kept in float).
       std::uint32_t state = s;
       for (;;) {
         const int d = static_cast<int>(state % moves::kCount);
@@ -102,6 +177,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
         out.path.push_back(here);
         const Cell prev{here.row - moves::kRow[d], here.col - moves::kCol[d]};
         const int prev_dir = ws.came_from[state] & ~kClosed;
+        out.cost += step_cost(here.row, here.col, d,
+                              prev_dir == kNoParent ? 0 : moves::heading_delta(prev_dir, d));
         if (prev_dir == kNoParent) {
           out.path.push_back(prev);
           break;
@@ -118,7 +195,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
       return out;
     }
     ws.came_from[s] |= kClosed;
-    for (int dir2 = 0; dir2 < moves::kCount; ++dir2) relax(row, col, node.g, dir, dir2);
+    const double g = ws.g[s];
+    for (int dir2 = 0; dir2 < moves::kCount; ++dir2) relax(row, col, g, dir, dir2);
   }
   out.status = Status::NoPath;
   out.message = "goal is not reachable from start under the steering limit of " +

@@ -30,9 +30,8 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
   const auto t0 = std::chrono::steady_clock::now();
   // Built for every profile: the paper search pays it, and clearance metrics read it.
   field_ = SafetyField(grid_, config_.alpha, config_.eps);
-  footprint_ = std::make_unique<FootprintChecker>(grid_, field_, config_.vehicle,
-                                                  config_.kinematic.footprint_margin);
   if (config_.profile == Profile::Kinematic) {
+    footprint();
     // Coarse blocks of about half a metre: fine enough for a truck-sized body.
     const int block = std::max(1, static_cast<int>(std::lround(0.5 / grid_.resolution())));
     // Every point of the body, the rear axle centre included, lies at least this far inside it.
@@ -43,6 +42,15 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
                                             inradius + config_.kinematic.footprint_margin, inradius);
   }
   field_time_s_ = seconds_since(t0);
+}
+
+const FootprintChecker& Planner::footprint() const {
+  // Its per-row obstacle counts cost 4 bytes a cell: the grid profiles build it only if asked.
+  std::call_once(footprint_once_, [this] {
+    footprint_ = std::make_unique<FootprintChecker>(grid_, field_, config_.vehicle,
+                                                    config_.kinematic.footprint_margin);
+  });
+  return *footprint_;
 }
 
 SearchLimits Planner::limits_from_now() const {
@@ -73,17 +81,17 @@ PlanResult Planner::plan_poses(const Pose& start, const Pose& goal) const {
   if (config_.profile != Profile::Kinematic) return plan(start_cell, goal_cell);
   check_endpoint(start_cell, "start");
   check_endpoint(goal_cell, "goal");
-  if (footprint_->collides(start))
+  if (footprint().collides(start))
     throw Occupied("start pose: the vehicle footprint (grown by footprint_margin) covers an "
                    "obstacle or leaves the map");
-  if (footprint_->collides(goal))
+  if (footprint().collides(goal))
     throw Occupied("goal pose: the vehicle footprint (grown by footprint_margin) covers an "
                    "obstacle or leaves the map");
   const auto t0 = std::chrono::steady_clock::now();
   KinematicOutcome outcome;
   {
     const std::lock_guard<std::mutex> lock(workspace_mutex_);
-    outcome = kinematic_search(grid_, *footprint_, obstacle_heuristic_, config_, start, goal,
+    outcome = kinematic_search(grid_, footprint(), obstacle_heuristic_, config_, start, goal,
                                limits_from_now());
   }
   PlanResult result;
@@ -137,7 +145,8 @@ PlanResult Planner::plan(Cell start, Cell goal) const {
     const std::lock_guard<std::mutex> lock(workspace_mutex_);
     outcome = config_.profile == Profile::AStar
                   ? grid_astar(grid_, start, goal, config_.goal_tolerance, limits, workspace_)
-                  : paper_search(grid_, field_, config_, start, goal, limits, workspace_);
+                  : paper_search(grid_, field_, config_, start, goal, limits, workspace_,
+                                 heuristic_workspace_);
   }
   return finish(std::move(outcome), t0);
 }

@@ -19,10 +19,10 @@ SearchOutcome run(const TextMap& map, Cell s, Cell g, PlannerConfig config = {},
                   double r = 0.1) {
   const GridView view = map.view(r);
   const SafetyField field(view, config.alpha, config.eps);
-  SearchWorkspace ws;
+  SearchWorkspace ws, heuristic_ws;
   SearchLimits limits;
   limits.max_expansions = config.max_expansions;
-  return paper_search(view, field, config, s, g, limits, ws);
+  return paper_search(view, field, config, s, g, limits, ws, heuristic_ws);
 }
 
 /// Independent check: plain Dijkstra over (cell, heading) with the paper's rules written out

@@ -33,8 +33,8 @@ class Planner {
   const GridView& grid() const noexcept { return grid_; }
   const PlannerConfig& config() const noexcept { return config_; }
   const SafetyField& field() const noexcept { return field_; }
-  /// The footprint checker of the kinematic profile (built for every profile).
-  const FootprintChecker& footprint() const noexcept { return *footprint_; }
+  /// The footprint checker of the vehicle (built on first use for the grid profiles).
+  const FootprintChecker& footprint() const;
   double field_time_s() const noexcept { return field_time_s_; }
 
  private:
@@ -49,7 +49,9 @@ class Planner {
   double field_time_s_ = 0.0;
   mutable std::mutex workspace_mutex_;
   mutable SearchWorkspace workspace_;
-  std::unique_ptr<FootprintChecker> footprint_;   // points into grid_ and field_
+  mutable SearchWorkspace heuristic_workspace_;
+  mutable std::once_flag footprint_once_;
+  mutable std::unique_ptr<FootprintChecker> footprint_;  // points into grid_ and field_
   mutable ObstacleHeuristic obstacle_heuristic_;  // cached per goal, guarded by the mutex
 };
 

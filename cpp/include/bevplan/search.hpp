@@ -3,6 +3,7 @@
 // can be tested alone; the Planner validates input and owns the reusable buffers.
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,16 +29,36 @@ struct SearchOutcome {
   std::int64_t expansions = 0;
 };
 
-/// Buffers reused across queries (one allocation per planner, grown on demand).
+/// Buffers reused across queries (one allocation per planner). A query does not clear them:
+/// each cell carries the number of the query that last touched it, and a cell from an older
+/// query reads as unvisited, so the work per query follows the states it reaches, not the map.
 struct SearchWorkspace {
-  std::vector<double> g;
+  std::vector<float> g;                 ///< best cost so far per state (float: 4 bytes a state)
   std::vector<std::uint8_t> came_from;  ///< direction of the move into a state; flags in high bits
+  std::vector<std::uint16_t> stamp;     ///< per cell: the query that last touched its states
+  std::uint16_t query = 0;
   struct Node {
-    double f;
-    double g;
+    float f;
+    float g;
     std::uint32_t state;
   };
   std::vector<Node> open;
+
+  /// Sizes the buffers for `cells` cells of `states_per_cell` states and starts a new query.
+  void begin(std::size_t cells, int states_per_cell);
+  /// Makes the states of `cell` current for this query (unvisited if last touched earlier).
+  void touch(std::size_t cell) {
+    if (stamp[cell] == query) return;
+    stamp[cell] = query;
+    const std::size_t first = cell * static_cast<std::size_t>(per_cell_);
+    for (int i = 0; i < per_cell_; ++i) {
+      g[first + i] = std::numeric_limits<float>::infinity();
+      came_from[first + i] = 8;  // detail::kNoParent
+    }
+  }
+
+ private:
+  int per_cell_ = 1;
 };
 
 /// 8-connected A* without corner cutting; step cost = step length in metres.
@@ -45,8 +66,10 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
                          const SearchLimits& limits, SearchWorkspace& ws);
 
 /// The paper's search over (row, col, heading) with steering penalty, pruning and potential.
+/// `heuristic_ws` holds the lazily computed relaxed cost-to-go (its own buffers).
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
-                           const SearchLimits& limits, SearchWorkspace& ws);
+                           const SearchLimits& limits, SearchWorkspace& ws,
+                           SearchWorkspace& heuristic_ws);
 
 }  // namespace bevplan
