@@ -13,6 +13,7 @@ project(bevplan VERSION ${BEVPLAN_VERSION} LANGUAGES CXX)
 
 option(BEVPLAN_BUILD_PYTHON "Build the pybind11 module bevplan._core" OFF)
 option(BEVPLAN_BUILD_TESTS "Build the C++ tests (gtest) and register them with ctest" OFF)
+option(BEVPLAN_BUILD_BENCHMARKS "Build the C++ benchmarks in benchmarks/cpp" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -72,6 +73,11 @@ if(BEVPLAN_BUILD_PYTHON)
   target_link_libraries(_core PRIVATE bevplan::bevplan)
   target_compile_definitions(_core PRIVATE BEVPLAN_VERSION="${PROJECT_VERSION}")
   install(TARGETS _core LIBRARY DESTINATION bevplan COMPONENT python)
+endif()
+
+if(BEVPLAN_BUILD_BENCHMARKS)
+  add_executable(field_bench benchmarks/cpp/field_bench.cpp)
+  target_link_libraries(field_bench PRIVATE bevplan::bevplan)
 endif()
 
 if(BEVPLAN_BUILD_TESTS)

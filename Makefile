@@ -43,8 +43,11 @@ test-python: install
 
 test: test-cpp test-python
 
+## Benchmarks against peers (installs the bench extra: pyastar2d, tcod, scikit-image, OpenCV).
 bench: install
+	$(PY) -m pip install -q --no-build-isolation ".[test,bench]"
 	$(PY) benchmarks/stage_timing.py
+	$(PY) benchmarks/peers.py --out out/bench/peers.md
 
 clean:
 	rm -rf build out $(VENV)

@@ -19,10 +19,11 @@ namespace {
 /// forward search expands a narrow band round the best path instead of the whole road.
 class RelaxedCostToGo {
  public:
-  RelaxedCostToGo(const GridView& grid, const float* potential, double min_potential,
+  RelaxedCostToGo(const GridView& grid, const SafetyField& field,
                   const detail::GoalTest& at_goal, Cell goal, double goal_tolerance, Cell start,
                   SearchWorkspace& ws, const SearchLimits& limits)
-      : grid_(grid), pot_(potential), min_pot_(min_potential), r_(grid.resolution()),
+      : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
+        min_pot_(field.min_free_potential()), r_(grid.resolution()),
         start_(start), ws_(ws), open_(ws.open), limits_(limits) {
     ws_.begin(static_cast<std::size_t>(grid.cell_count()), 1);
     // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
@@ -67,7 +68,7 @@ class RelaxedCostToGo {
     }
     const int cols = grid_.cols();
     const int row = static_cast<int>(b / cols), col = static_cast<int>(b % cols);
-    const double enter_b = pot_[b];
+    const double enter_b = field_.potential_of(dist_[b]);
     for (int dir = 0; dir < moves::kCount; ++dir) {
       // The forward move a -> b along dir, seen from b.
       const int ar = row - moves::kRow[dir], ac = col - moves::kCol[dir];
@@ -85,7 +86,8 @@ class RelaxedCostToGo {
   }
 
   const GridView& grid_;
-  const float* pot_;
+  const SafetyField& field_;
+  const float* dist_;  // continuous: created by the field
   double min_pot_, r_;
   Cell start_;
   SearchWorkspace& ws_;
@@ -109,7 +111,6 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   // Turns allowed by the pruning rule, and what each costs.
   const int max_delta = std::min(
       4, static_cast<int>(std::floor(config.max_steer_diff_deg / 45.0 + 1e-9)));
-  const cv::Mat& potential = field.potential();
 
   SearchOutcome out;
   detail::LimitCheck limit(limits);
@@ -121,12 +122,12 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
 
   ws.begin(static_cast<std::size_t>(grid.cell_count()), moves::kCount);
   detail::OpenList open(ws.open);
-  const float* pot = potential.ptr<float>(0);  // continuous: created by the field
-  RelaxedCostToGo heuristic(grid, pot, field.min_free_potential(), at_goal, goal,
-                            config.goal_tolerance, start, heuristic_ws, limits);
+  const float* dist = field.distance().ptr<float>(0);  // continuous: created by the field
+  RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start,
+                            heuristic_ws, limits);
   const auto step_cost = [&](int nr, int nc, int dir2, int delta) {
     return moves::length_cells(dir2) * r + config.steer_weight * delta +
-           static_cast<double>(pot[static_cast<std::size_t>(nr) * cols + nc]);
+           static_cast<double>(field.potential_of(dist[static_cast<std::size_t>(nr) * cols + nc]));
   };
 
   // Relaxes the move from cell (row, col) along dir2, having arrived with heading `from_dir`

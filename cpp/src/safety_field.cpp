@@ -24,20 +24,21 @@ cv::Mat distance_to_obstacles(const GridView& grid) {
 }
 
 SafetyField::SafetyField(const GridView& grid, double alpha, double eps)
-    : distance_(distance_to_obstacles(grid)) {
-  potential_.create(distance_.size(), CV_32F);
-  const double r = grid.resolution();
+    : distance_(distance_to_obstacles(grid)), alpha_(alpha), eps_(eps),
+      resolution_(grid.resolution()) {
   double dmax = 0.0;
-  for (int row = 0; row < distance_.rows; ++row) {
-    const float* d = distance_.ptr<float>(row);
-    float* p = potential_.ptr<float>(row);
-    for (int col = 0; col < distance_.cols; ++col) {
-      // alpha / (inf + eps) is 0: an obstacle-free map has no potential.
-      p[col] = static_cast<float>(alpha / (static_cast<double>(d[col]) * r + eps));
-      if (d[col] > dmax) dmax = d[col];
-    }
-  }
-  min_free_potential_ = alpha / (dmax * r + eps);
+  cv::minMaxLoc(distance_, nullptr, &dmax);
+  min_free_potential_ = alpha / (dmax * resolution_ + eps);  // 0 on an obstacle-free map
+}
+
+const cv::Mat& SafetyField::potential() const {
+  std::call_once(lazy_->once, [this] {
+    // alpha / (d * r + eps) with OpenCV's vectorised arithmetic; alpha / inf is 0.
+    cv::Mat& p = lazy_->potential;
+    distance_.convertTo(p, CV_32F, resolution_, eps_);
+    cv::divide(alpha_, p, p, CV_32F);
+  });
+  return lazy_->potential;
 }
 
 }  // namespace bevplan

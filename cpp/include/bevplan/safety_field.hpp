@@ -1,6 +1,8 @@
 #pragma once
 // The paper's safety potential field: Euclidean distance to the nearest obstacle (OpenCV's exact
 // EDT) and the potential alpha / (d * resolution + eps) derived from it.
+#include <memory>
+#include <mutex>
 #include <opencv2/core.hpp>
 
 #include "bevplan/grid_view.hpp"
@@ -16,17 +18,28 @@ class SafetyField {
 
   /// Distance in cells to the nearest obstacle cell centre (0 on obstacles), CV_32F.
   const cv::Mat& distance() const noexcept { return distance_; }
-  /// Potential alpha / (d * r + eps) per cell, CV_32F (alpha / eps on obstacles).
-  const cv::Mat& potential() const noexcept { return potential_; }
+  /// Potential alpha / (d * r + eps) per cell, CV_32F (alpha / eps on obstacles). Made on the
+  /// first call (for plots): the searches compute it from the distance as they go, which costs
+  /// less than a second map-sized buffer.
+  const cv::Mat& potential() const;
   float distance_at(int row, int col) const { return distance_.at<float>(row, col); }
-  float potential_at(int row, int col) const { return potential_.at<float>(row, col); }
+  /// The potential of a cell at distance `d` cells, as float (the map's precision).
+  float potential_of(float d) const {
+    return static_cast<float>(alpha_ / (static_cast<double>(d) * resolution_ + eps_));
+  }
+  float potential_at(int row, int col) const { return potential_of(distance_at(row, col)); }
   /// The smallest potential of any free cell: a lower bound on the potential paid per step.
   double min_free_potential() const noexcept { return min_free_potential_; }
 
  private:
   cv::Mat distance_;
-  cv::Mat potential_;
+  double alpha_ = 1.0, eps_ = 1.0, resolution_ = 1.0;
   double min_free_potential_ = 0.0;
+  struct Lazy {
+    std::once_flag once;
+    cv::Mat potential;
+  };
+  std::shared_ptr<Lazy> lazy_ = std::make_shared<Lazy>();
 };
 
 /// Distance transform alone (cells), as used by SafetyField.
