@@ -14,6 +14,12 @@ project(bevplan VERSION ${BEVPLAN_VERSION} LANGUAGES CXX)
 option(BEVPLAN_BUILD_PYTHON "Build the pybind11 module bevplan._core" OFF)
 option(BEVPLAN_BUILD_TESTS "Build the C++ tests (gtest) and register them with ctest" OFF)
 option(BEVPLAN_BUILD_BENCHMARKS "Build the C++ benchmarks in benchmarks/cpp" OFF)
+option(BEVPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(BEVPLAN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

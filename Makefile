@@ -8,7 +8,7 @@ CPP_BUILD := build/cpp
 JOBS ?= 2
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all demo test test-cpp test-python install system-deps bench clean
+.PHONY: all demo test test-cpp test-python install system-deps bench sanitize stress clean
 
 all: test
 
@@ -48,6 +48,22 @@ bench: install
 	$(PY) -m pip install -q --no-build-isolation ".[test,bench]"
 	$(PY) benchmarks/stage_timing.py
 	$(PY) benchmarks/peers.py --out out/bench/peers.md
+
+## The C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer, then valgrind memcheck.
+sanitize: system-deps
+	@command -v valgrind >/dev/null || { $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends valgrind; }
+	cmake -S . -B build/sanitize -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+	cmake --build build/sanitize -j $(JOBS)
+	cd build/sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+	cmake --build $(CPP_BUILD) -j $(JOBS) 2>/dev/null || $(MAKE) test-cpp
+	for t in $(CPP_BUILD)/tests/cpp/test_*; do \
+	  BEVPLAN_SWEEP_COUNT=20 valgrind --quiet --error-exitcode=1 --leak-check=full $$t --gtest_brief=1 || exit 1; done
+
+## Long runs: the seeded C++ sweep, many property cases, 100,000 plans with memory watched.
+stress: install test-cpp
+	BEVPLAN_SWEEP_COUNT=20000 $(CPP_BUILD)/tests/cpp/test_random_sweep --gtest_brief=1
+	BEVPLAN_HYPOTHESIS_EXAMPLES=2000 $(PY) -m pytest -q tests/python/test_properties.py
+	$(PY) benchmarks/stress.py --queries 100000
 
 clean:
 	rm -rf build out $(VENV)

@@ -92,6 +92,7 @@ py::array field_view(const cv::Mat& mat, const py::object& owner) {
 PYBIND11_MODULE(_core, m) {
   m.doc() = "bevplan C++ core: safety field and grid searches (private; use the bevplan package)";
   m.attr("__version__") = BEVPLAN_VERSION;
+  m.attr("MAX_CELLS") = bevplan::kMaxCells;
 
   // Exceptions: the base is registered first so that the more specific ones win.
   auto& invalid_input =

@@ -64,6 +64,9 @@ def as_grid(grid: ArrayLike) -> NDArray[np.uint8]:
         raise InvalidMapError(f"grid must have dtype bool or uint8, got {array.dtype}")
     if array.size == 0:
         raise InvalidMapError(f"grid is empty: shape {array.shape}")
+    if array.size > _core.MAX_CELLS:
+        raise InvalidMapError(f"grid of {array.shape[0]} x {array.shape[1]} cells exceeds the "
+                              f"limit of {_core.MAX_CELLS} cells")
     if array.strides[1] != 1 or array.strides[0] < array.shape[1]:
         array = np.ascontiguousarray(array)
     return array

@@ -73,5 +73,5 @@ TEST(GridView, RejectsBadGeometry) {
   EXPECT_THROW(GridView(cells.data(), 2, 3, -0.1), bevplan::InvalidMap);
   EXPECT_THROW(GridView(cells.data(), 2, 3, std::nan("")), bevplan::InvalidMap);
   EXPECT_THROW(GridView(cells.data(), 2, 3, 0.1, 2), bevplan::InvalidMap);
-  EXPECT_THROW(GridView(cells.data(), 1 << 15, 1 << 15, 0.1), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells.data(), 1 << 14, 1 << 14, 0.1), bevplan::InvalidMap);
 }

@@ -25,6 +25,12 @@ def test_bad_grids(grid: object, problem: str) -> None:
         bevplan.plan(grid, (0, 0), (1, 1))
 
 
+def test_absurd_sizes_are_refused_before_any_allocation() -> None:
+    huge = np.broadcast_to(np.zeros(1, dtype=bool), (20000, 20000))  # no memory behind it
+    with pytest.raises(InvalidMapError, match="exceeds the limit"):
+        bevplan.plan(huge, (0, 0), (1, 1))
+
+
 def test_core_refuses_a_strided_grid_the_package_copies_it() -> None:
     strided = np.zeros((10, 24), dtype=bool)[:, ::2]
     with pytest.raises(InvalidMapError, match="contiguous"):

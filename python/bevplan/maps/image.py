@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
-from PIL import Image, UnidentifiedImageError
+from PIL import Image
 
 from .grid_map import GridMap, MapFormatError
 
@@ -40,8 +40,8 @@ def read_image(path: Path, referenced_from: Path | None = None) -> NDArray[np.ui
             return (rgb.sum(axis=2) // 3).astype(np.uint8)
     except MapFormatError:
         raise
-    except (UnidentifiedImageError, OSError, ValueError, SyntaxError) as exc:
-        raise MapFormatError(path, f"unreadable image{where}: {exc}") from exc
+    except Exception as exc:  # decoders raise many kinds on corrupt bytes; all mean "unreadable"
+        raise MapFormatError(path, f"unreadable image{where}: {type(exc).__name__}: {exc}") from exc
 
 
 def read_plain_image(path: str | Path, resolution: float | None, threshold: int = 128,

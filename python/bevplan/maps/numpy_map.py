@@ -22,8 +22,8 @@ def read_npy(path: str | Path, resolution: float | None,
         array = np.load(path, allow_pickle=False)
     except FileNotFoundError:
         raise MapFormatError(path, "file not found") from None
-    except (OSError, ValueError, EOFError) as exc:
-        raise MapFormatError(path, f"not a readable .npy array: {exc}") from exc
+    except Exception as exc:  # numpy's header parser raises many kinds on corrupt bytes
+        raise MapFormatError(path, f"not a readable .npy array: {type(exc).__name__}: {exc}") from exc
     if not isinstance(array, np.ndarray):
         raise MapFormatError(path, "expected a single array, got an archive")
     if array.ndim != 2 or array.size == 0:
