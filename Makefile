@@ -56,7 +56,8 @@ sanitize: system-deps
 	cmake --build build/sanitize -j $(JOBS)
 	cd build/sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 	cmake --build $(CPP_BUILD) -j $(JOBS) 2>/dev/null || $(MAKE) test-cpp
-	for t in $(CPP_BUILD)/tests/cpp/test_*; do \
+	for t in $$(find $(CPP_BUILD)/tests/cpp -maxdepth 1 -type f -executable -name 'test_*'); do \
+	  echo "valgrind $$t"; \
 	  BEVPLAN_SWEEP_COUNT=20 valgrind --quiet --error-exitcode=1 --leak-check=full $$t --gtest_brief=1 || exit 1; done
 
 ## Long runs: the seeded C++ sweep, many property cases, 100,000 plans with memory watched.

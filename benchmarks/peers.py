@@ -164,7 +164,7 @@ def section_field(repeats: int) -> list[str]:
                      f"{1e3 * sp:.0f} | **{sp / ours:.1f}x** |")
         print(lines[-1], flush=True)
     return lines + ["", "bevplan's field time is measured in C++ around the whole field build: "
-                        "free mask, exact EDT and the potential.", ""]
+                        "free mask and exact EDT; the potential is computed from it as the searches go.", ""]
 
 
 def section_kinematic(count: int) -> list[str]:

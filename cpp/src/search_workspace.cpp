@@ -9,8 +9,8 @@ void SearchWorkspace::begin(std::size_t cells, int states_per_cell) {
   if (stamp.size() != cells || per_cell_ != states_per_cell) {
     // First use, or another search shape: allocate once and mark every cell stale.
     per_cell_ = states_per_cell;
-    g.assign(states, 0.0f);
-    came_from.assign(states, 0);
+    g.reset(new float[states]);  // default-initialised: untouched pages are never faulted in
+    came_from.reset(new std::uint8_t[states]);
     stamp.assign(cells, 0);
     query = 0;
   }

@@ -83,3 +83,30 @@ def test_threads_give_the_serial_results(case) -> None:
     for r in results:
         assert r.status == serial.status and r.cost == serial.cost
         np.testing.assert_array_equal(r.cells, serial.cells)
+
+
+@settings(max_examples=max(8, EXAMPLES // 4), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), rocks=st.integers(0, 12), reverse=st.booleans())
+def test_kinematic_successes_pass_every_drivability_check(seed, rocks, reverse) -> None:
+    from test_kinematic import drivability_problems
+
+    rng = np.random.default_rng(seed)
+    grid = np.zeros((300, 300), dtype=bool)  # 60 m x 60 m at 0.2 m
+    for _ in range(rocks):
+        r, c = rng.integers(0, 300, size=2)
+        half = rng.integers(5, 25)
+        grid[max(r - half, 0):r + half, max(c - half, 0):c + half] = True
+    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=0.5,
+                           kinematic=bevplan.KinematicConfig(allow_reverse=reverse))
+    planner = bevplan.Planner(grid, config)
+    poses = rng.uniform([12, 12, -np.pi], [48, 48, np.pi], size=(40, 3))
+    free = poses[~planner.footprint_collides(poses)]
+    if len(free) < 2:
+        return
+    start, goal = tuple(free[0]), tuple(free[1])
+    plan = planner.plan_pose(start, goal)
+    if plan.ok:
+        assert drivability_problems(planner, plan, start, goal) == []
+    else:
+        assert plan.status in (Status.NO_PATH, Status.TIMEOUT) and plan.message

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,11 @@ struct SearchOutcome {
 /// each cell carries the number of the query that last touched it, and a cell from an older
 /// query reads as unvisited, so the work per query follows the states it reaches, not the map.
 struct SearchWorkspace {
-  std::vector<float> g;                 ///< best cost so far per state (float: 4 bytes a state)
-  std::vector<std::uint8_t> came_from;  ///< direction of the move into a state; flags in high bits
-  std::vector<std::uint16_t> stamp;     ///< per cell: the query that last touched its states
+  // g and came_from are left uninitialised (touch() sets a cell's states before first use), so
+  // their pages cost nothing until a search reaches them.
+  std::unique_ptr<float[]> g;                 ///< best cost so far per state (float: 4 bytes)
+  std::unique_ptr<std::uint8_t[]> came_from;  ///< move into a state; flags in the high bits
+  std::vector<std::uint16_t> stamp;           ///< per cell: the query that last touched it
   std::uint16_t query = 0;
   struct Node {
     float f;
