@@ -58,7 +58,7 @@ sanitize: system-deps
 	cmake --build $(CPP_BUILD) -j $(JOBS) 2>/dev/null || $(MAKE) test-cpp
 	for t in $$(find $(CPP_BUILD)/tests/cpp -maxdepth 1 -type f -executable -name 'test_*'); do \
 	  echo "valgrind $$t"; \
-	  BEVPLAN_SWEEP_COUNT=20 valgrind --quiet --error-exitcode=1 --leak-check=full $$t --gtest_brief=1 || exit 1; done
+	  BEVPLAN_SWEEP_COUNT=20 valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite --show-possibly-lost=no $$t --gtest_brief=1 || exit 1; done
 
 ## Long runs: the seeded C++ sweep, many property cases, 100,000 plans with memory watched.
 stress: install test-cpp

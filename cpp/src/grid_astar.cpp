@@ -24,13 +24,13 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
   };
 
   ws.begin(n, 1);
-  detail::OpenList open(ws.open);
+  detail::OpenList open(ws);
 
   SearchOutcome out;
   const auto start_index = static_cast<std::uint32_t>(start.row * cols + start.col);
   ws.touch(start_index);
   ws.g[start_index] = 0.0f;
-  open.push({static_cast<float>(heuristic(start.row, start.col)), 0.0f, start_index});
+  open.push(heuristic(start.row, start.col), start_index);
   detail::LimitCheck limit(limits);
 
   while (!open.empty()) {
@@ -70,7 +70,7 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
       if (ng < ws.g[ns]) {
         ws.g[ns] = static_cast<float>(ng);
         ws.came_from[ns] = static_cast<std::uint8_t>(dir);
-        open.push({static_cast<float>(ng + heuristic(nr, nc)), static_cast<float>(ng), ns});
+        open.push(ng + heuristic(nr, nc), ns);
       }
     }
   }

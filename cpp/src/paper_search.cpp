@@ -24,7 +24,7 @@ class RelaxedCostToGo {
                   SearchWorkspace& ws, const SearchLimits& limits)
       : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
         min_pot_(field.min_free_potential()), r_(grid.resolution()),
-        start_(start), ws_(ws), open_(ws.open), limits_(limits) {
+        start_(start), ws_(ws), open_(ws), limits_(limits) {
     ws_.begin(static_cast<std::size_t>(grid.cell_count()), 1);
     // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
     const int reach = static_cast<int>(std::ceil(goal_tolerance / r_));
@@ -34,7 +34,7 @@ class RelaxedCostToGo {
         const auto cell = static_cast<std::uint32_t>(row * grid.cols() + col);
         ws_.touch(cell);
         ws_.g[cell] = 0.0f;
-        open_.push({static_cast<float>(towards_start(row, col)), 0.0f, cell});
+        open_.push(towards_start(row, col), cell);
       }
   }
 
@@ -80,7 +80,7 @@ class RelaxedCostToGo {
       const double ng = static_cast<double>(ws_.g[b]) + moves::length_cells(dir) * r_ + enter_b;
       if (ng < ws_.g[a]) {
         ws_.g[a] = static_cast<float>(ng);
-        open_.push({static_cast<float>(ng + towards_start(ar, ac)), static_cast<float>(ng), a});
+        open_.push(ng + towards_start(ar, ac), a);
       }
     }
   }
@@ -121,7 +121,7 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   }
 
   ws.begin(static_cast<std::size_t>(grid.cell_count()), moves::kCount);
-  detail::OpenList open(ws.open);
+  detail::OpenList open(ws);
   const float* dist = field.distance().ptr<float>(0);  // continuous: created by the field
   RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start,
                             heuristic_ws, limits);
@@ -147,7 +147,7 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
       ws.came_from[ns] = static_cast<std::uint8_t>(from_dir);
       const double h = heuristic(cell);
       if (h == std::numeric_limits<double>::infinity()) return;  // the goal is not reachable
-      open.push({static_cast<float>(ng + h), static_cast<float>(ng), ns});
+      open.push(ng + h, ns);
     }
   };
 

@@ -13,31 +13,61 @@ namespace bevplan::detail {
 constexpr std::uint8_t kClosed = 0x80;   ///< came_from flag: the state was expanded
 constexpr std::uint8_t kNoParent = 8;    ///< came_from value: reached from the start / unset
 
-/// Binary min-heap on f over the workspace's node buffer; ties go to the larger g (deeper
-/// node), which reaches the goal with fewer expansions and keeps the order deterministic.
+/// Monotone priority queue on f for the grid searches: a radix heap (Ahuja, Mehlhorn, Orlin and
+/// Tarjan 1990) over f quantised to 2^-24 (6e-8 m). With a consistent heuristic the popped f
+/// never decreases, which is all a radix heap needs; it moves each node only O(log) times and
+/// touches memory in bucket order, which beats a binary heap's scattered sifting on big maps.
+/// Ties (one quantum) come out last-in first-out: the deepest node, which reaches the goal with
+/// fewer expansions; the order is deterministic. Quantising costs at most one quantum of
+/// optimality.
 class OpenList {
  public:
-  using Node = SearchWorkspace::Node;
-  explicit OpenList(std::vector<Node>& storage) : heap_(storage) { heap_.clear(); }
-  bool empty() const { return heap_.empty(); }
-  void push(const Node& node) {
-    heap_.push_back(node);
-    std::push_heap(heap_.begin(), heap_.end(), worse);
+  struct Node {
+    double f;
+    std::uint32_t state;
+  };
+  /// Uses (and empties) the workspace's buckets, so their memory is reused across queries.
+  explicit OpenList(SearchWorkspace& ws) : buckets_(ws.buckets) {
+    for (auto& b : buckets_) b.clear();
+  }
+  bool empty() const { return size_ == 0; }
+  void push(double f, std::uint32_t state) {
+    std::uint64_t key = static_cast<std::uint64_t>(f * kScale);
+    if (key < last_) key = last_;  // float rounding can undercut the last key by a hair
+    buckets_[bucket_of(key)].push_back({key, state});
+    ++size_;
   }
   Node pop() {
-    std::pop_heap(heap_.begin(), heap_.end(), worse);
-    const Node node = heap_.back();
-    heap_.pop_back();
-    return node;
+    if (buckets_[0].empty()) refill();
+    const Entry e = buckets_[0].back();
+    buckets_[0].pop_back();
+    --size_;
+    return Node{static_cast<double>(e.key) / kScale, e.state};
   }
 
  private:
-  static bool worse(const Node& a, const Node& b) {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.g != b.g) return a.g < b.g;
-    return a.state > b.state;
+  using Entry = SearchWorkspace::QueueEntry;
+  static constexpr double kScale = 16777216.0;  // 2^24
+  int bucket_of(std::uint64_t key) const {
+    return key == last_ ? 0 : 64 - __builtin_clzll(key ^ last_);
   }
-  std::vector<Node>& heap_;
+  /// Moves the smallest non-empty bucket down so that bucket 0 holds the minimum key.
+  void refill() {
+    int i = 1;
+    while (buckets_[i].empty()) ++i;
+    std::uint64_t smallest = buckets_[i].front().key;
+    for (const Entry& e : buckets_[i]) smallest = std::min(smallest, e.key);
+    last_ = smallest;
+    std::vector<Entry> moving;
+    moving.swap(buckets_[i]);
+    for (const Entry& e : moving) buckets_[bucket_of(e.key)].push_back(e);
+    moving.clear();
+    moving.swap(buckets_[i]);  // keep the capacity for the next refill
+  }
+
+  std::array<std::vector<Entry>, 65>& buckets_;
+  std::uint64_t last_ = 0;
+  std::size_t size_ = 0;
 };
 
 /// Goal reached: the goal cell itself, or any cell centre within `tolerance` metres of it.

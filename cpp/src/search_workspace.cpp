@@ -18,7 +18,7 @@ void SearchWorkspace::begin(std::size_t cells, int states_per_cell) {
     std::fill(stamp.begin(), stamp.end(), 0);
     query = 1;
   }
-  open.clear();
+  for (auto& bucket : buckets) bucket.clear();
 }
 
 }  // namespace bevplan

@@ -1,6 +1,7 @@
 #pragma once
 // The two grid searches behind the planner. Each is a free function over a borrowed grid so it
 // can be tested alone; the Planner validates input and owns the reusable buffers.
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <limits>
@@ -40,12 +41,12 @@ struct SearchWorkspace {
   std::unique_ptr<std::uint8_t[]> came_from;  ///< move into a state; flags in the high bits
   std::vector<std::uint16_t> stamp;           ///< per cell: the query that last touched it
   std::uint16_t query = 0;
-  struct Node {
-    float f;
-    float g;
+  /// The open list's storage: radix-heap buckets of (quantised f, state), kept across queries.
+  struct QueueEntry {
+    std::uint64_t key;
     std::uint32_t state;
   };
-  std::vector<Node> open;
+  std::array<std::vector<QueueEntry>, 65> buckets;
 
   /// Sizes the buffers for `cells` cells of `states_per_cell` states and starts a new query.
   void begin(std::size_t cells, int states_per_cell);
