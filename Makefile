@@ -46,6 +46,8 @@ test: test-cpp test-python
 ## Benchmarks against peers (installs the bench extra: pyastar2d, tcod, scikit-image, OpenCV).
 bench: install
 	$(PY) -m pip install -q --no-build-isolation ".[test,bench]"
+	cmake -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_BUILD_BENCHMARKS=ON >/dev/null
+	cmake --build $(CPP_BUILD) -j $(JOBS) --target field_bench
 	$(PY) benchmarks/stage_timing.py
 	$(PY) benchmarks/peers.py --out out/bench/peers.md
 

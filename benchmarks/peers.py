@@ -146,11 +146,23 @@ def section_paper(repeats: int) -> list[str]:
     return lines + [""]
 
 
+def section_field_cpp() -> list[str]:
+    """The same-library, same-buffer comparison, from benchmarks/cpp/field_bench.cpp."""
+    binary = REPO / "build" / "cpp" / "field_bench"
+    if not binary.exists():
+        return ["(build/cpp/field_bench not built: run `make bench`)", ""]
+    out = subprocess.run([str(binary)], capture_output=True, text=True, check=True).stdout
+    lines = ["### Safety field against OpenCV's `cv::distanceTransform`, same library and buffer (C++)",
+             "", *out.strip().splitlines(), ""]
+    print("\n".join(lines), flush=True)
+    return lines
+
+
 def section_field(repeats: int) -> list[str]:
     import cv2
     from scipy.ndimage import distance_transform_edt
 
-    lines = ["### Safety field against OpenCV's own `distanceTransform` and scipy's EDT", "",
+    lines = ["### Safety field from Python against pip's OpenCV (a newer build) and scipy's EDT", "",
              "| map | bevplan field (ms) | cv2.distanceTransform (ms) | ratio | scipy EDT (ms) | "
              "scipy / bevplan |", "|---|---|---|---|---|---|"]
     for size in (400, 1000, 2000, 4000):
@@ -185,18 +197,26 @@ def section_kinematic(count: int) -> list[str]:
 
 
 MEMORY_PROBE = """
-import json, resource, sys, time
+import json, sys, time
 import numpy as np
 import bevplan
 from bevplan import PlannerConfig
+
+def status_kb(key):
+    for line in open("/proc/self/status"):
+        if line.startswith(key):
+            return int(line.split()[1])
+
 grid = np.load(sys.argv[1])
 start, goal = tuple(map(int, sys.argv[2:4])), tuple(map(int, sys.argv[4:6]))
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # the map is loaded: plan only
+with open("/proc/self/clear_refs", "w") as f:
+    f.write("5")  # reset the peak resident set: measure the plan only
+before = status_kb("VmRSS")
 t0 = time.perf_counter()
 planner = bevplan.Planner(grid, PlannerConfig(resolution=0.1))
 plan = planner.plan(start, goal)
 total = time.perf_counter() - t0
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+peak = status_kb("VmHWM")
 print(json.dumps({"total": total, "bytes": (peak - before) * 1024, "ok": plan.ok}))
 """
 
@@ -260,7 +280,7 @@ def main() -> None:
               f"(`benchmarks/peers.py --repeats {args.repeats} --per-map {args.per_map}`), "
               f"{os.cpu_count()} cores", ""]
     lines = header + section_2d(args.repeats, args.per_map) + section_paper(args.repeats) \
-        + section_field(args.repeats) + section_kinematic(20) + section_scale(3) \
+        + section_field_cpp() + section_field(args.repeats) + section_kinematic(20) + section_scale(3) \
         + section_threads(40)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)

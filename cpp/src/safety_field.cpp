@@ -1,5 +1,6 @@
 #include "bevplan/safety_field.hpp"
 
+#include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
@@ -11,23 +12,31 @@ cv::Mat distance_to_obstacles(const GridView& grid) {
                       static_cast<std::size_t>(grid.row_stride()));
   cv::Mat free_space;
   cv::compare(cells, 0, free_space, cv::CMP_EQ);
-  cv::Mat distance;
-  if (cv::countNonZero(free_space) == static_cast<int>(grid.cell_count())) {
-    // No obstacle at all: OpenCV would report a large finite sentinel.
-    distance.create(grid.rows(), grid.cols(), CV_32F);
-    distance.setTo(std::numeric_limits<float>::infinity());
-    return distance;
-  }
   // OpenCV treats outside the image as free, as the paper's field does.
+  cv::Mat distance;
   cv::distanceTransform(free_space, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
   return distance;
 }
+
+namespace {
+
+/// Without any obstacle OpenCV reports a large finite sentinel; no real distance exceeds the
+/// map's diagonal.
+bool has_no_obstacle(double max_distance, const GridView& grid) {
+  return max_distance > std::hypot(grid.rows(), grid.cols()) + 1.0;
+}
+
+}  // namespace
 
 SafetyField::SafetyField(const GridView& grid, double alpha, double eps)
     : distance_(distance_to_obstacles(grid)), alpha_(alpha), eps_(eps),
       resolution_(grid.resolution()) {
   double dmax = 0.0;
   cv::minMaxLoc(distance_, nullptr, &dmax);
+  if (has_no_obstacle(dmax, grid)) {
+    distance_.setTo(std::numeric_limits<float>::infinity());
+    dmax = std::numeric_limits<double>::infinity();
+  }
   min_free_potential_ = alpha / (dmax * resolution_ + eps);  // 0 on an obstacle-free map
 }
 

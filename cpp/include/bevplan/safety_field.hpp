@@ -42,7 +42,8 @@ class SafetyField {
   std::shared_ptr<Lazy> lazy_ = std::make_shared<Lazy>();
 };
 
-/// Distance transform alone (cells), as used by SafetyField.
+/// OpenCV's exact EDT of the free space (cells); on a map without any obstacle it holds
+/// OpenCV's large sentinel, which SafetyField turns into +inf.
 cv::Mat distance_to_obstacles(const GridView& grid);
 
 }  // namespace bevplan
