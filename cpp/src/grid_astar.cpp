@@ -17,11 +17,13 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
   const auto n = static_cast<std::size_t>(grid.cell_count());
   const double r = grid.resolution();
   const detail::GoalTest at_goal(goal, goal_tolerance, r);
+  const bool tolerant = goal_tolerance > 0.0;
   const auto heuristic = [&](int row, int col) {
-    if (goal_tolerance > 0.0)
+    if (tolerant)
       return std::max(0.0, std::hypot(row - goal.row, col - goal.col) * r - goal_tolerance);
     return moves::octile(row - goal.row, col - goal.col) * r;
   };
+  const double step_m[2] = {r, M_SQRT2 * r};  // straight, diagonal
 
   ws.begin(n, 1);
   detail::OpenList open(ws);
@@ -59,14 +61,15 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
       return out;
     }
     ws.came_from[s] |= kClosed;
-    for (int dir = 0; dir < moves::kCount; ++dir) {
-      if (!moves::can_move(grid, row, col, dir)) continue;
+    const double g = ws.g[s];
+    for (unsigned mask = moves::free_moves(grid, row, col); mask != 0; mask &= mask - 1) {
+      const int dir = __builtin_ctz(mask);
       const int nr = row + moves::kRow[dir];
       const int nc = col + moves::kCol[dir];
       const auto ns = static_cast<std::uint32_t>(nr * cols + nc);
       ws.touch(ns);
       if (ws.came_from[ns] & kClosed) continue;
-      const double ng = static_cast<double>(ws.g[s]) + moves::length_cells(dir) * r;
+      const double ng = g + step_m[dir & 1];
       if (ng < ws.g[ns]) {
         ws.g[ns] = static_cast<float>(ng);
         ws.came_from[ns] = static_cast<std::uint8_t>(dir);

@@ -134,7 +134,7 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   // (kNoParent at the start, where the turn is free).
   const auto relax = [&](int row, int col, double g, int from_dir, int dir2) {
     const int delta = from_dir == kNoParent ? 0 : moves::heading_delta(from_dir, dir2);
-    if (delta > max_delta || !moves::can_move(grid, row, col, dir2)) return;
+    if (delta > max_delta) return;
     const int nr = row + moves::kRow[dir2];
     const int nc = col + moves::kCol[dir2];
     const auto cell = static_cast<std::uint32_t>(nr * cols + nc);
@@ -156,7 +156,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     out.status = Status::Timeout;
     return out;
   }
-  for (int dir2 = 0; dir2 < moves::kCount; ++dir2) relax(start.row, start.col, 0.0, kNoParent, dir2);
+  for (unsigned m = moves::free_moves(grid, start.row, start.col); m != 0; m &= m - 1)
+    relax(start.row, start.col, 0.0, kNoParent, __builtin_ctz(m));
 
   while (!open.empty()) {
     const auto node = open.pop();
@@ -197,7 +198,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     }
     ws.came_from[s] |= kClosed;
     const double g = ws.g[s];
-    for (int dir2 = 0; dir2 < moves::kCount; ++dir2) relax(row, col, g, dir, dir2);
+    for (unsigned m = moves::free_moves(grid, row, col); m != 0; m &= m - 1)
+      relax(row, col, g, dir, __builtin_ctz(m));
   }
   out.status = Status::NoPath;
   out.message = "goal is not reachable from start under the steering limit of " +
