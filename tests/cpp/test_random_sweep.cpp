@@ -1,6 +1,7 @@
 // A seeded sweep over random maps, sizes, resolutions and queries for every grid profile; its
-// count and seed come from BEVPLAN_SWEEP_COUNT / BEVPLAN_SWEEP_SEED so that `make test` runs a
-// short batch and `make stress` a long one. Every success must be a valid path, every failure a
+// count, seed and largest side come from BEVPLAN_SWEEP_COUNT / BEVPLAN_SWEEP_SEED /
+// BEVPLAN_SWEEP_MAX_SIDE on the command line, so that `make test` runs a short batch and
+// `make stress` a long one. Every success must be a valid path, every failure a
 // status with a reason, and a path must exist exactly when a breadth-first search over the same
 // moves (for `paper`: the same (row, col, heading) states with its pruning) reaches the goal.
 #include <gtest/gtest.h>
@@ -52,10 +53,13 @@ bool reachable(const GridView& grid, Cell s, Cell g, bool headings, double max_s
 
 TEST(RandomSweep, GridProfilesAreValidAndCompleteExactlyWhenReachable) {
   const long count = env_or("BEVPLAN_SWEEP_COUNT", 300);
+  const long max_side = env_or("BEVPLAN_SWEEP_MAX_SIDE", 40);
   std::mt19937 rng(static_cast<unsigned>(env_or("BEVPLAN_SWEEP_SEED", 2026)));
   long successes = 0;
   for (long trial = 0; trial < count; ++trial) {
-    const int rows = 1 + static_cast<int>(rng() % 40), cols = 1 + static_cast<int>(rng() % 40);
+    // Mostly small maps, some up to max_side.
+    const long side = (trial % 10 == 0) ? max_side : std::min<long>(max_side, 40);
+    const int rows = 1 + static_cast<int>(rng() % side), cols = 1 + static_cast<int>(rng() % side);
     const double density = (rng() % 61) / 100.0;
     const double resolution = 0.05 + (rng() % 100) / 100.0;
     std::vector<std::uint8_t> cells(static_cast<std::size_t>(rows) * cols);

@@ -12,12 +12,13 @@ import bevplan
 from bevplan import PlannerConfig, Status
 
 EXAMPLES = int(os.environ.get("BEVPLAN_HYPOTHESIS_EXAMPLES", "60"))
+MAX_SIDE = int(os.environ.get("BEVPLAN_HYPOTHESIS_MAX_SIDE", "60"))
 SETTINGS = settings(max_examples=EXAMPLES, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 
 @st.composite
-def maps(draw, max_side: int = 60):
+def maps(draw, max_side: int = MAX_SIDE):
     rows = draw(st.integers(1, max_side))
     cols = draw(st.integers(1, max_side))
     density = draw(st.floats(0.0, 0.6))
