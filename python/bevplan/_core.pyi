@@ -22,6 +22,38 @@ class Status(enum.Enum):
 class Profile(enum.Enum):
     ASTAR = 0
     PAPER = 1
+    KINEMATIC = 2
+
+class VehicleConfig:
+    length: float
+    width: float
+    wheelbase: float
+    rear_overhang: float
+    max_steer_deg: float
+    def __init__(self) -> None: ...
+    def min_turning_radius(self) -> float: ...
+    def validate(self) -> None: ...
+
+class KinematicConfig:
+    heading_bins: int
+    steering_samples: int
+    steer_fraction: float
+    step_length: float
+    allow_reverse: bool
+    reverse_penalty: float
+    gear_switch_penalty: float
+    min_segment_length: float
+    steer_penalty: float
+    steer_change_penalty: float
+    safety_weight: float
+    footprint_margin: float
+    goal_position_tolerance: float
+    goal_heading_tolerance_deg: float
+    heuristic_weight: float
+    analytic_max_length: float
+    collision_step: float
+    def __init__(self) -> None: ...
+    def validate(self) -> None: ...
 
 class PlannerConfig:
     profile: Profile
@@ -32,6 +64,8 @@ class PlannerConfig:
     goal_tolerance: float
     max_expansions: int
     max_planning_time: float
+    vehicle: VehicleConfig
+    kinematic: KinematicConfig
     def __init__(self) -> None: ...
     def validate(self) -> None: ...
 
@@ -49,6 +83,14 @@ class PlanResult:
     @property
     def expansions(self) -> int: ...
     @property
+    def poses(self) -> NDArray[np.float64]: ...
+    @property
+    def directions(self) -> NDArray[np.int32]: ...
+    @property
+    def curvatures(self) -> NDArray[np.float64]: ...
+    @property
+    def analytic(self) -> bool: ...
+    @property
     def field_time(self) -> float: ...
     @property
     def search_time(self) -> float: ...
@@ -57,6 +99,10 @@ class Planner:
     def __init__(self, grid: NDArray[np.bool_] | NDArray[np.uint8], resolution: float,
                  config: PlannerConfig) -> None: ...
     def plan(self, start: tuple[int, int], goal: tuple[int, int]) -> PlanResult: ...
+    def plan_poses(self, start: tuple[float, float, float],
+                   goal: tuple[float, float, float]) -> PlanResult: ...
+    def footprint_collides(self, poses: NDArray[np.float64]) -> NDArray[np.bool_]: ...
+    def footprint_clearance(self, poses: NDArray[np.float64]) -> NDArray[np.float64]: ...
     @property
     def distance(self) -> NDArray[np.float32]: ...
     @property

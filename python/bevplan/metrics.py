@@ -69,7 +69,7 @@ def min_clearance(points: NDArray[np.float64], distance: NDArray[np.float32],
     return float(values.min() * resolution)
 
 
-def heading_changes(cells: NDArray[np.int_]) -> tuple[float, int]:
+def heading_changes(cells: NDArray[np.integer]) -> tuple[float, int]:
     """Largest heading change between consecutive steps (deg) and how many steps turn."""
     cells = np.asarray(cells).reshape(-1, 2)
     if len(cells) < 3:
@@ -97,7 +97,7 @@ def max_curvature_rate(trajectory: Trajectory) -> float:
     return float(np.max(np.abs(np.diff(trajectory.curvature))[same] / ds[same]))
 
 
-def evaluate(cells: NDArray[np.int_], points: NDArray[np.float64], trajectory: Trajectory,
+def evaluate(cells: NDArray[np.integer], points: NDArray[np.float64], trajectory: Trajectory,
              distance: NDArray[np.float32], resolution: float,
              footprint_clearance: Callable[[NDArray[np.float64]], NDArray[np.float64]],
              footprint_collides: Callable[[NDArray[np.float64]], NDArray[np.bool_]],

@@ -72,7 +72,7 @@ def as_grid(grid: ArrayLike) -> NDArray[np.uint8]:
     return array
 
 
-def as_cell(value: Sequence[int] | NDArray[np.integer], name: str) -> tuple[int, int]:
+def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[int, int]:
     """A (row, col) pair of integers."""
     try:
         row, col = value
@@ -83,7 +83,7 @@ def as_cell(value: Sequence[int] | NDArray[np.integer], name: str) -> tuple[int,
         if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
             raise InvalidInputError(f"{name} must be two integers (row, col), got {value!r}")
         if abs(int(v)) > _INT32_MAX:
-            raise OutOfBoundsError(f"{name} ({int(row)}, {int(col)}) is outside the map")
+            raise OutOfBoundsError(f"{name} ({row}, {col}) is outside the map")
         cell.append(int(v))
     return cell[0], cell[1]
 
@@ -174,7 +174,8 @@ class Planner:
         status, message = raw.status, raw.message
         trajectory: Trajectory | None = None
         factor: float | None = None
-        source, attempts = "none", ()
+        source = "none"
+        attempts: tuple[str, ...] = ()
         poses = np.asarray(raw.poses, dtype=np.float64).reshape(-1, 3)
         if status is Status.SUCCESS:
             t1 = time.perf_counter()

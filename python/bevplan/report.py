@@ -115,5 +115,5 @@ def scenario_by_name(name: str, size: int | None = None) -> Scenario:
     from . import scenarios
 
     if name == "haul":
-        return scenarios.drivable(scenarios.HAUL_SEED, name="haul", **({"size": size} if size else {}))
-    return scenarios.typical(name, **({"size": size} if size else {}))
+        return scenarios.drivable(scenarios.HAUL_SEED, size=size or 1000, name="haul")
+    return scenarios.typical(name, size=size or 400)

@@ -118,6 +118,19 @@ def _centreline(rng: np.random.Generator, extent: float, style: RoadStyle
     return np.column_stack([x, y]), width
 
 
+def _road_image(size: int, centre: NDArray[np.float64], width: NDArray[np.float64],
+                to_px: float) -> tuple[Image.Image, ImageDraw.ImageDraw]:
+    """All rock (1) but the road (0): the centreline drawn with its local width, round joints."""
+    image = Image.new("L", (size, size), 1)
+    draw = ImageDraw.Draw(image)
+    for (p, q, w) in zip(centre[:-1], centre[1:], width[:-1]):
+        draw.line([tuple(p * to_px), tuple(q * to_px)], fill=0, width=max(1, round(w * to_px)))
+    for p, w in zip(centre, width):
+        r = w / 2 * to_px
+        draw.ellipse([p[0] * to_px - r, p[1] * to_px - r, p[0] * to_px + r, p[1] * to_px + r], fill=0)
+    return image, draw
+
+
 def _star_polygon(rng: np.random.Generator, centre: NDArray[np.float64], radius: float
                   ) -> list[tuple[float, float]]:
     """An irregular rock outline: 7 to 12 vertices at jittered angles and radii."""
@@ -134,13 +147,7 @@ def _try_generate(rng: np.random.Generator, seed: int, size: int, resolution: fl
     centre, width = _centreline(rng, extent, style)
     to_px = 1.0 / resolution  # metres -> pixel coordinates (pixel centre = cell centre)
 
-    image = Image.new("L", (size, size), 1)  # 1 = obstacle
-    draw = ImageDraw.Draw(image)
-    for (p, q, w) in zip(centre[:-1], centre[1:], width[:-1]):
-        draw.line([tuple(p * to_px), tuple(q * to_px)], fill=0, width=max(1, round(w * to_px)))
-    for p, w in zip(centre, width):
-        r = w / 2 * to_px
-        draw.ellipse([p[0] * to_px - r, p[1] * to_px - r, p[0] * to_px + r, p[1] * to_px + r], fill=0)
+    image, draw = _road_image(size, centre, width, to_px)
 
     # Rocks intruding from alternating (random) edges, spaced so two never close the road.
     inside = np.flatnonzero((centre[:, 0] > 0.2 * extent) & (centre[:, 0] < extent - 0.15 * extent))
@@ -236,13 +243,7 @@ def _try_drivable(rng: np.random.Generator, seed: int, size: int, resolution: fl
     w_min = vehicle.width + 3.0
     width = w_min + rng.uniform(0.5, 3.0) * (0.5 + 0.5 * np.sin(k * 1.7 * x + rng.uniform(0, 6.3)))
     to_px = 1.0 / resolution
-    image = Image.new("L", (size, size), 1)
-    draw = ImageDraw.Draw(image)
-    for (p, q, w) in zip(centre[:-1], centre[1:], width[:-1]):
-        draw.line([tuple(p * to_px), tuple(q * to_px)], fill=0, width=max(1, round(w * to_px)))
-    for p, w in zip(centre, width):
-        r = w / 2 * to_px
-        draw.ellipse([p[0] * to_px - r, p[1] * to_px - r, p[0] * to_px + r, p[1] * to_px + r], fill=0)
+    image, draw = _road_image(size, centre, width, to_px)
 
     # Rocks: each leaves at least the truck's swept width (wider on bends) plus a metre free.
     curvature = np.abs(amplitude * k * k * np.sin(k * x + phase))

@@ -24,7 +24,7 @@ class Trajectory:
     yaw: FloatArray
     curvature: FloatArray
     s: FloatArray
-    direction: NDArray[np.int8] = dataclasses.field(default=None)  # type: ignore[assignment]
+    direction: NDArray[np.int8] = dataclasses.field(default=None)  # type: ignore[arg-type]  # set below
 
     def __post_init__(self) -> None:
         if self.direction is None:
