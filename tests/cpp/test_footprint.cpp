@@ -32,6 +32,16 @@ bool brute_force(const GridView& grid, const VehicleConfig& v, double margin, co
   return false;
 }
 
+/// A 4 m x 2 m vehicle, rear axle 1 m from the rear bumper: easy to reason about by hand.
+VehicleConfig small_vehicle() {
+  VehicleConfig v;
+  v.length = 4.0;
+  v.width = 2.0;
+  v.wheelbase = 2.5;
+  v.rear_overhang = 1.0;
+  return v;
+}
+
 }  // namespace
 
 TEST(Footprint, MatchesBruteForceOnRandomPoses) {
@@ -68,11 +78,7 @@ TEST(Footprint, AxisAlignedEdgesAreInclusive) {
   cells[50 * 100 + 80] = 1;  // obstacle centre at x = 8.0, y = 5.0
   const GridView grid(cells.data(), 100, 100, 0.1);
   const SafetyField field(grid, 1.0, 1.0);
-  VehicleConfig v;
-  v.length = 4.0;
-  v.width = 2.0;
-  v.wheelbase = 2.5;
-  v.rear_overhang = 1.0;
+  const VehicleConfig v = small_vehicle();
   const FootprintChecker checker(grid, field, v, 0.1);
   // Front bumper at x = 3 + 4.9 = 7.9; grown by 0.1: reaches 8.0 exactly.
   EXPECT_TRUE(checker.collides({4.9, 5.0, 0.0}));
@@ -83,11 +89,7 @@ TEST(Footprint, LeavingTheMapCollides) {
   std::vector<std::uint8_t> cells(100 * 100, 0);
   const GridView grid(cells.data(), 100, 100, 0.1);
   const SafetyField field(grid, 1.0, 1.0);
-  VehicleConfig v;
-  v.length = 4.0;
-  v.width = 2.0;
-  v.wheelbase = 2.5;
-  v.rear_overhang = 1.0;
+  const VehicleConfig v = small_vehicle();
   const FootprintChecker checker(grid, field, v, 0.1);
   EXPECT_FALSE(checker.collides({5.0, 5.0, 0.3}));
   EXPECT_TRUE(checker.collides({0.5, 5.0, 0.0}));  // the rear sticks out past x = 0
@@ -99,11 +101,7 @@ TEST(Footprint, ClearanceFromTheOutline) {
   cells[70 * 100 + 60] = 1;  // obstacle at x = 6.0, y = 7.0
   const GridView grid(cells.data(), 100, 100, 0.1);
   const SafetyField field(grid, 1.0, 1.0);
-  VehicleConfig v;
-  v.length = 4.0;
-  v.width = 2.0;
-  v.wheelbase = 2.5;
-  v.rear_overhang = 1.0;
+  const VehicleConfig v = small_vehicle();
   const FootprintChecker checker(grid, field, v, 0.1);
   // Body from x = 4 to 8 and y = 4 to 6: the obstacle is 1 m beyond its side at x = 6.
   EXPECT_NEAR(checker.clearance({5.0, 5.0, 0.0}), 1.0, 1e-6);

@@ -124,16 +124,28 @@ def test_reverse_out_of_a_dead_end() -> None:
     assert forward_only.plan_pose(start, goal).status is not Status.SUCCESS
 
 
+def yard_and_dead_end() -> np.ndarray:
+    """An open yard (x < 30 m) and a 10 m wide dead-end corridor off it (30-70 m)."""
+    grid = np.ones((300, 400), dtype=bool)  # 80 m x 60 m at 0.2 m
+    grid[:, :150] = False                   # the yard
+    grid[125:176, 150:350] = False          # the corridor, y 25-35 m
+    return grid
+
+
 def test_cusps_respect_the_minimum_segment_length() -> None:
-    # Facing into the dead end, the goal behind and turned round: reverse, then forward.
-    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=3.0,
+    # Facing into the dead end, the goal in the yard facing north: reverse out, then forward.
+    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=5.0,
                            kinematic=KinematicConfig(allow_reverse=True, min_segment_length=4.0))
-    planner = bevplan.Planner(dead_end(), config)
-    plan = planner.plan_pose((40.0, 15.0, 0.0), (20.0, 15.0, 0.0))
-    assert plan.ok
+    planner = bevplan.Planner(yard_and_dead_end(), config)
+    start, goal = (55.0, 30.0, 0.0), (12.0, 45.0, math.pi / 2)
+    plan = planner.plan_pose(start, goal)
+    assert plan.ok, plan.message
     traj = plan.trajectory
-    for part in segments(traj.direction)[1:-1]:
+    assert traj.cusps >= 1 and plan.metrics.cusps == traj.cusps
+    parts = segments(traj.direction)
+    for part in parts[:-1]:  # every stretch that ends in a cusp
         assert traj.s[part][-1] - traj.s[part][0] >= 4.0 - 1e-6
+    assert drivability_problems(planner, plan, start, goal) == []
 
 
 def test_verification_rejects_and_falls_back_to_raw() -> None:
