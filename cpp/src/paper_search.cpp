@@ -108,9 +108,13 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   const int cols = grid.cols();
   const double r = grid.resolution();
   const detail::GoalTest at_goal(goal, config.goal_tolerance, r);
-  // Turns allowed by the pruning rule, and what each costs.
+  // Turns allowed by the pruning rule.
   const int max_delta = std::min(
       4, static_cast<int>(std::floor(config.max_steer_diff_deg / 45.0 + 1e-9)));
+  unsigned allowed[moves::kCount] = {};  // per heading: the directions within max_delta
+  for (int d = 0; d < moves::kCount; ++d)
+    for (int d2 = 0; d2 < moves::kCount; ++d2)
+      if (moves::heading_delta(d, d2) <= max_delta) allowed[d] |= 1u << d2;
 
   SearchOutcome out;
   detail::LimitCheck limit(limits);
@@ -134,7 +138,6 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   // (kNoParent at the start, where the turn is free).
   const auto relax = [&](int row, int col, double g, int from_dir, int dir2) {
     const int delta = from_dir == kNoParent ? 0 : moves::heading_delta(from_dir, dir2);
-    if (delta > max_delta) return;
     const int nr = row + moves::kRow[dir2];
     const int nc = col + moves::kCol[dir2];
     const auto cell = static_cast<std::uint32_t>(nr * cols + nc);
@@ -198,7 +201,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     }
     ws.came_from[s] |= kClosed;
     const double g = ws.g[s];
-    for (unsigned m = moves::free_moves(grid, row, col); m != 0; m &= m - 1)
+    // Only the moves the pruning rule allows from this heading, and only those that are free.
+    for (unsigned m = moves::free_moves(grid, row, col) & allowed[dir]; m != 0; m &= m - 1)
       relax(row, col, g, dir, __builtin_ctz(m));
   }
   out.status = Status::NoPath;
