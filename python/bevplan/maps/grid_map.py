@@ -90,10 +90,27 @@ class GridMap:
         from .world_plan import to_map_frame
 
         config = (config or PlannerConfig()).replace(resolution=self.resolution)
+        if config.profile == "kinematic":
+            planner = Planner(self.occupancy, config)
+            return to_map_frame(planner.plan_pose(self.to_grid_pose(start, "start"),
+                                                  self.to_grid_pose(goal, "goal")), self)
         start_cell = self._free_cell(start, "start")
         goal_cell = self._free_cell(goal, "goal")
         plan = Planner(self.occupancy, config).plan(start_cell, goal_cell)
         return to_map_frame(plan, self)
+
+    def to_grid_pose(self, pose: Sequence[float], name: str = "pose") -> tuple[float, float, float]:
+        """A map-frame (x, y, yaw) as the planner's grid-frame pose (x = col * r, y = row * r,
+        y pointing down the image, so the yaw mirrors)."""
+        values = list(pose)
+        if len(values) != 3:
+            raise InvalidInputError(f"the kinematic profile needs {name} as (x, y, yaw)")
+        x, y = _position(values, name)
+        self.to_cell(x, y)  # refuses a point outside the map
+        local = self._rotation().T @ (np.array([x, y]) - np.array(self.origin[:2]))
+        r = self.resolution
+        return (float(local[0] - 0.5 * r), float((self.shape[0] - 0.5) * r - local[1]),
+                float(self.origin[2] - float(values[2])))
 
 
     def _free_cell(self, pose: Sequence[float], name: str) -> tuple[int, int]:

@@ -18,10 +18,14 @@ def to_map_frame(plan: "Plan", grid_map: "GridMap") -> "Plan":
     """The same plan with points and trajectory in ``grid_map``'s frame. The grid frame's y axis
     points down the image, so headings mirror (yaw -> origin_yaw - yaw) and curvature changes sign."""
     points = grid_map.grid_to_world_points(plan.points)
+    poses = plan.poses
+    if len(poses):
+        xy = grid_map.grid_to_world_points(poses[:, :2])
+        poses = np.column_stack([xy, np.angle(np.exp(1j * (grid_map.origin[2] - poses[:, 2])))])
     trajectory = plan.trajectory
     if trajectory is not None:
         xy = grid_map.grid_to_world_points(trajectory.points)
         yaw = np.angle(np.exp(1j * (grid_map.origin[2] - trajectory.yaw)))
         trajectory = Trajectory(x=xy[:, 0], y=xy[:, 1], yaw=yaw, curvature=-trajectory.curvature,
-                                s=trajectory.s)
-    return dataclasses.replace(plan, points=points, trajectory=trajectory)
+                                s=trajectory.s, direction=trajectory.direction)
+    return dataclasses.replace(plan, points=points, poses=poses, trajectory=trajectory)
