@@ -20,6 +20,8 @@ if TYPE_CHECKING:
 
 MIN_SIZE, MAX_SIZE = 200, 4000
 MIN_WIDTH_M, MAX_WIDTH_M = 6.0, 12.0
+#: The smallest map that holds the widest road with room to wind (200 cells at 0.1 m).
+MIN_EXTENT_M = 20.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -86,10 +88,10 @@ def generate(seed: int, size: int = 400, resolution: float = 0.1,
     if not (math.isfinite(resolution) and resolution > 0):
         raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
     extent = size * resolution
-    if extent < 3 * MAX_WIDTH_M:
+    if extent < MIN_EXTENT_M:
         raise InvalidInputError(
             f"a {size}-cell map at {resolution} m is {extent:.1f} m wide; a haul road needs at "
-            f"least {3 * MAX_WIDTH_M:.0f} m")
+            f"least {MIN_EXTENT_M:.0f} m")
     style = style or RoadStyle()
     for attempt in range(20):
         rng = np.random.default_rng([seed, attempt])
@@ -104,7 +106,7 @@ def _centreline(rng: np.random.Generator, extent: float, style: RoadStyle
     """Road centre (x, y) every 0.25 m from beyond the left edge to beyond the right one, and
     the road width at each point."""
     x = np.arange(-MAX_WIDTH_M, extent + MAX_WIDTH_M, 0.25)
-    room = extent / 2 - MAX_WIDTH_M / 2 - 1.0
+    room = max(0.0, extent / 2 - MAX_WIDTH_M / 2 - 1.0)
     wavelength = rng.uniform(0.8, 1.3) * max(extent, 30.0)
     a1 = style.winding * rng.uniform(0.35, 0.6) * room
     a2 = style.winding * rng.uniform(0.05, 0.15) * room

@@ -90,7 +90,7 @@ def test_tiny_budgets_give_timeout() -> None:
 @pytest.mark.parametrize("kwargs, problem", [
     ({"size": 100}, "size must be"), ({"size": 5000}, "size must be"),
     ({"size": 400, "resolution": 0.0}, "resolution"),
-    ({"size": 200, "resolution": 0.05}, "haul road needs"),
+    ({"size": 200, "resolution": 0.05}, "haul road needs"),  # 10 m
 ])
 def test_bad_scenario_arguments(kwargs: dict, problem: str) -> None:
     with pytest.raises(InvalidInputError, match=problem):

@@ -28,7 +28,7 @@ def test_road_shape(seed: int) -> None:
 
 @pytest.mark.parametrize("size", [200, 1000])
 def test_sizes(size: int) -> None:
-    s = scenarios.generate(1, size=size, resolution=0.2 if size == 200 else 0.1)
+    s = scenarios.generate(1, size=size)  # 20 m and 100 m at the default 0.1 m
     assert s.grid.shape == (size, size)
     assert bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(profile="astar",
                                                                resolution=s.resolution)).ok
