@@ -114,18 +114,20 @@ bool HybridAStar::try_analytic(int index, KinematicOutcome& out) {
   // Gear changes inside the shot must respect the minimum segment length between cusps.
   double run = node.run;
   int direction = node.direction;
+  bool cusp = false;
   for (const auto& seg : path.segments) {
     if (std::abs(seg.length) < 1e-9) continue;
     const int d = seg.length < 0 ? -1 : 1;
     if (direction != 0 && d != direction) {
       if (run < k_.min_segment_length - 1e-9) return false;
       run = 0.0;
+      cusp = true;
     }
     direction = d;
     run += std::abs(seg.length);
   }
-  if (direction != node.direction && node.direction != 0 && run < k_.min_segment_length - 1e-9)
-    return false;
+  // A shot that changes gear also drives at least the minimum after its last cusp.
+  if (cusp && run < k_.min_segment_length - 1e-9) return false;
   std::vector<PathSample> samples = sample_path(node.pose, path, radius_, k_.collision_step);
   for (std::size_t i = 1; i < samples.size(); ++i)
     if (fp_.collides(samples[i].pose)) return false;
