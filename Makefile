@@ -5,10 +5,13 @@ VENV := .venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libeigen3-dev libopencv-dev libgtest-dev
 CPP_BUILD := build/cpp
+# CMake and ctest come from PyPI into the venv, so nothing beyond a compiler and Python is assumed.
+CMAKE := $(VENV)/bin/cmake
+CTEST := $(abspath $(VENV)/bin/ctest)
 JOBS ?= 2
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all demo test test-cpp test-python install system-deps bench sanitize stress clean
+.PHONY: all demo test test-cpp test-python install tools system-deps bench sanitize stress clean
 
 all: test
 
@@ -23,9 +26,12 @@ $(PY):
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 
+## Build tools into .venv: CMake (with ctest), scikit-build-core, pybind11.
+tools: $(PY)
+	$(PY) -m pip install -q "cmake>=3.18" "scikit-build-core>=0.10" "pybind11>=2.12"
+
 ## The Python package (and its C++ core) with the test extras, into .venv.
-install: system-deps $(PY)
-	$(PY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.12"
+install: system-deps tools
 	$(PY) -m pip install -q --no-build-isolation ".[test]"
 
 demo: install
@@ -33,10 +39,10 @@ demo: install
 	$(VENV)/bin/bevplan demo --scenario haul --out out/demo
 
 ## C++ library, gtest suites and the find_package consumer, through ctest.
-test-cpp: system-deps
-	cmake -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
-	cmake --build $(CPP_BUILD) -j $(JOBS)
-	cd $(CPP_BUILD) && ctest --output-on-failure -j $(JOBS)
+test-cpp: system-deps tools
+	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
+	$(CMAKE) --build $(CPP_BUILD) -j $(JOBS)
+	cd $(CPP_BUILD) && $(CTEST) --output-on-failure -j $(JOBS)
 
 test-python: install
 	$(PY) -m pytest
@@ -46,18 +52,19 @@ test: test-cpp test-python
 ## Benchmarks against peers (installs the bench extra: pyastar2d, tcod, scikit-image, OpenCV).
 bench: install
 	$(PY) -m pip install -q --no-build-isolation ".[test,bench]"
-	cmake -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_BUILD_BENCHMARKS=ON >/dev/null
-	cmake --build $(CPP_BUILD) -j $(JOBS) --target field_bench
+	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_BUILD_BENCHMARKS=ON >/dev/null
+	$(CMAKE) --build $(CPP_BUILD) -j $(JOBS) --target field_bench
 	$(PY) benchmarks/stage_timing.py
 	$(PY) benchmarks/peers.py --out out/bench/peers.md
 
 ## The C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer, then valgrind memcheck.
-sanitize: system-deps
+sanitize: system-deps tools
 	@command -v valgrind >/dev/null || { $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends valgrind; }
-	cmake -S . -B build/sanitize -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-	cmake --build build/sanitize -j $(JOBS)
-	cd build/sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
-	cmake --build $(CPP_BUILD) -j $(JOBS) 2>/dev/null || $(MAKE) test-cpp
+	$(CMAKE) -S . -B build/sanitize -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+	$(CMAKE) --build build/sanitize -j $(JOBS)
+	cd build/sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(CTEST) --output-on-failure -j $(JOBS)
+	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
+	$(CMAKE) --build $(CPP_BUILD) -j $(JOBS)
 	for t in $$(find $(CPP_BUILD)/tests/cpp -maxdepth 1 -type f -executable -name 'test_*'); do \
 	  echo "valgrind $$t"; \
 	  BEVPLAN_SWEEP_COUNT=20 valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite --show-possibly-lost=no $$t --gtest_brief=1 || exit 1; done

@@ -12,6 +12,6 @@ endforeach()
 # sanitizers: it links the installed, uninstrumented library).
 if(NOT BEVPLAN_SANITIZE)
 add_test(NAME consumer_find_package
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_BINARY_DIR}
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR}
           ${PROJECT_SOURCE_DIR}/examples/cpp ${CMAKE_BINARY_DIR}/consumer)
 endif()
