@@ -58,7 +58,6 @@ def corner_cuts(grid: np.ndarray, path: np.ndarray) -> int:
 def peers_2d(grid: np.ndarray, queries: list, repeats: int) -> dict[str, dict[str, float]]:
     """Per-query median times (summed over the queries) and path quality for each planner."""
     import pyastar2d
-    import skimage.graph
     import tcod.path
 
     planner = bevplan.Planner(grid, PlannerConfig(profile="astar", resolution=1.0))

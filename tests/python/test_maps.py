@@ -8,7 +8,6 @@ import yaml
 from PIL import Image
 from scipy import ndimage
 
-import bevplan
 from bevplan import PlannerConfig
 from bevplan.maps import GridMap, MapFormatError, load
 
