@@ -169,7 +169,7 @@ void HybridAStar::reconstruct(int index, KinematicOutcome& out) const {
 
 KinematicOutcome HybridAStar::run(const Pose& start, const SearchLimits& limits) {
   KinematicOutcome out;
-  detail::LimitCheck limit(limits);
+  detail::LimitCheck limit(limits, 1);  // an expansion costs tens of microseconds
   std::unordered_map<std::uint64_t, int> best;
   std::vector<Open> open;
   const auto push = [&](int node) {

@@ -86,18 +86,21 @@ class GoalTest {
   double tol_cells_sq_;
 };
 
-/// Counts expansions and says when the search must stop; the clock is read every 256
-/// expansions so the check costs nothing measurable.
+/// Counts expansions and says when the search must stop, reading the clock every few
+/// expansions so that the check costs nothing measurable.
 class LimitCheck {
  public:
-  explicit LimitCheck(const SearchLimits& limits) : limits_(limits) {}
+  /// `clock_every` (a power of two): expansions between clock reads. Cheap grid expansions read
+  /// it every 256; a kinematic expansion checks many footprints, so it reads it every time.
+  explicit LimitCheck(const SearchLimits& limits, std::int64_t clock_every = 256)
+      : limits_(limits), clock_mask_(clock_every - 1) {}
   /// Call before each expansion; true (with a reason) when no more work is allowed.
   bool exhausted(std::string& reason) {
     if (limits_.max_expansions > 0 && expansions_ >= limits_.max_expansions) {
       reason = "max_expansions (" + std::to_string(limits_.max_expansions) + ") reached";
       return true;
     }
-    if ((expansions_ & 255) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
+    if ((expansions_ & clock_mask_) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
       reason = "max_planning_time reached after " + std::to_string(expansions_) + " expansions";
       return true;
     }
@@ -108,6 +111,7 @@ class LimitCheck {
 
  private:
   const SearchLimits& limits_;
+  std::int64_t clock_mask_;
   std::int64_t expansions_ = 0;
 };
 

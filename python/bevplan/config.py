@@ -37,6 +37,13 @@ def _check_numbers(obj: Any, prefix: str = "") -> None:
             raise InvalidConfigError(f"{name} must be true or false, got {value!r}")
 
 
+def _copy_fields(source: Any, core: Any) -> Any:
+    """Each dataclass field of ``source`` onto the C++ config ``core`` of the same field names."""
+    for field in dataclasses.fields(source):
+        setattr(core, field.name, getattr(source, field.name))
+    return core
+
+
 def _from_mapping(cls: Any, values: Mapping[str, Any], prefix: str = "") -> Any:
     if not isinstance(values, Mapping):
         raise InvalidConfigError(f"{prefix.rstrip('.') or 'config'} must be a table of values")
@@ -76,10 +83,7 @@ class VehicleConfig:
         return 1.0 / self.min_turning_radius
 
     def to_core(self) -> _core.VehicleConfig:
-        core = _core.VehicleConfig()
-        for field in dataclasses.fields(self):
-            setattr(core, field.name, float(getattr(self, field.name)))
-        return core
+        return _copy_fields(self, _core.VehicleConfig())
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,10 +113,7 @@ class KinematicConfig:
         self.to_core().validate()
 
     def to_core(self) -> _core.KinematicConfig:
-        core = _core.KinematicConfig()
-        for field in dataclasses.fields(self):
-            setattr(core, field.name, getattr(self, field.name))
-        return core
+        return _copy_fields(self, _core.KinematicConfig())
 
 
 @dataclasses.dataclass(frozen=True)

@@ -1,12 +1,19 @@
 """Bounded work: max_planning_time and max_expansions are honoured on the hardest maps we can
 build. The time contract (the search stops within T + 10 %, or T + 5 ms) is measured by the
-planner's own clock."""
+planner's own clock. Each timing case is built so that the search really needs longer than its
+budget (it must end in TIMEOUT), and each unreachable case must be answered within the budget."""
 
 import numpy as np
 import pytest
 
 import bevplan
-from bevplan import PlannerConfig, Status
+from bevplan import KinematicConfig, PlannerConfig, Status, scenarios
+
+BUDGET = 0.05
+
+
+def within_budget(result: bevplan.Plan) -> bool:
+    return result.timings["search"] <= max(1.1 * BUDGET, BUDGET + 0.005)
 
 
 def maze(n: int = 401) -> np.ndarray:
@@ -25,34 +32,61 @@ def open_with_unreachable_goal(n: int = 2000) -> np.ndarray:
     return grid
 
 
-@pytest.mark.parametrize("profile", ["astar", "paper"])
-@pytest.mark.parametrize("make, start, goal", [
-    (maze, (0, 0), (400, 400)),
-    (open_with_unreachable_goal, (0, 0), (1999, 1999)),
-])
-def test_planning_time_is_honoured(profile, make, start, goal) -> None:
-    grid = make()
-    budget = 0.05
-    planner = bevplan.Planner(grid, PlannerConfig(profile=profile, max_planning_time=budget))
-    result = planner.plan(start, goal)
-    assert result.status in (Status.TIMEOUT, Status.NO_PATH, Status.SUCCESS)
-    if result.status is Status.TIMEOUT:
-        assert "max_planning_time" in result.message
-    assert result.timings["search"] <= max(1.1 * budget, budget + 0.005)
-
-
-def test_kinematic_planning_time_is_honoured() -> None:
+def wall_with_gap(gap_m: float | None) -> np.ndarray:
+    """100 m x 100 m at 0.2 m, a wall across x = 50 m with an optional gap round y = 50 m."""
     grid = np.zeros((500, 500), dtype=bool)
-    grid[:, 250] = True  # the goal side cannot be reached
-    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=0.05,
-                           kinematic=bevplan.KinematicConfig(allow_reverse=True))
-    result = bevplan.Planner(grid, config).plan_pose((20.0, 50.0, 0.0), (80.0, 50.0, 0.0))
-    assert result.status in (Status.TIMEOUT, Status.NO_PATH)
-    assert result.timings["search"] <= max(1.1 * 0.05, 0.05 + 0.005)
+    grid[:, 250] = True
+    if gap_m is not None:
+        half = int(gap_m / 0.2 / 2)
+        grid[250 - half:250 + half, 250] = False
+    return grid
+
+
+def test_astar_stops_on_time_on_a_large_open_map() -> None:
+    # No obstacle between start and the walled-off corner: A* floods 4 million cells.
+    planner = bevplan.Planner(open_with_unreachable_goal(),
+                              PlannerConfig(profile="astar", max_planning_time=BUDGET))
+    result = planner.plan((0, 0), (1999, 1999))
+    assert result.status is Status.TIMEOUT and "max_planning_time" in result.message
+    assert within_budget(result)
+
+
+def test_paper_stops_on_time_on_a_long_road() -> None:
+    s = scenarios.generate(0, size=2000)  # about 250 ms of search unbounded
+    planner = bevplan.Planner(s.grid, PlannerConfig(max_planning_time=BUDGET))
+    result = planner.plan(s.start, s.goal)
+    assert result.status is Status.TIMEOUT and "max_planning_time" in result.message
+    assert within_budget(result)
+
+
+def test_kinematic_stops_on_time_at_a_gap_the_body_cannot_pass() -> None:
+    # 6 m: wide enough for the heuristic (the rear axle fits), too narrow for a 6.7 m body.
+    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=BUDGET,
+                           kinematic=KinematicConfig(allow_reverse=True))
+    result = bevplan.Planner(wall_with_gap(6.0), config).plan_pose((20.0, 50.0, 0.0),
+                                                                   (80.0, 50.0, 0.0))
+    assert result.status is Status.TIMEOUT
+    assert within_budget(result)
+
+
+@pytest.mark.parametrize("profile, grid, start, goal", [
+    ("paper", maze(), (0, 0), (400, 400)),  # every U-turn is sharper than 45 degrees
+    ("paper", open_with_unreachable_goal(), (0, 0), (1999, 1999)),
+])
+def test_unreachable_goals_are_answered_within_budget(profile, grid, start, goal) -> None:
+    result = bevplan.Planner(grid, PlannerConfig(profile=profile, max_planning_time=BUDGET)).plan(start, goal)
+    assert result.status is Status.NO_PATH and within_budget(result)
+
+
+def test_kinematic_unreachable_goal_is_answered_within_budget() -> None:
+    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=BUDGET)
+    result = bevplan.Planner(wall_with_gap(None), config).plan_pose((20.0, 50.0, 0.0),
+                                                                    (80.0, 50.0, 0.0))
+    assert result.status is Status.NO_PATH and within_budget(result)
 
 
 @pytest.mark.parametrize("profile", ["astar", "paper"])
 def test_expansion_budget_is_exact(profile) -> None:
-    s = bevplan.scenarios.generate(0)
+    s = scenarios.generate(0)
     result = bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(profile=profile, max_expansions=1234))
     assert result.status is Status.TIMEOUT and result.expansions == 1234
