@@ -36,6 +36,8 @@ add_library(bevplan
   cpp/src/config.cpp
   cpp/src/safety_field.cpp
   cpp/src/grid_astar.cpp
+  cpp/src/jump_point_search.cpp
+  cpp/src/grid_bits.cpp
   cpp/src/paper_search.cpp
   cpp/src/planner.cpp
   cpp/src/status.cpp

@@ -269,18 +269,32 @@ def section_threads(queries: int) -> list[str]:
     return lines
 
 
+SECTIONS = {
+    "2d": lambda a: section_2d(a.repeats, a.per_map),
+    "paper": lambda a: section_paper(a.repeats),
+    "field-cpp": lambda a: section_field_cpp(),
+    "field": lambda a: section_field(a.repeats),
+    "kinematic": lambda a: section_kinematic(20),
+    "scale": lambda a: section_scale(3),
+    "threads": lambda a: section_threads(40),
+}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--per-map", type=int, default=20, help="MovingAI queries per map")
     parser.add_argument("--out", default="out/bench/peers.md")
+    parser.add_argument("--only", choices=sorted(SECTIONS), nargs="+",
+                        help="run only these sections (default: all)")
     args = parser.parse_args()
     header = [f"## Benchmarks, {time.strftime('%Y-%m-%d')}, `make bench` "
               f"(`benchmarks/peers.py --repeats {args.repeats} --per-map {args.per_map}`), "
               f"{os.cpu_count()} cores", ""]
-    lines = header + section_2d(args.repeats, args.per_map) + section_paper(args.repeats) \
-        + section_field_cpp() + section_field(args.repeats) + section_kinematic(20) + section_scale(3) \
-        + section_threads(40)
+    lines = list(header)
+    for name, run in SECTIONS.items():
+        if not args.only or name in args.only:
+            lines += run(args)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")

@@ -26,7 +26,7 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
   const double step_m[2] = {r, M_SQRT2 * r};  // straight, diagonal
 
   ws.begin(n, 1);
-  detail::OpenList open(ws);
+  detail::OpenList open(ws.open);
 
   SearchOutcome out;
   const auto start_index = static_cast<std::uint32_t>(start.row * cols + start.col);

@@ -24,7 +24,7 @@ class RelaxedCostToGo {
                   SearchWorkspace& ws, const SearchLimits& limits)
       : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
         min_pot_(field.min_free_potential()), r_(grid.resolution()),
-        start_(start), ws_(ws), open_(ws), limits_(limits) {
+        start_(start), ws_(ws), open_(ws.open), limits_(limits) {
     ws_.begin(static_cast<std::size_t>(grid.cell_count()), 1);
     // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
     const int reach = static_cast<int>(std::ceil(goal_tolerance / r_));
@@ -125,7 +125,7 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   }
 
   ws.begin(static_cast<std::size_t>(grid.cell_count()), moves::kCount);
-  detail::OpenList open(ws);
+  detail::OpenList open(ws.open);
   const float* dist = field.distance().ptr<float>(0);  // continuous: created by the field
   RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start,
                             heuristic_ws, limits);

@@ -30,6 +30,7 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
   const auto t0 = std::chrono::steady_clock::now();
   // Built for every profile: the paper search pays it, and clearance metrics read it.
   field_ = SafetyField(grid_, config_.alpha, config_.eps);
+  if (config_.profile == Profile::AStar) bits_ = GridBits(grid_);
   if (config_.profile == Profile::Kinematic) {
     footprint();
     // Coarse blocks of about half a metre: fine enough for a truck-sized body.
@@ -144,7 +145,8 @@ PlanResult Planner::plan(Cell start, Cell goal) const {
   {
     const std::lock_guard<std::mutex> lock(workspace_mutex_);
     outcome = config_.profile == Profile::AStar
-                  ? grid_astar(grid_, start, goal, config_.goal_tolerance, limits, workspace_)
+                  ? jump_point_search(grid_, bits_, start, goal, config_.goal_tolerance, limits,
+                                      jump_workspace_)
                   : paper_search(grid_, field_, config_, start, goal, limits, workspace_,
                                  heuristic_workspace_);
   }

@@ -26,8 +26,8 @@ class OpenList {
     double f;
     std::uint32_t state;
   };
-  /// Uses (and empties) the workspace's buckets, so their memory is reused across queries.
-  explicit OpenList(SearchWorkspace& ws) : buckets_(ws.buckets) {
+  /// Uses (and empties) the given buckets, so their memory is reused across queries.
+  explicit OpenList(OpenListStorage& storage) : buckets_(storage.buckets) {
     for (auto& b : buckets_) b.clear();
   }
   bool empty() const { return size_ == 0; }
@@ -46,7 +46,7 @@ class OpenList {
   }
 
  private:
-  using Entry = SearchWorkspace::QueueEntry;
+  using Entry = OpenListStorage::Entry;
   static constexpr double kScale = 16777216.0;  // 2^24
   int bucket_of(std::uint64_t key) const {
     return key == last_ ? 0 : 64 - __builtin_clzll(key ^ last_);

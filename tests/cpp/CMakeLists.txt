@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-foreach(component safety_field grid_astar paper_search planner config curves footprint kinematic_search
+foreach(component safety_field grid_astar jump_point_search paper_search planner config curves footprint kinematic_search
         random_sweep)
   add_executable(test_${component} test_${component}.cpp)
   target_link_libraries(test_${component} PRIVATE bevplan::bevplan GTest::gtest GTest::gtest_main)

@@ -42,9 +42,17 @@ def wall_with_gap(gap_m: float | None) -> np.ndarray:
     return grid
 
 
-def test_astar_stops_on_time_on_a_large_open_map() -> None:
-    # No obstacle between start and the walled-off corner: A* floods 4 million cells.
-    planner = bevplan.Planner(open_with_unreachable_goal(),
+def random_with_unreachable_goal(n: int = 2000) -> np.ndarray:
+    """20 % random obstacles: every few cells is a jump point, so jump point search must expand
+    about 1.5 million of them (some 0.4 s here) to prove the walled-off corner unreachable."""
+    grid = np.random.default_rng(0).random((n, n)) < 0.2
+    grid |= open_with_unreachable_goal(n)
+    grid[0, 0] = grid[n - 1, n - 1] = False
+    return grid
+
+
+def test_astar_stops_on_time_on_a_large_random_map() -> None:
+    planner = bevplan.Planner(random_with_unreachable_goal(),
                               PlannerConfig(profile="astar", max_planning_time=BUDGET))
     result = planner.plan((0, 0), (1999, 1999))
     assert result.status is Status.TIMEOUT and "max_planning_time" in result.message
@@ -88,5 +96,7 @@ def test_kinematic_unreachable_goal_is_answered_within_budget() -> None:
 @pytest.mark.parametrize("profile", ["astar", "paper"])
 def test_expansion_budget_is_exact(profile) -> None:
     s = scenarios.generate(0)
-    result = bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(profile=profile, max_expansions=1234))
-    assert result.status is Status.TIMEOUT and result.expansions == 1234
+    needed = bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(profile=profile)).expansions
+    budget = needed // 2
+    result = bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(profile=profile, max_expansions=budget))
+    assert result.status is Status.TIMEOUT and result.expansions == budget

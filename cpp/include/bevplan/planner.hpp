@@ -46,9 +46,11 @@ class Planner {
   GridView grid_;
   PlannerConfig config_;
   SafetyField field_;
+  GridBits bits_;  // astar only: the free cells as bit lines for jump point search
   double field_time_s_ = 0.0;
   mutable std::mutex workspace_mutex_;
-  mutable SearchWorkspace workspace_;
+  mutable SearchWorkspace workspace_;            // paper
+  mutable JumpPointWorkspace jump_workspace_;    // astar
   mutable SearchWorkspace heuristic_workspace_;
   mutable std::once_flag footprint_once_;
   mutable std::unique_ptr<FootprintChecker> footprint_;  // points into grid_ and field_
