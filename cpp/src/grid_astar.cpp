@@ -36,8 +36,7 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
   detail::LimitCheck limit(limits);
 
   while (!open.empty()) {
-    const auto node = open.pop();
-    const std::uint32_t s = node.state;
+    const std::uint32_t s = open.pop();
     if (ws.came_from[s] & kClosed) continue;  // a stale duplicate
     const int row = static_cast<int>(s / cols);
     const int col = static_cast<int>(s % cols);

@@ -183,8 +183,8 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
   open.push(heuristic(start.row, start.col), start_index);
 
   while (!open.empty()) {
-    const std::uint32_t s = open.pop().state;
-    JumpPointWorkspace::Node& node = ws.nodes[s];  // touched when it was pushed
+    const std::uint32_t s = open.pop();
+    JumpNode& node = ws[s];  // touched when it was pushed
     if (node.came_from & kClosed) continue;  // a stale duplicate
     if (scan.timed_out()) break;  // a scan was cut short: what is open may not be optimal
     const int row = static_cast<int>(s / cols);
@@ -193,13 +193,13 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
       out.status = Status::Success;
       // Back through the jump points, filling in the cells of each straight or diagonal run.
       for (std::uint32_t at = s;;) {
-        const int dir = ws.nodes[at].came_from & ~kClosed;
+        const int dir = ws[at].came_from & ~kClosed;
         Cell c{static_cast<int>(at / cols), static_cast<int>(at % cols)};
         if (dir == kNoParent) {
           out.path.push_back(c);
           break;
         }
-        const std::uint32_t parent = ws.nodes[at].parent;
+        const std::uint32_t parent = ws[at].parent;
         for (std::uint32_t i = at; i != parent;
              c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]},
              i = static_cast<std::uint32_t>(c.row * cols + c.col)) {
@@ -229,7 +229,7 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
       const int nr = row + steps * moves::kRow[dir];
       const int nc = col + steps * moves::kCol[dir];
       const auto ns = static_cast<std::uint32_t>(nr * cols + nc);
-      JumpPointWorkspace::Node& next = ws.touch(ns);
+      JumpNode& next = ws.touch(ns);
       if (next.came_from & kClosed) continue;
       const double ng = g + steps * step_m[dir & 1];
       if (ng < next.g) {

@@ -58,8 +58,7 @@ class RelaxedCostToGo {
   }
 
   void expand_next() {
-    const auto node = open_.pop();
-    const std::uint32_t b = node.state;
+    const std::uint32_t b = open_.pop();
     if (ws_.came_from[b] & detail::kClosed) return;
     ws_.came_from[b] |= detail::kClosed;
     if ((++expanded_ & 1023) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
@@ -101,7 +100,7 @@ class RelaxedCostToGo {
 
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
-                           const SearchLimits& limits, SearchWorkspace& ws,
+                           const SearchLimits& limits, PaperWorkspace& ws,
                            SearchWorkspace& heuristic_ws) {
   using detail::kClosed;
   using detail::kNoParent;
@@ -115,6 +114,12 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   for (int d = 0; d < moves::kCount; ++d)
     for (int d2 = 0; d2 < moves::kCount; ++d2)
       if (moves::heading_delta(d, d2) <= max_delta) allowed[d] |= 1u << d2;
+  // Length plus steering of a move along d2 after heading d (index 8: from the start, no turn).
+  double move_cost[moves::kCount + 1][moves::kCount];
+  for (int d = 0; d <= moves::kCount; ++d)
+    for (int d2 = 0; d2 < moves::kCount; ++d2)
+      move_cost[d][d2] = moves::length_cells(d2) * r +
+                         (d == kNoParent ? 0.0 : config.steer_weight * moves::heading_delta(d, d2));
 
   SearchOutcome out;
   detail::LimitCheck limit(limits);
@@ -124,33 +129,32 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     return out;
   }
 
-  ws.begin(static_cast<std::size_t>(grid.cell_count()), moves::kCount);
+  ws.begin(static_cast<std::size_t>(grid.cell_count()));
   detail::OpenList open(ws.open);
   const float* dist = field.distance().ptr<float>(0);  // continuous: created by the field
   RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start,
                             heuristic_ws, limits);
-  const auto step_cost = [&](int nr, int nc, int dir2, int delta) {
-    return moves::length_cells(dir2) * r + config.steer_weight * delta +
-           static_cast<double>(field.potential_of(dist[static_cast<std::size_t>(nr) * cols + nc]));
+  // A cell's record with its potential filled in.
+  const auto node_of = [&](std::uint32_t cell) -> PaperNode& {
+    PaperNode& n = ws.touch(cell);
+    if (n.potential < 0) n.potential = field.potential_of(dist[cell]);
+    return n;
   };
 
   // Relaxes the move from cell (row, col) along dir2, having arrived with heading `from_dir`
   // (kNoParent at the start, where the turn is free).
   const auto relax = [&](int row, int col, double g, int from_dir, int dir2) {
-    const int delta = from_dir == kNoParent ? 0 : moves::heading_delta(from_dir, dir2);
-    const int nr = row + moves::kRow[dir2];
-    const int nc = col + moves::kCol[dir2];
-    const auto cell = static_cast<std::uint32_t>(nr * cols + nc);
-    const auto ns = cell * moves::kCount + static_cast<std::uint32_t>(dir2);
-    ws.touch(cell);
-    if (ws.came_from[ns] & kClosed) return;
-    const double ng = g + step_cost(nr, nc, dir2, delta);
-    if (ng < ws.g[ns]) {
-      ws.g[ns] = static_cast<float>(ng);
-      ws.came_from[ns] = static_cast<std::uint8_t>(from_dir);
-      const double h = heuristic(cell);
-      if (h == std::numeric_limits<double>::infinity()) return;  // the goal is not reachable
-      open.push(ng + h, ns);
+    const auto cell = static_cast<std::uint32_t>((row + moves::kRow[dir2]) * cols + col +
+                                                 moves::kCol[dir2]);
+    PaperNode& n = node_of(cell);
+    if (n.came_from[dir2] & kClosed) return;
+    const double ng = g + move_cost[from_dir][dir2] + n.potential;
+    if (ng < n.g[dir2]) {
+      n.g[dir2] = static_cast<float>(ng);
+      n.came_from[dir2] = static_cast<std::uint8_t>(from_dir);
+      if (n.cost_to_go < 0) n.cost_to_go = static_cast<float>(heuristic(cell));
+      if (n.cost_to_go == std::numeric_limits<float>::infinity()) return;  // goal not reachable
+      open.push(ng + n.cost_to_go, cell * moves::kCount + static_cast<std::uint32_t>(dir2));
     }
   };
 
@@ -163,13 +167,13 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     relax(start.row, start.col, 0.0, kNoParent, __builtin_ctz(m));
 
   while (!open.empty()) {
-    const auto node = open.pop();
-    const std::uint32_t s = node.state;
-    if (ws.came_from[s] & kClosed) continue;  // a stale duplicate
+    const std::uint32_t s = open.pop();
     const int dir = static_cast<int>(s % moves::kCount);
-    const int cell = static_cast<int>(s / moves::kCount);
-    const int row = cell / cols;
-    const int col = cell % cols;
+    const auto cell = s / moves::kCount;
+    PaperNode& n = ws[cell];
+    if (n.came_from[dir] & kClosed) continue;  // a stale duplicate
+    const int row = static_cast<int>(cell) / cols;
+    const int col = static_cast<int>(cell) % cols;
     if (at_goal(row, col)) {
       out.status = Status::Success;
       // Walk back: the state's cell, then the cell it came from, until the start; the cost is
@@ -177,13 +181,12 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
       std::uint32_t state = s;
       for (;;) {
         const int d = static_cast<int>(state % moves::kCount);
-        const int c = static_cast<int>(state / moves::kCount);
-        const Cell here{c / cols, c % cols};
+        const auto c = state / moves::kCount;
+        const Cell here{static_cast<int>(c) / cols, static_cast<int>(c) % cols};
         out.path.push_back(here);
         const Cell prev{here.row - moves::kRow[d], here.col - moves::kCol[d]};
-        const int prev_dir = ws.came_from[state] & ~kClosed;
-        out.cost += step_cost(here.row, here.col, d,
-                              prev_dir == kNoParent ? 0 : moves::heading_delta(prev_dir, d));
+        const int prev_dir = ws[c].came_from[d] & ~kClosed;
+        out.cost += move_cost[prev_dir][d] + static_cast<double>(ws[c].potential);
         if (prev_dir == kNoParent) {
           out.path.push_back(prev);
           break;
@@ -199,10 +202,18 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
       out.expansions = limit.expansions();
       return out;
     }
-    ws.came_from[s] |= kClosed;
-    const double g = ws.g[s];
+    n.came_from[dir] |= kClosed;
+    const double g = n.g[dir];
     // Only the moves the pruning rule allows from this heading, and only those that are free.
-    for (unsigned m = moves::free_moves(grid, row, col) & allowed[dir]; m != 0; m &= m - 1)
+    const unsigned next_moves = moves::free_moves(grid, row, col) & allowed[dir];
+    // The records are scattered over the road: ask for them all before the first is needed.
+    for (unsigned m = next_moves; m != 0; m &= m - 1) {
+      const int d2 = __builtin_ctz(m);
+      __builtin_prefetch(&ws[cell + moves::kRow[d2] * cols + moves::kCol[d2]]);
+    }
+    std::uint32_t next;
+    if (open.peek(next)) __builtin_prefetch(&ws[next / moves::kCount]);
+    for (unsigned m = next_moves; m != 0; m &= m - 1)
       relax(row, col, g, dir, __builtin_ctz(m));
   }
   out.status = Status::NoPath;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -14,48 +15,53 @@ constexpr std::uint8_t kClosed = 0x80;   ///< came_from flag: the state was expa
 constexpr std::uint8_t kNoParent = 8;    ///< came_from value: reached from the start / unset
 
 /// Monotone priority queue on f for the grid searches: a radix heap (Ahuja, Mehlhorn, Orlin and
-/// Tarjan 1990) over f quantised to 2^-24 (6e-8 m). With a consistent heuristic the popped f
-/// never decreases, which is all a radix heap needs; it moves each node only O(log) times and
-/// touches memory in bucket order, which beats a binary heap's scattered sifting on big maps.
-/// Ties (one quantum) come out last-in first-out: the deepest node, which reaches the goal with
-/// fewer expansions; the order is deterministic. Quantising costs at most one quantum of
-/// optimality.
+/// Tarjan 1990) keyed by the bits of f as a float. Those bits order non-negative floats as
+/// their values, so a key is 4 bytes and an entry 8; float is also the precision the searches
+/// keep g in, so the key loses nothing the costs have not already lost. With a consistent
+/// heuristic the popped f never decreases, which is all a radix heap needs; it moves each entry
+/// only O(log) times and touches memory in bucket order, which beats a binary heap's scattered
+/// sifting on big maps. Equal keys come out last-in first-out: the deepest node, which reaches
+/// the goal with fewer expansions; the order is deterministic.
 class OpenList {
  public:
-  struct Node {
-    double f;
-    std::uint32_t state;
-  };
   /// Uses (and empties) the given buckets, so their memory is reused across queries.
   explicit OpenList(OpenListStorage& storage) : buckets_(storage.buckets) {
     for (auto& b : buckets_) b.clear();
   }
   bool empty() const { return size_ == 0; }
   void push(double f, std::uint32_t state) {
-    std::uint64_t key = static_cast<std::uint64_t>(f * kScale);
-    if (key < last_) key = last_;  // float rounding can undercut the last key by a hair
+    const float value = static_cast<float>(f);
+    std::uint32_t key;
+    std::memcpy(&key, &value, sizeof key);
+    if (key < last_) key = last_;  // rounding can undercut the last key by a hair
     buckets_[bucket_of(key)].push_back({key, state});
     ++size_;
   }
-  Node pop() {
+  /// The state pop() will most likely return next (to prefetch its record), or none.
+  bool peek(std::uint32_t& state) const {
+    if (buckets_[0].empty()) return false;
+    state = buckets_[0].back().state;
+    return true;
+  }
+  /// The state with the smallest f.
+  std::uint32_t pop() {
     if (buckets_[0].empty()) refill();
     const Entry e = buckets_[0].back();
     buckets_[0].pop_back();
     --size_;
-    return Node{static_cast<double>(e.key) / kScale, e.state};
+    return e.state;
   }
 
  private:
   using Entry = OpenListStorage::Entry;
-  static constexpr double kScale = 16777216.0;  // 2^24
-  int bucket_of(std::uint64_t key) const {
-    return key == last_ ? 0 : 64 - __builtin_clzll(key ^ last_);
+  int bucket_of(std::uint32_t key) const {
+    return key == last_ ? 0 : 32 - __builtin_clz(key ^ last_);
   }
   /// Moves the smallest non-empty bucket down so that bucket 0 holds the minimum key.
   void refill() {
     int i = 1;
     while (buckets_[i].empty()) ++i;
-    std::uint64_t smallest = buckets_[i].front().key;
+    std::uint32_t smallest = buckets_[i].front().key;
     for (const Entry& e : buckets_[i]) smallest = std::min(smallest, e.key);
     last_ = smallest;
     std::vector<Entry> moving;
@@ -65,8 +71,8 @@ class OpenList {
     moving.swap(buckets_[i]);  // keep the capacity for the next refill
   }
 
-  std::array<std::vector<Entry>, 65>& buckets_;
-  std::uint64_t last_ = 0;
+  std::array<std::vector<Entry>, 33>& buckets_;
+  std::uint32_t last_ = 0;
   std::size_t size_ = 0;
 };
 

@@ -1,6 +1,4 @@
 #include <algorithm>
-#include <cstdlib>
-#include <new>
 
 #include "bevplan/search.hpp"
 
@@ -22,21 +20,5 @@ void SearchWorkspace::begin(std::size_t cells, int states_per_cell) {
   }
   for (auto& bucket : open.buckets) bucket.clear();
 }
-
-void JumpPointWorkspace::begin(std::size_t cell_count) {
-  if (cells != cell_count) {
-    cells = cell_count;
-    nodes.reset(static_cast<Node*>(std::calloc(cell_count, sizeof(Node))));
-    if (!nodes) throw std::bad_alloc();
-    query = 0;
-  }
-  if (++query == 0) {  // the counter wrapped: old stamps could match again
-    for (std::size_t i = 0; i < cells; ++i) nodes[i].stamp = 0;
-    query = 1;
-  }
-  for (auto& bucket : open.buckets) bucket.clear();
-}
-
-void JumpPointWorkspace::Free::operator()(Node* p) const noexcept { std::free(p); }
 
 }  // namespace bevplan

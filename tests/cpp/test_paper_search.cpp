@@ -19,7 +19,8 @@ SearchOutcome run(const TextMap& map, Cell s, Cell g, PlannerConfig config = {},
                   double r = 0.1) {
   const GridView view = map.view(r);
   const SafetyField field(view, config.alpha, config.eps);
-  SearchWorkspace ws, heuristic_ws;
+  PaperWorkspace ws;
+  SearchWorkspace heuristic_ws;
   SearchLimits limits;
   limits.max_expansions = config.max_expansions;
   return paper_search(view, field, config, s, g, limits, ws, heuristic_ws);

@@ -49,8 +49,8 @@ class Planner {
   GridBits bits_;  // astar only: the free cells as bit lines for jump point search
   double field_time_s_ = 0.0;
   mutable std::mutex workspace_mutex_;
-  mutable SearchWorkspace workspace_;            // paper
-  mutable JumpPointWorkspace jump_workspace_;    // astar
+  mutable PaperWorkspace workspace_;
+  mutable JumpPointWorkspace jump_workspace_;
   mutable SearchWorkspace heuristic_workspace_;
   mutable std::once_flag footprint_once_;
   mutable std::unique_ptr<FootprintChecker> footprint_;  // points into grid_ and field_

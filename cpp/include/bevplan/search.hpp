@@ -3,6 +3,8 @@
 // can be tested alone; the Planner validates input and owns the reusable buffers.
 #include <array>
 #include <chrono>
+#include <cstdlib>
+#include <new>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -32,13 +34,13 @@ struct SearchOutcome {
   std::int64_t expansions = 0;
 };
 
-/// The open list's storage, kept across queries: radix-heap buckets of (quantised f, state).
+/// The open list's storage, kept across queries: radix-heap buckets of (f as float bits, state).
 struct OpenListStorage {
   struct Entry {
-    std::uint64_t key;
+    std::uint32_t key;
     std::uint32_t state;
   };
-  std::array<std::vector<Entry>, 65> buckets;
+  std::array<std::vector<Entry>, 33> buckets;
 };
 
 /// Buffers reused across queries (one allocation per planner). A query does not clear them:
@@ -70,34 +72,81 @@ struct SearchWorkspace {
   int per_cell_ = 1;
 };
 
-/// Jump point search's buffers: everything it keeps about a cell in one 12-byte record, because
-/// its jump points lie far apart and each record would otherwise cost a cache miss per array.
-struct JumpPointWorkspace {
-  struct Node {
-    float g;                 ///< best cost so far
-    std::uint32_t parent;    ///< the jump point the run into this cell started from
-    std::uint16_t stamp;     ///< the query that last touched the cell
-    std::uint8_t came_from;  ///< direction of that run; flags in the high bits
-  };
-  struct Free {
-    void operator()(Node* p) const noexcept;
-  };
-  /// calloc'd: the zero pages (stamp 0 = never touched) are only faulted in as a search reaches
-  /// them, so a short query on a big map costs no more than it touches.
-  std::unique_ptr<Node[], Free> nodes;
-  std::size_t cells = 0;
-  std::uint16_t query = 0;
+/// One record per cell for a search, kept across queries. The table is calloc'd, so its zero
+/// pages (stamp 0 = never touched) are only faulted in as a search reaches them, and a query
+/// does not clear it: a record stamped by an older query reads as fresh. `Node` is a trivial
+/// struct with a `stamp` member and a static `fresh()` (an unvisited record).
+template <class Node>
+class NodeTable {
+ public:
   OpenListStorage open;
 
-  /// Sizes the buffers for `cell_count` cells and starts a new query.
-  void begin(std::size_t cell_count);
-  /// The record of `cell`, reset to unvisited if an older query last touched it.
+  /// Sizes the table for `cells` cells and starts a new query.
+  void begin(std::size_t cells) {
+    if (cells_ != cells) {
+      nodes_.reset(static_cast<Node*>(std::calloc(cells, sizeof(Node))));
+      if (!nodes_) throw std::bad_alloc();
+      cells_ = cells;
+      query_ = 0;
+    }
+    if (++query_ == 0) {  // the counter wrapped: old stamps could match again
+      for (std::size_t i = 0; i < cells_; ++i) nodes_[i].stamp = 0;
+      query_ = 1;
+    }
+    for (auto& bucket : open.buckets) bucket.clear();
+  }
+  /// The record of `cell`, reset to fresh if an older query last touched it.
   Node& touch(std::size_t cell) {
-    Node& n = nodes[cell];
-    if (n.stamp != query) n = Node{std::numeric_limits<float>::infinity(), 0, query, 8};
+    Node& n = nodes_[cell];
+    if (n.stamp != query_) {
+      n = Node::fresh();
+      n.stamp = query_;
+    }
+    return n;
+  }
+  /// The record of a cell already touched by this query.
+  Node& operator[](std::size_t cell) { return nodes_[cell]; }
+
+ private:
+  struct Free {
+    void operator()(Node* p) const noexcept { std::free(p); }
+  };
+  std::unique_ptr<Node[], Free> nodes_;
+  std::size_t cells_ = 0;
+  std::uint16_t query_ = 0;
+};
+
+/// Jump point search's record: all it keeps about a cell in 12 bytes, because its jump points
+/// lie far apart and each separate array would cost a cache miss.
+struct JumpNode {
+  float g;                 ///< best cost so far
+  std::uint32_t parent;    ///< the jump point the run into this cell started from
+  std::uint16_t stamp;     ///< the query that last touched the cell
+  std::uint8_t came_from;  ///< direction of that run; flags in the high bits
+  static JumpNode fresh() { return {std::numeric_limits<float>::infinity(), 0, 0, 8}; }
+};
+using JumpPointWorkspace = NodeTable<JumpNode>;
+
+/// The paper search's record of a cell: its eight (heading) states, and the cell's potential
+/// and cost-to-go, each worked out once per query instead of once per move into the cell.
+struct PaperNode {
+  float g[8];                 ///< best cost so far per heading
+  float potential;            ///< the cell's potential, -1 until computed
+  float cost_to_go;           ///< the relaxed heuristic, -1 until asked for
+  std::uint8_t came_from[8];  ///< heading of the previous state; flags in the high bits
+  std::uint16_t stamp;        ///< the query that last touched the cell
+  static PaperNode fresh() {
+    PaperNode n;
+    for (int i = 0; i < 8; ++i) {
+      n.g[i] = std::numeric_limits<float>::infinity();
+      n.came_from[i] = 8;  // detail::kNoParent
+    }
+    n.potential = n.cost_to_go = -1.0f;
+    n.stamp = 0;
     return n;
   }
 };
+using PaperWorkspace = NodeTable<PaperNode>;
 
 /// 8-connected A* without corner cutting; step cost = step length in metres. Expands every cell
 /// it settles: the plain reference for jump_point_search.
@@ -116,7 +165,7 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
 /// `heuristic_ws` holds the lazily computed relaxed cost-to-go (its own buffers).
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
-                           const SearchLimits& limits, SearchWorkspace& ws,
+                           const SearchLimits& limits, PaperWorkspace& ws,
                            SearchWorkspace& heuristic_ws);
 
 }  // namespace bevplan
