@@ -57,15 +57,17 @@ def densify(points: NDArray[np.float64], max_step: float) -> NDArray[np.float64]
 def min_clearance(points: NDArray[np.float64], distance: NDArray[np.float32],
                   resolution: float) -> float:
     """Smallest distance (m) to an obstacle along the path: the EDT times the resolution,
-    sampled at most resolution/2 apart and bilinearly interpolated between cell centres."""
+    sampled at most resolution/2 apart and bilinearly interpolated between cell centres. The
+    field is read in place (float32, no map-sized copy: that alone took 20 ms at 2000 x 2000)."""
     samples = densify(points, resolution / 2.0)
     if len(samples) == 0:
         return math.inf
-    field = np.asarray(distance, dtype=np.float64)
-    if np.isinf(field).all():
-        return math.inf  # a map without obstacles
     coords = np.vstack([samples[:, 1] / resolution, samples[:, 0] / resolution])
-    values = map_coordinates(field, coords, order=1, mode="nearest")
+    with np.errstate(invalid="ignore"):  # inf * 0 on a map without obstacles (all inf)
+        values = map_coordinates(np.asarray(distance), coords, order=1, mode="nearest",
+                                 output=np.float64)
+    if np.isnan(values).any():
+        return math.inf  # only a map without obstacles has an infinite distance to interpolate
     return float(values.min() * resolution)
 
 
