@@ -205,7 +205,11 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     n.came_from[dir] |= kClosed;
     const double g = n.g[dir];
     // Only the moves the pruning rule allows from this heading, and only those that are free.
-    const unsigned next_moves = moves::free_moves(grid, row, col) & allowed[dir];
+    if (!n.free_moves_known) {  // each cell is expanded for several headings: work it out once
+      n.free_moves = static_cast<std::uint8_t>(moves::free_moves(grid, row, col));
+      n.free_moves_known = true;
+    }
+    const unsigned next_moves = n.free_moves & allowed[dir];
     // The records are scattered over the road: ask for them all before the first is needed.
     for (unsigned m = next_moves; m != 0; m &= m - 1) {
       const int d2 = __builtin_ctz(m);

@@ -135,6 +135,8 @@ struct PaperNode {
   float cost_to_go;           ///< the relaxed heuristic, -1 until asked for
   std::uint8_t came_from[8];  ///< heading of the previous state; flags in the high bits
   std::uint16_t stamp;        ///< the query that last touched the cell
+  std::uint8_t free_moves;    ///< moves::free_moves of the cell, worked out on first expansion
+  bool free_moves_known;
   static PaperNode fresh() {
     PaperNode n;
     for (int i = 0; i < 8; ++i) {
@@ -143,6 +145,8 @@ struct PaperNode {
     }
     n.potential = n.cost_to_go = -1.0f;
     n.stamp = 0;
+    n.free_moves = 0;
+    n.free_moves_known = false;
     return n;
   }
 };
