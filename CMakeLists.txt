@@ -41,7 +41,6 @@ add_library(bevplan
   cpp/src/paper_search.cpp
   cpp/src/planner.cpp
   cpp/src/status.cpp
-  cpp/src/search_workspace.cpp
   cpp/src/footprint.cpp
   cpp/src/curves.cpp
   cpp/src/obstacle_heuristic.cpp

@@ -10,7 +10,7 @@
 namespace bevplan {
 
 SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goal_tolerance,
-                         const SearchLimits& limits, SearchWorkspace& ws) {
+                         const SearchLimits& limits, GridWorkspace& ws) {
   using detail::kClosed;
   using detail::kNoParent;
   const int cols = grid.cols();
@@ -25,19 +25,19 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
   };
   const double step_m[2] = {r, M_SQRT2 * r};  // straight, diagonal
 
-  ws.begin(n, 1);
+  ws.begin(n);
   detail::OpenList open(ws.open);
 
   SearchOutcome out;
   const auto start_index = static_cast<std::uint32_t>(start.row * cols + start.col);
-  ws.touch(start_index);
-  ws.g[start_index] = 0.0f;
+  ws.touch(start_index).g = 0.0f;
   open.push(heuristic(start.row, start.col), start_index);
   detail::LimitCheck limit(limits);
 
   while (!open.empty()) {
     const std::uint32_t s = open.pop();
-    if (ws.came_from[s] & kClosed) continue;  // a stale duplicate
+    GridNode& node = ws[s];
+    if (node.came_from & kClosed) continue;  // a stale duplicate
     const int row = static_cast<int>(s / cols);
     const int col = static_cast<int>(s % cols);
     if (at_goal(row, col)) {
@@ -45,7 +45,7 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
       // The cost is summed again in double along the path: g is kept in float.
       for (Cell c{row, col};;) {
         out.path.push_back(c);
-        const int dir = ws.came_from[c.row * cols + c.col] & ~kClosed;
+        const int dir = ws[static_cast<std::size_t>(c.row * cols + c.col)].came_from & ~kClosed;
         if (dir == kNoParent) break;
         out.cost += moves::length_cells(dir) * r;
         c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]};
@@ -59,19 +59,19 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
       out.expansions = limit.expansions();
       return out;
     }
-    ws.came_from[s] |= kClosed;
-    const double g = ws.g[s];
+    node.came_from |= kClosed;
+    const double g = node.g;
     for (unsigned mask = moves::free_moves(grid, row, col); mask != 0; mask &= mask - 1) {
       const int dir = __builtin_ctz(mask);
       const int nr = row + moves::kRow[dir];
       const int nc = col + moves::kCol[dir];
       const auto ns = static_cast<std::uint32_t>(nr * cols + nc);
-      ws.touch(ns);
-      if (ws.came_from[ns] & kClosed) continue;
+      GridNode& next = ws.touch(ns);
+      if (next.came_from & kClosed) continue;
       const double ng = g + step_m[dir & 1];
-      if (ng < ws.g[ns]) {
-        ws.g[ns] = static_cast<float>(ng);
-        ws.came_from[ns] = static_cast<std::uint8_t>(dir);
+      if (ng < next.g) {
+        next.g = static_cast<float>(ng);
+        next.came_from = static_cast<std::uint8_t>(dir);
         open.push(ng + heuristic(nr, nc), ns);
       }
     }

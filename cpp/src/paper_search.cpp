@@ -21,32 +21,31 @@ class RelaxedCostToGo {
  public:
   RelaxedCostToGo(const GridView& grid, const SafetyField& field,
                   const detail::GoalTest& at_goal, Cell goal, double goal_tolerance, Cell start,
-                  SearchWorkspace& ws, const SearchLimits& limits)
+                  GridWorkspace& ws, const SearchLimits& limits)
       : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
         min_pot_(field.min_free_potential()), r_(grid.resolution()),
         start_(start), ws_(ws), open_(ws.open), limits_(limits) {
-    ws_.begin(static_cast<std::size_t>(grid.cell_count()), 1);
+    ws_.begin(static_cast<std::size_t>(grid.cell_count()));
     // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
     const int reach = static_cast<int>(std::ceil(goal_tolerance / r_));
     for (int row = goal.row - reach; row <= goal.row + reach; ++row)
       for (int col = goal.col - reach; col <= goal.col + reach; ++col) {
         if (!grid.contains(row, col) || grid.occupied(row, col) || !at_goal(row, col)) continue;
         const auto cell = static_cast<std::uint32_t>(row * grid.cols() + col);
-        ws_.touch(cell);
-        ws_.g[cell] = 0.0f;
+        ws_.touch(cell).g = 0.0f;
         open_.push(towards_start(row, col), cell);
       }
   }
 
   /// Cost-to-go of `cell` (row-major index); +inf when the goal cannot be reached from it.
   double operator()(std::uint32_t cell) {
-    ws_.touch(cell);
-    while (!(ws_.came_from[cell] & detail::kClosed)) {
+    const GridNode& node = ws_.touch(cell);
+    while (!(node.came_from & detail::kClosed)) {
       if (open_.empty()) return std::numeric_limits<double>::infinity();
       if (out_of_time_) return 0.0;  // still a lower bound; the forward search stops next
       expand_next();
     }
-    return ws_.g[cell];
+    return node.g;
   }
 
   bool out_of_time() const { return out_of_time_; }
@@ -59,8 +58,9 @@ class RelaxedCostToGo {
 
   void expand_next() {
     const std::uint32_t b = open_.pop();
-    if (ws_.came_from[b] & detail::kClosed) return;
-    ws_.came_from[b] |= detail::kClosed;
+    GridNode& here = ws_[b];
+    if (here.came_from & detail::kClosed) return;
+    here.came_from |= detail::kClosed;
     if ((++expanded_ & 1023) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
       // Out of time: stop refining. The forward search sees the deadline too and stops.
       out_of_time_ = true;
@@ -68,18 +68,18 @@ class RelaxedCostToGo {
     const int cols = grid_.cols();
     const int row = static_cast<int>(b / cols), col = static_cast<int>(b % cols);
     const double enter_b = field_.potential_of(dist_[b]);
-    for (int dir = 0; dir < moves::kCount; ++dir) {
-      // The forward move a -> b along dir, seen from b.
-      const int ar = row - moves::kRow[dir], ac = col - moves::kCol[dir];
-      if (!grid_.contains(ar, ac) || grid_.occupied(ar, ac) || !moves::can_move(grid_, ar, ac, dir))
-        continue;
-      const auto a = static_cast<std::uint32_t>(ar * cols + ac);
-      ws_.touch(a);
-      if (ws_.came_from[a] & detail::kClosed) continue;
-      const double ng = static_cast<double>(ws_.g[b]) + moves::length_cells(dir) * r_ + enter_b;
-      if (ng < ws_.g[a]) {
-        ws_.g[a] = static_cast<float>(ng);
-        open_.push(ng + towards_start(ar, ac), a);
+    const double g = here.g;
+    // The forward moves a -> b are the moves b -> a reversed: same length, same corners.
+    for (unsigned m = moves::free_moves(grid_, row, col); m != 0; m &= m - 1) {
+      const int back = __builtin_ctz(m);
+      const auto a = static_cast<std::uint32_t>((row + moves::kRow[back]) * cols + col +
+                                                moves::kCol[back]);
+      GridNode& there = ws_.touch(a);
+      if (there.came_from & detail::kClosed) continue;
+      const double ng = g + moves::length_cells(back) * r_ + enter_b;
+      if (ng < there.g) {
+        there.g = static_cast<float>(ng);
+        open_.push(ng + towards_start(row + moves::kRow[back], col + moves::kCol[back]), a);
       }
     }
   }
@@ -89,7 +89,7 @@ class RelaxedCostToGo {
   const float* dist_;  // continuous: created by the field
   double min_pot_, r_;
   Cell start_;
-  SearchWorkspace& ws_;
+  GridWorkspace& ws_;
   detail::OpenList open_;
   const SearchLimits& limits_;
   std::int64_t expanded_ = 0;
@@ -101,7 +101,7 @@ class RelaxedCostToGo {
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
                            const SearchLimits& limits, PaperWorkspace& ws,
-                           SearchWorkspace& heuristic_ws) {
+                           GridWorkspace& heuristic_ws) {
   using detail::kClosed;
   using detail::kNoParent;
   const int cols = grid.cols();

@@ -11,7 +11,7 @@ using bevplan::test::valid_grid_path;
 
 namespace {
 SearchOutcome run(const TextMap& map, Cell s, Cell g, double r = 0.1, std::int64_t max_exp = 0) {
-  SearchWorkspace ws;
+  GridWorkspace ws;
   SearchLimits limits;
   limits.max_expansions = max_exp;
   return grid_astar(map.view(r), s, g, 0.0, limits, ws);
@@ -79,7 +79,7 @@ TEST(GridAStar, StartEqualsGoal) {
 
 TEST(GridAStar, GoalToleranceStopsEarly) {
   const TextMap map({"..........", "..........", ".........."});
-  SearchWorkspace ws;
+  GridWorkspace ws;
   const auto out = grid_astar(map.view(0.1), {1, 0}, {1, 9}, 0.3, {}, ws);
   ASSERT_EQ(out.status, Status::Success);
   EXPECT_EQ(out.path.back(), (Cell{1, 6}));

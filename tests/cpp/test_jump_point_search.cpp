@@ -116,7 +116,7 @@ TEST(JumpPointSearch, SameOptimalLengthAsPlainAStarOnRandomMaps) {
   const long count = env ? std::strtol(env, nullptr, 10) * 4 : 2000;
   std::mt19937 rng(7);
   JumpPointWorkspace jps_ws;
-  SearchWorkspace astar_ws;  // reused across queries, as in a planner
+  GridWorkspace astar_ws;  // reused across queries, as in a planner
   long solved = 0;
   std::int64_t jps_expansions = 0, astar_expansions = 0;
   for (long trial = 0; trial < count; ++trial) {

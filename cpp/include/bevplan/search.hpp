@@ -43,35 +43,6 @@ struct OpenListStorage {
   std::array<std::vector<Entry>, 33> buckets;
 };
 
-/// Buffers reused across queries (one allocation per planner). A query does not clear them:
-/// each cell carries the number of the query that last touched it, and a cell from an older
-/// query reads as unvisited, so the work per query follows the states it reaches, not the map.
-struct SearchWorkspace {
-  // g and came_from are left uninitialised (touch() sets a cell's states before first use), so
-  // their pages cost nothing until a search reaches them.
-  std::unique_ptr<float[]> g;                 ///< best cost so far per state (float: 4 bytes)
-  std::unique_ptr<std::uint8_t[]> came_from;  ///< move into a state; flags in the high bits
-  std::vector<std::uint16_t> stamp;           ///< per cell: the query that last touched it
-  std::uint16_t query = 0;
-  OpenListStorage open;
-
-  /// Sizes the buffers for `cells` cells of `states_per_cell` states and starts a new query.
-  void begin(std::size_t cells, int states_per_cell);
-  /// Makes the states of `cell` current for this query (unvisited if last touched earlier).
-  void touch(std::size_t cell) {
-    if (stamp[cell] == query) return;
-    stamp[cell] = query;
-    const std::size_t first = cell * static_cast<std::size_t>(per_cell_);
-    for (int i = 0; i < per_cell_; ++i) {
-      g[first + i] = std::numeric_limits<float>::infinity();
-      came_from[first + i] = 8;  // detail::kNoParent
-    }
-  }
-
- private:
-  int per_cell_ = 1;
-};
-
 /// One record per cell for a search, kept across queries. The table is calloc'd, so its zero
 /// pages (stamp 0 = never touched) are only faulted in as a search reaches them, and a query
 /// does not clear it: a record stamped by an older query reads as fresh. `Node` is a trivial
@@ -152,10 +123,20 @@ struct PaperNode {
 };
 using PaperWorkspace = NodeTable<PaperNode>;
 
+/// A cell of the one-state-per-cell searches: plain A* (grid_astar) and the paper search's
+/// relaxed backward heuristic.
+struct GridNode {
+  float g;                 ///< best cost so far
+  std::uint16_t stamp;     ///< the query that last touched the cell
+  std::uint8_t came_from;  ///< move into the cell; flags in the high bits
+  static GridNode fresh() { return {std::numeric_limits<float>::infinity(), 0, 8}; }
+};
+using GridWorkspace = NodeTable<GridNode>;
+
 /// 8-connected A* without corner cutting; step cost = step length in metres. Expands every cell
 /// it settles: the plain reference for jump_point_search.
 SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goal_tolerance,
-                         const SearchLimits& limits, SearchWorkspace& ws);
+                         const SearchLimits& limits, GridWorkspace& ws);
 
 /// The `astar` profile's search: the same problem and optimal length as grid_astar, solved by
 /// jump point search (expansions count the jump points expanded). The path may be a different
@@ -170,6 +151,6 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
                            const SearchLimits& limits, PaperWorkspace& ws,
-                           SearchWorkspace& heuristic_ws);
+                           GridWorkspace& heuristic_ws);
 
 }  // namespace bevplan
