@@ -72,6 +72,7 @@ sanitize: system-deps tools
 ## Long runs: the seeded C++ sweep, many property cases, 100,000 plans with memory watched.
 stress: install test-cpp
 	BEVPLAN_SWEEP_COUNT=20000 BEVPLAN_SWEEP_MAX_SIDE=500 $(CPP_BUILD)/tests/cpp/test_random_sweep --gtest_brief=1
+	BEVPLAN_SWEEP_COUNT=50000 $(CPP_BUILD)/tests/cpp/test_jump_point_search --gtest_brief=1
 	BEVPLAN_HYPOTHESIS_EXAMPLES=2000 BEVPLAN_HYPOTHESIS_MAX_SIDE=500 $(PY) -m pytest -q tests/python/test_properties.py
 	$(PY) benchmarks/stress.py --queries 100000
 

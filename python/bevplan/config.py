@@ -122,7 +122,8 @@ class PlannerConfig:
 
     Attributes
     ----------
-    profile : "astar" (plain 8-connected A*, the paper's baseline), "paper" (heading-aware
+    profile : "astar" (the paper's baseline: minimum-length 8-connected path without corner
+        cutting, found by jump point search), "paper" (heading-aware
         search with steering penalty, pruning and the safety potential) or "kinematic" (Hybrid
         A* for the truck: footprint, turning radius, verified smoothing).
     resolution : metres per cell of the grid.

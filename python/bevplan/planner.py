@@ -28,7 +28,8 @@ class Plan:
     ``cells`` (N x 2 int, row/col) and ``points`` (N x 2 m) are the discrete search path (for
     ``kinematic``: the cells and points of the raw path's samples); ``poses`` the raw kinematic
     path (M x 3, x/y/yaw, empty for the grid profiles); ``trajectory`` the samples handed to the
-    vehicle; ``timings`` in seconds with keys ``field``, ``search``, ``smoothing`` and ``total``.
+    vehicle; ``timings`` in seconds with keys ``field``, ``search``, ``smoothing`` and ``total``;
+    ``expansions`` the states expanded (for ``astar``, the jump points).
     ``trajectory_source`` says what the trajectory is: "smoothed", "raw" (the kinematic path
     itself, after every smoothing failed verification; ``smoothing_attempts`` says why) or "none".
     On a non-success ``message`` says why and trajectory and metrics are None.

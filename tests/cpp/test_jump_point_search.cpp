@@ -92,10 +92,12 @@ TEST(JumpPointSearch, MaxExpansionsGivesTimeout) {
 }
 
 TEST(JumpPointSearch, DeadlineStopsALongScan) {
-  // An open 3000 x 3000 map and an unreachable goal: the start's diagonal scan alone reads
-  // 18 million cells, far more than a millisecond's work, and must stop at the deadline inside
-  // that first expansion (the per-expansion check would only look again 256 expansions later).
-  const int n = 3000;
+  // An open 4000 x 4000 map and a walled-off goal: the start's diagonal scan alone reads 32
+  // million cells (milliseconds even 64 at a time), and must stop at the deadline inside that
+  // first expansion. Without the check inside the scan, the expansion would finish, no jump
+  // point would be found on the open map, and the search would answer NoPath instead; with it,
+  // the search stops during expansion 1 (or at expansion 0, if the clock has already passed).
+  const int n = 4000;
   std::vector<std::uint8_t> cells(static_cast<std::size_t>(n) * n, 0);
   for (int i = n - 3; i < n; ++i) cells[static_cast<std::size_t>(n - 3) * n + i] = 1;
   for (int i = n - 3; i < n; ++i) cells[static_cast<std::size_t>(i) * n + n - 3] = 1;
@@ -107,7 +109,7 @@ TEST(JumpPointSearch, DeadlineStopsALongScan) {
   limits.deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(1);
   const auto out = jump_point_search(grid, bits, {0, 0}, {n - 1, n - 1}, 0.0, limits, ws);
   EXPECT_EQ(out.status, Status::Timeout);
-  EXPECT_EQ(out.expansions, 1);
+  EXPECT_LE(out.expansions, 1);
   EXPECT_NE(out.message.find("max_planning_time"), std::string::npos);
 }
 

@@ -10,7 +10,7 @@ namespace bevplan {
 
 /// Which search the planner runs.
 enum class Profile {
-  AStar,  ///< plain 8-connected A* on (row, col): the paper's baseline, minimum length
+  AStar,  ///< the paper's baseline: minimum-length 8-connected path (jump point search)
   Paper,  ///< the paper's search on (row, col, heading) with steering penalty, pruning and potential
   Kinematic,  ///< Hybrid A* for the truck: footprint, turning radius, optional reverse
 };

@@ -34,7 +34,7 @@ struct PlanResult {
   Eigen::VectorXd curvatures; ///< kinematic: curvature (1/m) of the motion arriving at each pose
   bool analytic = false;      ///< kinematic: the path ends with a Dubins / Reeds-Shepp shot
   double cost = 0.0;          ///< total path cost (metres of length plus penalties)
-  std::int64_t expansions = 0;///< states taken off the open list and expanded
+  std::int64_t expansions = 0;///< states expanded (astar: the jump points expanded)
   Timings timings;
 
   bool ok() const noexcept { return status == Status::Success; }
