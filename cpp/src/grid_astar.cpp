@@ -54,11 +54,7 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
       out.expansions = limit.expansions();
       return out;
     }
-    if (limit.exhausted(out.message)) {
-      out.status = Status::Timeout;
-      out.expansions = limit.expansions();
-      return out;
-    }
+    if (limit.stopped(out)) return out;
     node.came_from |= kClosed;
     const double g = node.g;
     for (unsigned mask = moves::free_moves(grid, row, col); mask != 0; mask &= mask - 1) {

@@ -212,11 +212,7 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
       out.expansions = limit.expansions();
       return out;
     }
-    if (limit.exhausted(out.message)) {
-      out.status = Status::Timeout;
-      out.expansions = limit.expansions();
-      return out;
-    }
+    if (limit.stopped(out)) return out;
     node.came_from |= kClosed;
     const double g = node.g;
     const int arrived = node.came_from & ~kClosed;

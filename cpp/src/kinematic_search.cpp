@@ -195,11 +195,7 @@ KinematicOutcome HybridAStar::run(const Pose& start, const SearchLimits& limits)
       out.expansions = limit.expansions();
       return out;
     }
-    if (limit.exhausted(out.message)) {
-      out.status = Status::Timeout;
-      out.expansions = limit.expansions();
-      return out;
-    }
+    if (limit.stopped(out)) return out;
     nodes_[index].closed = true;
     // Shots to the goal: every few expansions far away, every expansion close by.
     const Node node = nodes_[index];

@@ -159,10 +159,7 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   };
 
   // The start has no heading: expand it once, every direction at no steering cost.
-  if (limit.exhausted(out.message)) {
-    out.status = Status::Timeout;
-    return out;
-  }
+  if (limit.stopped(out)) return out;
   for (unsigned m = moves::free_moves(grid, start.row, start.col); m != 0; m &= m - 1)
     relax(start.row, start.col, 0.0, kNoParent, __builtin_ctz(m));
 
@@ -197,11 +194,7 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
       out.expansions = limit.expansions();
       return out;
     }
-    if (limit.exhausted(out.message)) {
-      out.status = Status::Timeout;
-      out.expansions = limit.expansions();
-      return out;
-    }
+    if (limit.stopped(out)) return out;
     n.came_from[dir] |= kClosed;
     const double g = n.g[dir];
     // Only the moves the pruning rule allows from this heading, and only those that are free.

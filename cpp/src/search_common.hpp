@@ -120,6 +120,15 @@ class LimitCheck {
     return false;
   }
   std::int64_t expansions() const { return expansions_; }
+  /// exhausted(), and if so `out` says Timeout, why, and the expansions made: a search's
+  /// `if (limit.stopped(out)) return out;` before each expansion.
+  template <class Outcome>
+  bool stopped(Outcome& out) {
+    if (!exhausted(out.message)) return false;
+    out.status = Status::Timeout;
+    out.expansions = expansions_;
+    return true;
+  }
 
  private:
   const SearchLimits& limits_;
