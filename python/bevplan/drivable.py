@@ -11,8 +11,9 @@ from typing import Callable
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import splev, splprep
+from scipy.interpolate import splev
 
+from .smoothing import fit_bspline
 from .trajectory import Trajectory, arc_length
 
 #: Largest gap between checked samples (m), as the footprint definition requires.
@@ -104,7 +105,7 @@ def _smooth_segment(x: NDArray[np.float64], y: NDArray[np.float64], direction: i
     # The first two and last two points are pinned: end positions and end headings are kept.
     weights = np.ones(len(x))
     weights[[0, 1, -2, -1]] = END_WEIGHT
-    tck, _ = splprep([x, y], w=weights, s=smoothing, k=3)
+    tck = fit_bspline([x, y], weights, smoothing, 3)
     length = float(arc_length(x, y)[-1])
     u = np.linspace(0.0, 1.0, max(4, math.ceil(length / SAMPLE_SPACING) + 1))
     px, py = (np.asarray(v) for v in splev(u, tck))

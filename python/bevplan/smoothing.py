@@ -27,6 +27,19 @@ def distinct_points(points: NDArray[np.float64]) -> NDArray[np.float64]:
     return points[keep]
 
 
+def fit_bspline(coords: list[NDArray[np.float64]], weights: NDArray[np.float64],
+                smoothing: float, degree: int) -> tuple:
+    """``scipy.interpolate.splprep``'s (t, c, k), accepting a fit whose iterations stopped short
+    of fp = s (FITPACK's ier 1-3, which splprep would report as a RuntimeWarning): it is still a
+    smoothing spline through the points, and every caller verifies the curve it samples. Bad
+    input (ier >= 10) raises ValueError."""
+    (tck, _u), _fp, ier, message = splprep(coords, w=weights, s=smoothing, k=degree,
+                                           full_output=True)
+    if ier > 3:
+        raise ValueError(f"B-spline fit failed: {message}")
+    return tck
+
+
 def bspline(points: NDArray[np.float64], smoothing: float, spacing: float) -> Trajectory:
     """B-spline through ``points`` (degree 3, or less for short paths) sampled every ~spacing m."""
     pts = distinct_points(points)
@@ -39,7 +52,7 @@ def bspline(points: NDArray[np.float64], smoothing: float, spacing: float) -> Tr
     # at most sqrt(s) / END_WEIGHT) while the interior is smoothed.
     weights = np.ones(len(pts))
     weights[[0, -1]] = END_WEIGHT
-    tck, _ = splprep([pts[:, 0], pts[:, 1]], w=weights, s=smoothing, k=degree)
+    tck = fit_bspline([pts[:, 0], pts[:, 1]], weights, smoothing, degree)
     length = float(arc_length(pts[:, 0], pts[:, 1])[-1])
     u = np.linspace(0.0, 1.0, max(2, math.ceil(length / spacing) + 1))
     x, y = (np.asarray(v) for v in splev(u, tck))

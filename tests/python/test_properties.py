@@ -6,7 +6,7 @@ import os
 import threading
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, example, given, settings, strategies as st
 
 import bevplan
 from bevplan import PlannerConfig, Status
@@ -89,6 +89,7 @@ def test_threads_give_the_serial_results(case) -> None:
 @settings(max_examples=max(8, EXAMPLES // 4), deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 2**32 - 1), rocks=st.integers(0, 12), reverse=st.booleans())
+@example(seed=316, rocks=0, reverse=True)  # splprep stopped short of fp = s (it used to warn)
 def test_kinematic_successes_pass_every_drivability_check(seed, rocks, reverse) -> None:
     from test_kinematic import drivability_problems
 
