@@ -2,7 +2,8 @@
 // paper): A* on the same 8-connected, uniform-cost grid as grid_astar, with the same optimal
 // length, that skips the symmetric paths. From each expanded cell it scans straight and
 // diagonal lines and pushes only the "jump points" where an optimal path may have to turn, so a
-// straight run of open road costs a few byte reads per cell instead of a heap operation.
+// straight run of open road costs a few word operations per 64 cells (the grid as bit lines,
+// grid_bits.hpp) instead of a heap operation per cell.
 //
 // Without corner cutting a diagonal move never forces a turn; a straight move along d forces
 // one at a cell whose side neighbour is free while the cell behind that neighbour is blocked
@@ -76,6 +77,7 @@ class JumpScanner {
   /// Steps along diagonal `dir` (odd) from (row, col) to the next jump point (a goal cell, or a
   /// cell from which one of the two straight components finds one); 0 when there is none.
   int diagonal(int row, int col, int dir) {
+    if (timed_out_) return 0;
     const int dr = moves::kRow[dir], dc = moves::kCol[dir];
     const int along_a = wrap(dir - 1), along_b = wrap(dir + 1);
     for (int k = 1;; ++k) {
