@@ -216,7 +216,8 @@ planner = bevplan.Planner(grid, PlannerConfig(resolution=0.1))
 plan = planner.plan(start, goal)
 total = time.perf_counter() - t0
 peak = status_kb("VmHWM")
-print(json.dumps({"total": total, "bytes": (peak - before) * 1024, "ok": plan.ok}))
+stages = sum(plan.timings[k] for k in ("field", "search", "smoothing"))
+print(json.dumps({"total": total, "stages": stages, "bytes": (peak - before) * 1024, "ok": plan.ok}))
 """
 
 
@@ -234,15 +235,19 @@ def section_scale(repeats: int) -> list[str]:
             runs = [json.loads(subprocess.run(args, capture_output=True, text=True,
                                               check=True).stdout) for _ in range(repeats)]
         rows.append((size, statistics.median(r["total"] for r in runs),
+                     statistics.median(r["stages"] for r in runs),
                      statistics.median(r["bytes"] for r in runs)))
-    cells = np.array([s * s for s, _, _ in rows], dtype=float)
-    totals = np.array([t for _, t, _ in rows])
+    cells = np.array([row[0] ** 2 for row in rows], dtype=float)
+    totals = np.array([row[1] for row in rows])
     exponent = float(np.polyfit(np.log(cells), np.log(totals), 1)[0])
-    lines = ["### Scale: `paper` end to end (field + search + smoothing + metrics), fresh process per run", "",
-             "| map | end to end (ms) | peak memory added (bytes per cell) |", "|---|---|---|"]
-    for size, total, mem in rows:
-        lines.append(f"| {size}² | {1e3 * total:.0f} | {mem / (size * size):.0f} |")
-    lines += ["", f"Fitted growth exponent in cells: **{exponent:.2f}**.", ""]
+    lines = ["### Scale: `paper` end to end, fresh process per run", "",
+             "| map | planner + plan, all in (ms) | field + search + smoothing (ms) | "
+             "peak memory added (bytes per cell) |", "|---|---|---|---|"]
+    for size, total, stages, mem in rows:
+        lines.append(f"| {size}² | {1e3 * total:.0f} | {1e3 * stages:.0f} | {mem / (size * size):.0f} |")
+    lines += ["", f"Fitted growth exponent in cells (all in): **{exponent:.2f}**. \"All in\" is "
+              "`Planner(...)` plus `plan()` timed around the calls: the stages, the binding and the "
+              "plan's metrics (clearances, the truck's footprint along the path).", ""]
     print("\n".join(lines), flush=True)
     return lines
 
