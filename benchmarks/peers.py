@@ -168,8 +168,12 @@ def section_field(repeats: int) -> list[str]:
         grid = scenarios.generate(0, size=size).grid
         free = np.ascontiguousarray((~grid).astype(np.uint8))
         config = PlannerConfig()
-        ours = statistics.median(bevplan.Planner(grid, config).field_time for _ in range(repeats))
-        cv = median_time(lambda: cv2.distanceTransform(free, cv2.DIST_L2, cv2.DIST_MASK_PRECISE), repeats)
+        ours_t, cv_t = [], []
+        for _ in range(repeats + 1):  # alternating, the first round untimed: drift favours neither
+            ours_t.append(bevplan.Planner(grid, config).field_time)
+            cv_t.append(median_time(lambda: cv2.distanceTransform(free, cv2.DIST_L2,
+                                                                  cv2.DIST_MASK_PRECISE), 1))
+        ours, cv = statistics.median(ours_t[1:]), statistics.median(cv_t[1:])
         sp = median_time(lambda: distance_transform_edt(free), max(1, repeats // 2))
         lines.append(f"| {size}² | {1e3 * ours:.1f} | {1e3 * cv:.1f} | **{ours / cv:.2f}** | "
                      f"{1e3 * sp:.0f} | **{sp / ours:.1f}x** |")

@@ -13,16 +13,16 @@
 
 namespace {
 
-template <typename F>
-double median_ms(F&& f, int repeats) {
-  std::vector<double> t;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
+double median(std::vector<double> t) {
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
+}
+
+template <typename F>
+double time_ms(F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
@@ -47,13 +47,22 @@ int main(int argc, char** argv) {
     const cv::Mat view(n, n, CV_8U, cells.data());
     cv::Mat free_space;
     cv::compare(view, 0, free_space, cv::CMP_EQ);
-    const int repeats = n >= 4000 ? 5 : 11;
-    const double ours = median_ms([&] { bevplan::SafetyField f(grid, 1.0, 1.0); }, repeats);
-    // Both produce a new field each time, as a caller would.
-    const double cv_only = median_ms([&] {
+    const int repeats = n >= 4000 ? 7 : 21;
+    // Both produce a new field each time, as a caller would; the two alternate, after one
+    // untimed round, so that drift on a shared machine and warm-up favour neither.
+    const auto run_ours = [&] { bevplan::SafetyField f(grid, 1.0, 1.0); };
+    const auto run_cv = [&] {
       cv::Mat dist;
       cv::distanceTransform(free_space, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-    }, repeats);
+    };
+    run_ours();
+    run_cv();
+    std::vector<double> ours_t, cv_t;
+    for (int i = 0; i < repeats; ++i) {
+      ours_t.push_back(time_ms(run_ours));
+      cv_t.push_back(time_ms(run_cv));
+    }
+    const double ours = median(ours_t), cv_only = median(cv_t);
     std::printf("| %d² | %.2f | %.2f | %.2f |\n", n, ours, cv_only, ours / cv_only);
   }
   return 0;
