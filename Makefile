@@ -54,8 +54,8 @@ bench: install
 	$(PY) -m pip install -q --no-build-isolation ".[test,bench]"
 	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_BUILD_BENCHMARKS=ON >/dev/null
 	$(CMAKE) --build $(CPP_BUILD) -j $(JOBS) --target field_bench
-	$(PY) benchmarks/stage_timing.py
-	$(PY) benchmarks/peers.py --out out/bench/peers.md
+	$(PY) benchmarks/stage_timing.py --repeats 9
+	$(PY) benchmarks/peers.py --repeats 9 --out out/bench/peers.md
 
 ## The C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer, then valgrind memcheck.
 sanitize: system-deps tools
