@@ -85,3 +85,22 @@ TEST(GridAStar, GoalToleranceStopsEarly) {
   EXPECT_EQ(out.path.back(), (Cell{1, 6}));
   EXPECT_NEAR(out.cost, 0.6, 1e-12);
 }
+
+TEST(GridAStar, WorkspaceStaysCorrectWhenItsQueryCounterWraps) {
+  // Records are stamped with a 16-bit query number. A first query touches every cell, trivial
+  // ones that touch only the centre follow, then the first query again. After 65,534 or 65,535
+  // trivial queries the last one would carry the first one's stamp, had the counter wrapped
+  // without a fresh table (skipping 0, or not): it would read the first query's closed records
+  // as its own and answer NoPath or a wrong path.
+  const TextMap map({"...", "...", "..."});
+  for (int trivial : {65534, 65535}) {
+    GridWorkspace ws;
+    const auto first = grid_astar(map.view(), {0, 0}, {2, 2}, 0.0, {}, ws);
+    ASSERT_EQ(first.status, Status::Success);
+    for (int i = 0; i < trivial; ++i) grid_astar(map.view(), {1, 1}, {1, 1}, 0.0, {}, ws);
+    const auto last = grid_astar(map.view(), {0, 0}, {2, 2}, 0.0, {}, ws);
+    ASSERT_EQ(last.status, Status::Success) << trivial;
+    EXPECT_EQ(last.cost, first.cost) << trivial;
+    EXPECT_EQ(last.path, first.path) << trivial;
+  }
+}

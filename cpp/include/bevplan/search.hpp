@@ -3,11 +3,11 @@
 // can be tested alone; the Planner validates input and owns the reusable buffers.
 #include <array>
 #include <chrono>
-#include <cstdlib>
-#include <new>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -54,14 +54,13 @@ class NodeTable {
 
   /// Sizes the table for `cells` cells and starts a new query.
   void begin(std::size_t cells) {
-    if (cells_ != cells) {
+    // A new size, or the counter wrapped (old stamps could match again): a fresh zero table,
+    // which costs no more than the pages the next queries touch.
+    if (cells_ != cells || ++query_ == 0) {
+      nodes_.reset();
       nodes_.reset(static_cast<Node*>(std::calloc(cells, sizeof(Node))));
       if (!nodes_) throw std::bad_alloc();
       cells_ = cells;
-      query_ = 0;
-    }
-    if (++query_ == 0) {  // the counter wrapped: old stamps could match again
-      for (std::size_t i = 0; i < cells_; ++i) nodes_[i].stamp = 0;
       query_ = 1;
     }
     for (auto& bucket : open.buckets) bucket.clear();
