@@ -42,7 +42,7 @@ class RelaxedCostToGo {
     const GridNode& node = ws_.touch(cell);
     while (!(node.came_from & detail::kClosed)) {
       if (open_.empty()) return std::numeric_limits<double>::infinity();
-      if (out_of_time_) return 0.0;  // still a lower bound; the forward search stops next
+      if (out_of_time_) return 0.0;  // a lower bound; the forward search stops at its next pop
       expand_next();
     }
     return node.g;
@@ -169,6 +169,15 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     const auto cell = s / moves::kCount;
     PaperNode& n = ws[cell];
     if (n.came_from[dir] & kClosed) continue;  // a stale duplicate
+    if (heuristic.out_of_time()) {
+      // Cells reached since then carry the stand-in 0, not their cost-to-go: a goal popped now
+      // might not be the best, so stop as the deadline says.
+      out.status = Status::Timeout;
+      out.message = "max_planning_time reached after " + std::to_string(limit.expansions()) +
+                    " expansions";
+      out.expansions = limit.expansions();
+      return out;
+    }
     const int row = static_cast<int>(cell) / cols;
     const int col = static_cast<int>(cell) % cols;
     if (at_goal(row, col)) {
