@@ -112,7 +112,8 @@ PYBIND11_MODULE(_core, m) {
       .finalize();
 
   py::native_enum<bevplan::Profile>(m, "Profile", "enum.Enum", "Which search runs.")
-      .value("ASTAR", bevplan::Profile::AStar, "The paper's baseline: minimum-length 8-connected path without corner cutting, "
+      .value("ASTAR", bevplan::Profile::AStar,
+             "The paper's baseline: minimum-length 8-connected path without corner cutting, "
              "found by jump point search.")
       .value("PAPER", bevplan::Profile::Paper,
              "The paper's (row, col, heading) search with steering and potential costs.")

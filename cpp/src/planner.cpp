@@ -30,6 +30,7 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
   const auto t0 = std::chrono::steady_clock::now();
   // Built for every profile: the paper search pays it, and clearance metrics read it.
   field_ = SafetyField(grid_, config_.alpha, config_.eps);
+  // The map set-up of the other profiles counts in the field time too.
   if (config_.profile == Profile::AStar) bits_ = GridBits(grid_);
   if (config_.profile == Profile::Kinematic) {
     footprint();
@@ -147,7 +148,7 @@ PlanResult Planner::plan(Cell start, Cell goal) const {
     outcome = config_.profile == Profile::AStar
                   ? jump_point_search(grid_, bits_, start, goal, config_.goal_tolerance, limits,
                                       jump_workspace_)
-                  : paper_search(grid_, field_, config_, start, goal, limits, workspace_,
+                  : paper_search(grid_, field_, config_, start, goal, limits, paper_workspace_,
                                  heuristic_workspace_);
   }
   return finish(std::move(outcome), t0);

@@ -49,7 +49,7 @@ class Planner {
   GridBits bits_;  // astar only: the free cells as bit lines for jump point search
   double field_time_s_ = 0.0;
   mutable std::mutex workspace_mutex_;
-  mutable PaperWorkspace workspace_;
+  mutable PaperWorkspace paper_workspace_;
   mutable JumpPointWorkspace jump_workspace_;
   mutable GridWorkspace heuristic_workspace_;
   mutable std::once_flag footprint_once_;
