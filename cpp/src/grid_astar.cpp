@@ -17,12 +17,7 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
   const auto n = static_cast<std::size_t>(grid.cell_count());
   const double r = grid.resolution();
   const detail::GoalTest at_goal(goal, goal_tolerance, r);
-  const bool tolerant = goal_tolerance > 0.0;
-  const auto heuristic = [&](int row, int col) {
-    if (tolerant)
-      return std::max(0.0, std::hypot(row - goal.row, col - goal.col) * r - goal_tolerance);
-    return moves::octile(row - goal.row, col - goal.col) * r;
-  };
+  const detail::GridHeuristic heuristic(goal, goal_tolerance, r);
   const double step_m[2] = {r, M_SQRT2 * r};  // straight, diagonal
 
   ws.begin(n);

@@ -29,9 +29,8 @@ class JumpScanner {
  public:
   JumpScanner(const GridView& grid, const GridBits& bits, Cell goal, double goal_tolerance,
               const SearchLimits& limits)
-      : grid_(grid), bits_(bits), goal_(goal),
-        tol_sq_(goal_tolerance / grid.resolution() * (goal_tolerance / grid.resolution())),
-        at_goal_(goal, goal_tolerance, grid.resolution()), limits_(limits) {}
+      : grid_(grid), bits_(bits), at_goal_(goal, goal_tolerance, grid.resolution()),
+        limits_(limits) {}
 
   bool at_goal(int row, int col) const { return at_goal_(row, col); }
   bool timed_out() const { return timed_out_; }
@@ -46,7 +45,7 @@ class JumpScanner {
     const int line = horizontal ? row : col;
     const int from = horizontal ? col : row;
     int goal_lo, goal_hi;  // goal cells along this line, empty when goal_lo > goal_hi
-    goal_span(line, horizontal, goal_lo, goal_hi);
+    at_goal_.span_on_line(line, horizontal, goal_lo, goal_hi);
     if (moves::kRow[dir] + moves::kCol[dir] > 0) {  // towards higher positions: bit 0 first
       for (int start = from + 1; start < lines.length(); start += 64) {
         scanned_ += 64;
@@ -116,23 +115,8 @@ class JumpScanner {
     return (~std::uint64_t{0} >> (63 - hi)) & (~std::uint64_t{0} << lo);
   }
 
-  /// The goal cells (the same disc as GoalTest) on a line: positions lo .. hi along it.
-  void goal_span(int line, bool horizontal, int& lo, int& hi) const {
-    const double across = line - (horizontal ? goal_.row : goal_.col);
-    const double room = tol_sq_ + 1e-9 - across * across;
-    lo = 1;
-    hi = 0;
-    if (room < 0) return;
-    const int half = static_cast<int>(std::floor(std::sqrt(room)));
-    const int centre = horizontal ? goal_.col : goal_.row;
-    lo = centre - half;
-    hi = centre + half;
-  }
-
   const GridView& grid_;
   const GridBits& bits_;
-  Cell goal_;
-  double tol_sq_;
   detail::GoalTest at_goal_;
   const SearchLimits& limits_;
   std::int64_t scanned_ = 0;
@@ -166,12 +150,7 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
   using detail::kNoParent;
   const int cols = grid.cols();
   const double r = grid.resolution();
-  const bool tolerant = goal_tolerance > 0.0;
-  const auto heuristic = [&](int row, int col) {
-    if (tolerant)
-      return std::max(0.0, std::hypot(row - goal.row, col - goal.col) * r - goal_tolerance);
-    return moves::octile(row - goal.row, col - goal.col) * r;
-  };
+  const detail::GridHeuristic heuristic(goal, goal_tolerance, r);
   const double step_m[2] = {r, M_SQRT2 * r};  // straight, diagonal
 
   ws.begin(static_cast<std::size_t>(grid.cell_count()));

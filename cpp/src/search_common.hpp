@@ -2,11 +2,13 @@
 // Pieces shared by the grid searches: the open list, the goal test and the work limits.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include "bevplan/moves.hpp"
 #include "bevplan/search.hpp"
 
 namespace bevplan::detail {
@@ -92,10 +94,41 @@ class GoalTest {
     const double dc = col - goal_.col;
     return dr * dr + dc * dc <= tol_cells_sq_ + 1e-9;
   }
+  /// Goal cells along a grid line: positions lo .. hi on row `line` (horizontal) or column
+  /// `line`; lo > hi when the line misses the disc. The same cells operator() accepts.
+  void span_on_line(int line, bool horizontal, int& lo, int& hi) const {
+    const double across = line - (horizontal ? goal_.row : goal_.col);
+    const double room = tol_cells_sq_ + 1e-9 - across * across;
+    lo = 1;
+    hi = 0;
+    if (room < 0) return;
+    const int half = static_cast<int>(std::floor(std::sqrt(room)));
+    const int centre = horizontal ? goal_.col : goal_.row;
+    lo = centre - half;
+    hi = centre + half;
+  }
 
  private:
   Cell goal_;
   double tol_cells_sq_;
+};
+
+/// The cost-to-go estimate of the uniform-cost grid searches (grid_astar, jump point search):
+/// octile distance to the goal cell, or with a tolerance the straight-line distance to the goal
+/// disc. Both are consistent for 8-connected moves of length r and r sqrt 2.
+class GridHeuristic {
+ public:
+  GridHeuristic(Cell goal, double tolerance, double resolution)
+      : goal_(goal), tolerance_(tolerance), r_(resolution) {}
+  double operator()(int row, int col) const {
+    if (tolerance_ > 0.0)
+      return std::max(0.0, std::hypot(row - goal_.row, col - goal_.col) * r_ - tolerance_);
+    return moves::octile(row - goal_.row, col - goal_.col) * r_;
+  }
+
+ private:
+  Cell goal_;
+  double tolerance_, r_;
 };
 
 /// Counts expansions and says when the search must stop, reading the clock every few

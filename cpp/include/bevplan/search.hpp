@@ -1,6 +1,7 @@
 #pragma once
-// The two grid searches behind the planner. Each is a free function over a borrowed grid so it
-// can be tested alone; the Planner validates input and owns the reusable buffers.
+// The grid searches behind the planner (jump point search for `astar`, the paper search) and
+// plain A*, the reference they are tested against. Each is a free function over a borrowed grid
+// so it can be tested alone; the Planner validates input and owns the reusable buffers.
 #include <array>
 #include <chrono>
 #include <cstdint>
