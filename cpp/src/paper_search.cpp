@@ -12,74 +12,94 @@ namespace bevplan {
 
 namespace {
 
-/// The exact cost-to-goal of the relaxed problem (the same moves and potential, no steering
-/// cost, no pruning), found lazily by a backward A* from the goal towards the start that is
-/// resumed whenever the forward search asks for a cell it has not closed yet ("reverse
-/// resumable A*"). It never overestimates and is consistent, and it knows the road: the
-/// forward search expands a narrow band round the best path instead of the whole road.
+/// The cost-to-goal of the relaxed problem (the same moves and potential, no steering cost, no
+/// pruning), found lazily by a backward A* from the goal towards the start that is resumed
+/// whenever the forward search asks for a cell it has not closed yet ("reverse resumable A*").
+/// It knows the road: the forward search expands a narrow band round the best path instead of
+/// the whole road.
+///
+/// Costs are counted in whole quanta of r / 1024, each move's length and potential rounded
+/// down. In integers the search is exact whatever the order of its additions, so the answer is
+/// a true lower bound and consistent (each move costs at least its rounded-down quanta), and
+/// about 0.1 % of a step below the exact relaxed cost; and integer keys let the open list work
+/// in one bucket per key.
 class RelaxedCostToGo {
  public:
   RelaxedCostToGo(const GridView& grid, const SafetyField& field,
                   const detail::GoalTest& at_goal, Cell goal, double goal_tolerance, Cell start,
-                  GridWorkspace& ws, const SearchLimits& limits)
+                  CostToGoWorkspace& ws, const SearchLimits& limits)
       : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
-        min_pot_(field.min_free_potential()), r_(grid.resolution()),
-        start_(start), ws_(ws), open_(ws.open), limits_(limits) {
+        quantum_(grid.resolution() / 1024.0), start_(start), ws_(ws), open_(ws.open),
+        limits_(limits) {
+    const double r = grid.resolution();
+    const std::uint64_t min_pot = quanta(field.min_free_potential());
+    straight_ = quanta(r);
+    diagonal_ = quanta(r * M_SQRT2);
+    // The least any straight or diagonal move costs, potential included.
+    least_straight_ = straight_ + min_pot;
+    least_diagonal_ = diagonal_ + min_pot;
     ws_.begin(static_cast<std::size_t>(grid.cell_count()));
     // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
-    const int reach = static_cast<int>(std::ceil(goal_tolerance / r_));
+    const int reach = static_cast<int>(std::ceil(goal_tolerance / r));
     for (int row = goal.row - reach; row <= goal.row + reach; ++row)
       for (int col = goal.col - reach; col <= goal.col + reach; ++col) {
         if (!grid.contains(row, col) || grid.occupied(row, col) || !at_goal(row, col)) continue;
         const auto cell = static_cast<std::uint32_t>(row * grid.cols() + col);
-        ws_.touch(cell).g = 0.0f;
-        open_.push(towards_start(row, col), cell);
+        ws_.touch(cell).g = 0;
+        open_.push_key(towards_start(row, col), cell);
       }
   }
 
   /// Cost-to-go of `cell` (row-major index); +inf when the goal cannot be reached from it.
   double operator()(std::uint32_t cell) {
-    const GridNode& node = ws_.touch(cell);
-    while (!(node.came_from & detail::kClosed)) {
+    const CostToGoNode& node = ws_.touch(cell);
+    while (!node.closed) {
       if (open_.empty()) return std::numeric_limits<double>::infinity();
       if (out_of_time_) return 0.0;  // a lower bound; the forward search stops at its next pop
       expand_next();
     }
-    return node.g;
+    return static_cast<double>(node.g) * quantum_;
   }
 
   bool out_of_time() const { return out_of_time_; }
 
  private:
-  double towards_start(int row, int col) const {
-    const int dr = std::abs(row - start_.row), dc = std::abs(col - start_.col);
-    return moves::octile(dr, dc) * r_ + std::max(dr, dc) * min_pot_;
+  /// Whole quanta in `cost`, rounded down (the factor keeps a cost that is a whole number of
+  /// quanta from rounding up in the division).
+  std::uint64_t quanta(double cost) const {
+    return static_cast<std::uint64_t>(std::floor(cost / quantum_ * (1.0 - 1e-12)));
+  }
+  /// Octile distance to the start with the least move costs: consistent, in quanta.
+  std::uint64_t towards_start(int row, int col) const {
+    const auto dr = static_cast<std::uint64_t>(std::abs(row - start_.row));
+    const auto dc = static_cast<std::uint64_t>(std::abs(col - start_.col));
+    const std::uint64_t lo = std::min(dr, dc), hi = std::max(dr, dc);
+    return lo * least_diagonal_ + (hi - lo) * least_straight_;
   }
 
   void expand_next() {
     const std::uint32_t b = open_.pop();
-    GridNode& here = ws_[b];
-    if (here.came_from & detail::kClosed) return;
-    here.came_from |= detail::kClosed;
+    CostToGoNode& here = ws_[b];
+    if (here.closed) return;
+    here.closed = true;
     if ((++expanded_ & 1023) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
       // Out of time: stop refining. The forward search sees the deadline too and stops.
       out_of_time_ = true;
     }
     const int cols = grid_.cols();
     const int row = static_cast<int>(b / cols), col = static_cast<int>(b % cols);
-    const double enter_b = field_.potential_of(dist_[b]);
-    const double g = here.g;
+    const std::uint64_t enter_b = quanta(field_.potential_of(dist_[b]));
+    const std::uint64_t g = here.g;
     // The forward moves a -> b are the moves b -> a reversed: same length, same corners.
     for (unsigned m = moves::free_moves(grid_, row, col); m != 0; m &= m - 1) {
       const int back = __builtin_ctz(m);
-      const auto a = static_cast<std::uint32_t>((row + moves::kRow[back]) * cols + col +
-                                                moves::kCol[back]);
-      GridNode& there = ws_.touch(a);
-      if (there.came_from & detail::kClosed) continue;
-      const double ng = g + moves::length_cells(back) * r_ + enter_b;
-      if (ng < there.g) {
-        there.g = static_cast<float>(ng);
-        open_.push(ng + towards_start(row + moves::kRow[back], col + moves::kCol[back]), a);
+      const int arow = row + moves::kRow[back], acol = col + moves::kCol[back];
+      const auto a = static_cast<std::uint32_t>(arow * cols + acol);
+      CostToGoNode& there = ws_.touch(a);
+      const std::uint64_t ng = g + (moves::is_diagonal(back) ? diagonal_ : straight_) + enter_b;
+      if (ng < there.g && !there.closed) {
+        there.g = ng;
+        open_.push_key(ng + towards_start(arow, acol), a);
       }
     }
   }
@@ -87,9 +107,10 @@ class RelaxedCostToGo {
   const GridView& grid_;
   const SafetyField& field_;
   const float* dist_;  // continuous: created by the field
-  double min_pot_, r_;
+  double quantum_;
+  std::uint64_t straight_ = 0, diagonal_ = 0, least_straight_ = 0, least_diagonal_ = 0;
   Cell start_;
-  GridWorkspace& ws_;
+  CostToGoWorkspace& ws_;
   detail::OpenList open_;
   const SearchLimits& limits_;
   std::int64_t expanded_ = 0;
@@ -101,7 +122,7 @@ class RelaxedCostToGo {
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
                            const SearchLimits& limits, PaperWorkspace& ws,
-                           GridWorkspace& heuristic_ws) {
+                           CostToGoWorkspace& heuristic_ws) {
   using detail::kClosed;
   using detail::kNoParent;
   const int cols = grid.cols();

@@ -20,7 +20,7 @@ SearchOutcome run(const TextMap& map, Cell s, Cell g, PlannerConfig config = {},
   const GridView view = map.view(r);
   const SafetyField field(view, config.alpha, config.eps);
   PaperWorkspace ws;
-  GridWorkspace heuristic_ws;
+  CostToGoWorkspace heuristic_ws;
   SearchLimits limits;
   limits.max_expansions = config.max_expansions;
   return paper_search(view, field, config, s, g, limits, ws, heuristic_ws);

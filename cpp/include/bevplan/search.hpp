@@ -35,13 +35,22 @@ struct SearchOutcome {
   std::int64_t expansions = 0;
 };
 
-/// The open list's storage, kept across queries: radix-heap buckets of (f as float bits, state).
+/// The open list's storage, kept across queries so that a query allocates nothing: the window
+/// of per-key lists (a pool of links, a head and an occupied bit per key) and the heap of keys
+/// beyond the window.
 struct OpenListStorage {
+  struct Link {
+    std::uint32_t state;
+    std::uint32_t next;
+  };
   struct Entry {
-    std::uint32_t key;
+    std::uint64_t key;
     std::uint32_t state;
   };
-  std::array<std::vector<Entry>, 33> buckets;
+  std::vector<Link> links;
+  std::vector<std::uint32_t> heads;
+  std::vector<std::uint64_t> occupied;
+  std::vector<Entry> far;
 };
 
 /// One record per cell for a search, kept across queries. The table is calloc'd, so its zero
@@ -64,7 +73,6 @@ class NodeTable {
       cells_ = cells;
       query_ = 1;
     }
-    for (auto& bucket : open.buckets) bucket.clear();
   }
   /// The record of `cell`, reset to fresh if an older query last touched it.
   Node& touch(std::size_t cell) {
@@ -123,8 +131,7 @@ struct PaperNode {
 };
 using PaperWorkspace = NodeTable<PaperNode>;
 
-/// A cell of the one-state-per-cell searches: plain A* (grid_astar) and the paper search's
-/// relaxed backward heuristic.
+/// A cell of plain A* (grid_astar).
 struct GridNode {
   float g;                 ///< best cost so far
   std::uint16_t stamp;     ///< the query that last touched the cell
@@ -132,6 +139,16 @@ struct GridNode {
   static GridNode fresh() { return {std::numeric_limits<float>::infinity(), 0, 8}; }
 };
 using GridWorkspace = NodeTable<GridNode>;
+
+/// A cell of the paper search's relaxed cost-to-go: the cost in whole quanta (exact integer
+/// arithmetic, so the values are a true lower bound whatever the order of additions).
+struct CostToGoNode {
+  std::uint64_t g;       ///< best cost so far in quanta
+  std::uint16_t stamp;   ///< the query that last touched the cell
+  bool closed;           ///< the cost is final
+  static CostToGoNode fresh() { return {std::numeric_limits<std::uint64_t>::max(), 0, false}; }
+};
+using CostToGoWorkspace = NodeTable<CostToGoNode>;
 
 /// 8-connected A* without corner cutting; step cost = step length in metres. Expands every cell
 /// it settles: the plain reference for jump_point_search.
@@ -151,6 +168,6 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
                            const SearchLimits& limits, PaperWorkspace& ws,
-                           GridWorkspace& heuristic_ws);
+                           CostToGoWorkspace& heuristic_ws);
 
 }  // namespace bevplan
