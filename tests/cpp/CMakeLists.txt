@@ -8,6 +8,12 @@ foreach(component safety_field grid_astar jump_point_search paper_search planner
   gtest_discover_tests(test_${component} DISCOVERY_TIMEOUT 30)
 endforeach()
 
+# The open list is private to the library (cpp/src); its test reads the header from there.
+add_executable(test_open_list test_open_list.cpp)
+target_include_directories(test_open_list PRIVATE ${PROJECT_SOURCE_DIR}/cpp/src)
+target_link_libraries(test_open_list PRIVATE bevplan::bevplan GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_open_list DISCOVERY_TIMEOUT 30)
+
 # The consumer project in examples/cpp, built against the installed package (not under the
 # sanitizers: it links the installed, uninstrumented library).
 if(NOT BEVPLAN_SANITIZE)
