@@ -164,7 +164,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
 
   // Relaxes the move from cell (row, col) along dir2, having arrived with heading `from_dir`
   // (kNoParent at the start, where the turn is free).
-  const auto relax = [&](int row, int col, double g, int from_dir, int dir2) {
+  const auto relax = [&](int row, int col, double g, int from_dir, int dir2)
+                         __attribute__((always_inline)) {
     const auto cell = static_cast<std::uint32_t>((row + moves::kRow[dir2]) * cols + col +
                                                  moves::kCol[dir2]);
     PaperNode& n = node_of(cell);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -111,24 +112,33 @@ class OpenList {
   /// the window that it now covers move into it first, so that the window holds the minimum.
   std::uint32_t advance() {
     const std::uint32_t slot = slot_of(current_);
-    std::uint32_t ahead = kWindow;  // slots from slot to the next occupied one
     const std::uint32_t words = kWindow / 64;
-    for (std::uint32_t k = 0; k <= words; ++k) {
-      const std::uint32_t w = (slot / 64 + k) % words;
-      std::uint64_t bits = s_.occupied[w];
-      if (k == 0) bits &= ~std::uint64_t{0} << (slot % 64);  // at or after slot
-      if (k == words) bits &= ~(~std::uint64_t{0} << (slot % 64));  // wrapped round: before slot
-      if (bits != 0) {
-        ahead = (w * 64 + static_cast<std::uint32_t>(__builtin_ctzll(bits)) - slot) & kMask;
-        break;
+    // Slots from `slot` to the next occupied one: most often in the same word.
+    std::uint64_t bits = s_.occupied[slot / 64] & (~std::uint64_t{0} << (slot % 64));
+    std::uint32_t ahead = kWindow;
+    if (bits != 0) {
+      ahead = (slot & ~63u) + static_cast<std::uint32_t>(__builtin_ctzll(bits)) - slot;
+    } else {
+      for (std::uint32_t k = 1; k <= words; ++k) {
+        const std::uint32_t w = (slot / 64 + k) % words;
+        bits = s_.occupied[w];
+        if (k == words) bits &= ~(~std::uint64_t{0} << (slot % 64));  // wrapped round: before slot
+        if (bits != 0) {
+          ahead = (w * 64 + static_cast<std::uint32_t>(__builtin_ctzll(bits)) - slot) & kMask;
+          break;
+        }
       }
     }
     current_ = ahead < kWindow ? current_ + ahead : far_min();
+    if (!s_.far.empty()) migrate();
+    return slot_of(current_);
+  }
+  /// Moves the entries beyond the window that it now covers into it.
+  void migrate() {
     while (!s_.far.empty() && far_min() - current_ < kWindow) {
       const OpenListStorage::Entry e = far_pop();
       link(slot_of(e.key), e.state);
     }
-    return slot_of(current_);
   }
 
   // Beyond the window: a binary min-heap on key. Only maps whose costs spread over more than
@@ -208,19 +218,16 @@ class LimitCheck {
   /// `clock_every` (a power of two): expansions between clock reads. Cheap grid expansions read
   /// it every 256; a kinematic expansion checks many footprints, so it reads it every time.
   explicit LimitCheck(const SearchLimits& limits, std::int64_t clock_every = 256)
-      : limits_(limits), clock_mask_(clock_every - 1) {}
+      : limits_(limits), clock_mask_(clock_every - 1),
+        budget_(limits.max_expansions > 0 ? limits.max_expansions
+                                          : std::numeric_limits<std::int64_t>::max()) {}
   /// Call before each expansion; true (with a reason) when no more work is allowed.
   bool exhausted(std::string& reason) {
-    if (limits_.max_expansions > 0 && expansions_ >= limits_.max_expansions) {
-      reason = "max_expansions (" + std::to_string(limits_.max_expansions) + ") reached";
-      return true;
+    if (expansions_ < budget_ && (expansions_ & clock_mask_) != 0) {  // the common case
+      ++expansions_;
+      return false;
     }
-    if ((expansions_ & clock_mask_) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
-      reason = "max_planning_time reached after " + std::to_string(expansions_) + " expansions";
-      return true;
-    }
-    ++expansions_;
-    return false;
+    return check(reason);
   }
   std::int64_t expansions() const { return expansions_; }
   /// exhausted(), and if so `out` says Timeout, why, and the expansions made: a search's
@@ -234,8 +241,23 @@ class LimitCheck {
   }
 
  private:
+  /// The budget and, every clock_every expansions, the clock.
+  bool check(std::string& reason) {
+    if (expansions_ >= budget_) {
+      reason = "max_expansions (" + std::to_string(limits_.max_expansions) + ") reached";
+      return true;
+    }
+    if ((expansions_ & clock_mask_) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
+      reason = "max_planning_time reached after " + std::to_string(expansions_) + " expansions";
+      return true;
+    }
+    ++expansions_;
+    return false;
+  }
+
   const SearchLimits& limits_;
   std::int64_t clock_mask_;
+  std::int64_t budget_;  // max_expansions, or no limit
   std::int64_t expansions_ = 0;
 };
 
