@@ -162,12 +162,15 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     return n;
   };
 
-  // Relaxes the move from cell (row, col) along dir2, having arrived with heading `from_dir`
-  // (kNoParent at the start, where the turn is free).
-  const auto relax = [&](int row, int col, double g, int from_dir, int dir2)
+  // Index offsets of the eight moves.
+  std::ptrdiff_t offset[moves::kCount];
+  for (int d = 0; d < moves::kCount; ++d) offset[d] = moves::kRow[d] * cols + moves::kCol[d];
+
+  // Relaxes the move from `cell` along dir2, having arrived with heading `from_dir` (kNoParent
+  // at the start, where the turn is free).
+  const auto relax = [&](std::uint32_t from, double g, int from_dir, int dir2)
                          __attribute__((always_inline)) {
-    const auto cell = static_cast<std::uint32_t>((row + moves::kRow[dir2]) * cols + col +
-                                                 moves::kCol[dir2]);
+    const auto cell = static_cast<std::uint32_t>(from + offset[dir2]);
     PaperNode& n = node_of(cell);
     if (n.came_from[dir2] & kClosed) return;
     const double ng = g + move_cost[from_dir][dir2] + n.potential;
@@ -182,8 +185,9 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
 
   // The start has no heading: expand it once, every direction at no steering cost.
   if (limit.stopped(out)) return out;
+  const auto start_cell = static_cast<std::uint32_t>(start.row * cols + start.col);
   for (unsigned m = moves::free_moves(grid, start.row, start.col); m != 0; m &= m - 1)
-    relax(start.row, start.col, 0.0, kNoParent, __builtin_ctz(m));
+    relax(start_cell, 0.0, kNoParent, __builtin_ctz(m));
 
   while (!open.empty()) {
     const std::uint32_t s = open.pop();
@@ -200,9 +204,14 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
       out.expansions = limit.expansions();
       return out;
     }
-    const int row = static_cast<int>(cell) / cols;
-    const int col = static_cast<int>(cell) % cols;
-    if (at_goal(row, col)) {
+    if (!n.known) {  // each cell is popped for several headings: work these out once
+      const int row = static_cast<int>(cell) / cols;
+      const int col = static_cast<int>(cell) % cols;
+      n.free_moves = static_cast<std::uint8_t>(moves::free_moves(grid, row, col));
+      n.at_goal = at_goal(row, col);
+      n.known = true;
+    }
+    if (n.at_goal) {
       out.status = Status::Success;
       // Walk back: the state's cell, then the cell it came from, until the start; the cost is
       // summed again in double on the way (g is kept in float).
@@ -229,20 +238,13 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     n.came_from[dir] |= kClosed;
     const double g = n.g[dir];
     // Only the moves the pruning rule allows from this heading, and only those that are free.
-    if (!n.free_moves_known) {  // each cell is expanded for several headings: work it out once
-      n.free_moves = static_cast<std::uint8_t>(moves::free_moves(grid, row, col));
-      n.free_moves_known = true;
-    }
     const unsigned next_moves = n.free_moves & allowed[dir];
     // The records are scattered over the road: ask for them all before the first is needed.
-    for (unsigned m = next_moves; m != 0; m &= m - 1) {
-      const int d2 = __builtin_ctz(m);
-      __builtin_prefetch(&ws[cell + moves::kRow[d2] * cols + moves::kCol[d2]]);
-    }
+    for (unsigned m = next_moves; m != 0; m &= m - 1)
+      __builtin_prefetch(&ws[cell + offset[__builtin_ctz(m)]]);
     std::uint32_t next;
     if (open.peek(next)) __builtin_prefetch(&ws[next / moves::kCount]);
-    for (unsigned m = next_moves; m != 0; m &= m - 1)
-      relax(row, col, g, dir, __builtin_ctz(m));
+    for (unsigned m = next_moves; m != 0; m &= m - 1) relax(cell, g, dir, __builtin_ctz(m));
   }
   out.status = Status::NoPath;
   out.message = "goal is not reachable from start under the steering limit of " +

@@ -114,8 +114,9 @@ struct PaperNode {
   float cost_to_go;           ///< the relaxed heuristic, -1 until asked for
   std::uint8_t came_from[8];  ///< heading of the previous state; flags in the high bits
   std::uint16_t stamp;        ///< the query that last touched the cell
-  std::uint8_t free_moves;    ///< moves::free_moves of the cell, worked out on first expansion
-  bool free_moves_known;
+  std::uint8_t free_moves;    ///< moves::free_moves of the cell, once known
+  bool known : 1;             ///< free_moves and at_goal are set (on the cell's first pop)
+  bool at_goal : 1;           ///< the cell is a goal cell
   static PaperNode fresh() {
     PaperNode n;
     for (int i = 0; i < 8; ++i) {
@@ -125,7 +126,7 @@ struct PaperNode {
     n.potential = n.cost_to_go = -1.0f;
     n.stamp = 0;
     n.free_moves = 0;
-    n.free_moves_known = false;
+    n.known = n.at_goal = false;
     return n;
   }
 };
