@@ -29,7 +29,9 @@ class RelaxedCostToGo {
                   const detail::GoalTest& at_goal, Cell goal, double goal_tolerance, Cell start,
                   CostToGoWorkspace& ws, const SearchLimits& limits)
       : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
-        quantum_(grid.resolution() / 1024.0), start_(start), ws_(ws), open_(ws.open),
+        quantum_(grid.resolution() / 1024.0), per_quantum_((1.0 - 1e-12) / quantum_),
+        cells_(static_cast<std::uint32_t>(grid.cell_count())), start_(start), ws_(ws),
+        open_(ws.open),
         limits_(limits) {
     const double r = grid.resolution();
     const std::uint64_t min_pot = quanta(field.min_free_potential());
@@ -38,7 +40,7 @@ class RelaxedCostToGo {
     // The least any straight or diagonal move costs, potential included.
     least_straight_ = straight_ + min_pot;
     least_diagonal_ = diagonal_ + min_pot;
-    ws_.begin(static_cast<std::size_t>(grid.cell_count()));
+    ws_.begin(cells_);
     // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
     const int reach = static_cast<int>(std::ceil(goal_tolerance / r));
     for (int row = goal.row - reach; row <= goal.row + reach; ++row)
@@ -64,10 +66,10 @@ class RelaxedCostToGo {
   bool out_of_time() const { return out_of_time_; }
 
  private:
-  /// Whole quanta in `cost`, rounded down (the factor keeps a cost that is a whole number of
-  /// quanta from rounding up in the division).
+  /// Whole quanta in `cost`, rounded down (the factor below 1 keeps a cost that is a whole
+  /// number of quanta from rounding up).
   std::uint64_t quanta(double cost) const {
-    return static_cast<std::uint64_t>(std::floor(cost / quantum_ * (1.0 - 1e-12)));
+    return static_cast<std::uint64_t>(std::floor(cost * per_quantum_));
   }
   /// Octile distance to the start with the least move costs: consistent, in quanta.
   std::uint64_t towards_start(int row, int col) const {
@@ -82,6 +84,14 @@ class RelaxedCostToGo {
     CostToGoNode& here = ws_[b];
     if (here.closed) return;
     here.closed = true;
+    std::uint32_t next;
+    const auto cols_u = static_cast<std::uint32_t>(grid_.cols());
+    if (open_.peek(next) && next > cols_u && next + cols_u + 1 < cells_) {
+      // The next cell's neighbours (three rows of three records) and its distance: scattered
+      // over the map, so asked for one expansion ahead.
+      for (int dr = -1; dr <= 1; ++dr) __builtin_prefetch(&ws_[next + dr * grid_.cols() - 1]);
+      __builtin_prefetch(dist_ + next);
+    }
     if ((++expanded_ & 1023) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
       // Out of time: stop refining. The forward search sees the deadline too and stops.
       out_of_time_ = true;
@@ -107,7 +117,8 @@ class RelaxedCostToGo {
   const GridView& grid_;
   const SafetyField& field_;
   const float* dist_;  // continuous: created by the field
-  double quantum_;
+  double quantum_, per_quantum_;
+  std::uint32_t cells_;
   std::uint64_t straight_ = 0, diagonal_ = 0, least_straight_ = 0, least_diagonal_ = 0;
   Cell start_;
   CostToGoWorkspace& ws_;
