@@ -183,9 +183,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                          __attribute__((always_inline)) {
     const auto cell = static_cast<std::uint32_t>(from + offset[dir2]);
     PaperNode& n = node_of(cell);
-    if (n.came_from[dir2] & kClosed) return;
     const double ng = g + move_cost[from_dir][dir2] + n.potential;
-    if (ng < n.g[dir2]) {
+    if (ng < n.g[dir2]) {  // never for an expanded state: its g reads 0
       n.g[dir2] = static_cast<float>(ng);
       n.came_from[dir2] = static_cast<std::uint8_t>(from_dir);
       if (n.cost_to_go < 0) n.cost_to_go = static_cast<float>(heuristic(cell));
@@ -248,6 +247,7 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     if (limit.stopped(out)) return out;
     n.came_from[dir] |= kClosed;
     const double g = n.g[dir];
+    n.g[dir] = 0.0f;  // expanded: no move can improve it (each costs more than 0)
     // Only the moves the pruning rule allows from this heading, and only those that are free.
     const unsigned next_moves = n.free_moves & allowed[dir];
     // The records are scattered over the road: ask for them all before the first is needed.

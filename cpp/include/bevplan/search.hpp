@@ -109,7 +109,7 @@ using JumpPointWorkspace = NodeTable<JumpNode>;
 /// The paper search's record of a cell: its eight (heading) states, and the cell's potential
 /// and cost-to-go, each worked out once per query instead of once per move into the cell.
 struct PaperNode {
-  float g[8];                 ///< best cost so far per heading
+  float g[8];                 ///< best cost so far per heading; 0 once expanded
   float potential;            ///< the cell's potential, -1 until computed
   float cost_to_go;           ///< the relaxed heuristic, -1 until asked for
   std::uint8_t came_from[8];  ///< heading of the previous state; flags in the high bits
