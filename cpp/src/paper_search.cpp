@@ -22,16 +22,17 @@ namespace {
 /// down. In integers the search is exact whatever the order of its additions, so the answer is
 /// a true lower bound and consistent (each move costs at least its rounded-down quanta), and
 /// about 0.1 % of a step below the exact relaxed cost; and integer keys let the open list work
-/// in one bucket per key.
+/// in one bucket per key. Its state per cell lives in the forward search's records
+/// (PaperNode::relaxed_g), so both searches fault in the pages of one table.
 class RelaxedCostToGo {
  public:
   RelaxedCostToGo(const GridView& grid, const SafetyField& field,
                   const detail::GoalTest& at_goal, Cell goal, double goal_tolerance, Cell start,
-                  CostToGoWorkspace& ws, const SearchLimits& limits)
+                  PaperWorkspace& ws, const SearchLimits& limits)
       : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
         quantum_(grid.resolution() / 1024.0), per_quantum_((1.0 - 1e-12) / quantum_),
         cells_(static_cast<std::uint32_t>(grid.cell_count())), start_(start), ws_(ws),
-        open_(ws.open),
+        open_(ws.relaxed_open),
         limits_(limits) {
     const double r = grid.resolution();
     const std::uint64_t min_pot = quanta(field.min_free_potential());
@@ -40,27 +41,26 @@ class RelaxedCostToGo {
     // The least any straight or diagonal move costs, potential included.
     least_straight_ = straight_ + min_pot;
     least_diagonal_ = diagonal_ + min_pot;
-    ws_.begin(cells_);
     // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
     const int reach = static_cast<int>(std::ceil(goal_tolerance / r));
     for (int row = goal.row - reach; row <= goal.row + reach; ++row)
       for (int col = goal.col - reach; col <= goal.col + reach; ++col) {
         if (!grid.contains(row, col) || grid.occupied(row, col) || !at_goal(row, col)) continue;
         const auto cell = static_cast<std::uint32_t>(row * grid.cols() + col);
-        ws_.touch(cell).g = 0;
+        ws_.touch(cell).relaxed_g = 0;
         open_.push_key(towards_start(row, col), cell);
       }
   }
 
   /// Cost-to-go of `cell` (row-major index); +inf when the goal cannot be reached from it.
   double operator()(std::uint32_t cell) {
-    const CostToGoNode& node = ws_.touch(cell);
-    while (!node.closed) {
+    const PaperNode& node = ws_.touch(cell);
+    while (!node.relaxed_closed) {
       if (open_.empty()) return std::numeric_limits<double>::infinity();
       if (out_of_time_) return 0.0;  // a lower bound; the forward search stops at its next pop
       expand_next();
     }
-    return static_cast<double>(node.g) * quantum_;
+    return static_cast<double>(node.relaxed_g) * quantum_;
   }
 
   bool out_of_time() const { return out_of_time_; }
@@ -81,14 +81,15 @@ class RelaxedCostToGo {
 
   void expand_next() {
     const std::uint32_t b = open_.pop();
-    CostToGoNode& here = ws_[b];
-    if (here.closed) return;
-    here.closed = true;
+    PaperNode& here = ws_[b];
+    if (here.relaxed_closed) return;
+    here.relaxed_closed = true;
     std::uint32_t next;
     const auto cols_u = static_cast<std::uint32_t>(grid_.cols());
     if (open_.peek(next) && next > cols_u && next + cols_u + 1 < cells_) {
-      // The next cell's neighbours (three rows of three records) and its distance: scattered
-      // over the map, so asked for one expansion ahead.
+      // The next cell's neighbours (a record a line: the first of each row of three) and its
+      // distance: scattered over the map, so asked for one expansion ahead. All nine records
+      // measured no faster.
       for (int dr = -1; dr <= 1; ++dr) __builtin_prefetch(&ws_[next + dr * grid_.cols() - 1]);
       __builtin_prefetch(dist_ + next);
     }
@@ -99,16 +100,16 @@ class RelaxedCostToGo {
     const int cols = grid_.cols();
     const int row = static_cast<int>(b / cols), col = static_cast<int>(b % cols);
     const std::uint64_t enter_b = quanta(field_.potential_of(dist_[b]));
-    const std::uint64_t g = here.g;
+    const std::uint64_t g = here.relaxed_g;
     // The forward moves a -> b are the moves b -> a reversed: same length, same corners.
     for (unsigned m = moves::free_moves(grid_, row, col); m != 0; m &= m - 1) {
       const int back = __builtin_ctz(m);
       const int arow = row + moves::kRow[back], acol = col + moves::kCol[back];
       const auto a = static_cast<std::uint32_t>(arow * cols + acol);
-      CostToGoNode& there = ws_.touch(a);
+      PaperNode& there = ws_.touch(a);
       const std::uint64_t ng = g + (moves::is_diagonal(back) ? diagonal_ : straight_) + enter_b;
-      if (ng < there.g && !there.closed) {
-        there.g = ng;
+      if (ng < there.relaxed_g && !there.relaxed_closed) {
+        there.relaxed_g = ng;
         open_.push_key(ng + towards_start(arow, acol), a);
       }
     }
@@ -121,7 +122,7 @@ class RelaxedCostToGo {
   std::uint32_t cells_;
   std::uint64_t straight_ = 0, diagonal_ = 0, least_straight_ = 0, least_diagonal_ = 0;
   Cell start_;
-  CostToGoWorkspace& ws_;
+  PaperWorkspace& ws_;  // shared with the forward search, which begins the query
   detail::OpenList open_;
   const SearchLimits& limits_;
   std::int64_t expanded_ = 0;
@@ -132,8 +133,7 @@ class RelaxedCostToGo {
 
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
-                           const SearchLimits& limits, PaperWorkspace& ws,
-                           CostToGoWorkspace& heuristic_ws) {
+                           const SearchLimits& limits, PaperWorkspace& ws) {
   using detail::kClosed;
   using detail::kNoParent;
   const int cols = grid.cols();
@@ -164,8 +164,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   ws.begin(static_cast<std::size_t>(grid.cell_count()));
   detail::OpenList open(ws.open);
   const float* dist = field.distance().ptr<float>(0);  // continuous: created by the field
-  RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start,
-                            heuristic_ws, limits);
+  RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start, ws,
+                            limits);
   // A cell's record with its potential filled in.
   const auto node_of = [&](std::uint32_t cell) -> PaperNode& {
     PaperNode& n = ws.touch(cell);

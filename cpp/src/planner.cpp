@@ -148,8 +148,7 @@ PlanResult Planner::plan(Cell start, Cell goal) const {
     outcome = config_.profile == Profile::AStar
                   ? jump_point_search(grid_, bits_, start, goal, config_.goal_tolerance, limits,
                                       jump_workspace_)
-                  : paper_search(grid_, field_, config_, start, goal, limits, paper_workspace_,
-                                 heuristic_workspace_);
+                  : paper_search(grid_, field_, config_, start, goal, limits, paper_workspace_);
   }
   return finish(std::move(outcome), t0);
 }

@@ -20,10 +20,9 @@ SearchOutcome run(const TextMap& map, Cell s, Cell g, PlannerConfig config = {},
   const GridView view = map.view(r);
   const SafetyField field(view, config.alpha, config.eps);
   PaperWorkspace ws;
-  CostToGoWorkspace heuristic_ws;
   SearchLimits limits;
   limits.max_expansions = config.max_expansions;
-  return paper_search(view, field, config, s, g, limits, ws, heuristic_ws);
+  return paper_search(view, field, config, s, g, limits, ws);
 }
 
 /// Independent check: plain Dijkstra over (cell, heading) with the paper's rules written out

@@ -51,7 +51,6 @@ class Planner {
   mutable std::mutex workspace_mutex_;
   mutable PaperWorkspace paper_workspace_;
   mutable JumpPointWorkspace jump_workspace_;
-  mutable CostToGoWorkspace heuristic_workspace_;
   mutable std::once_flag footprint_once_;
   mutable std::unique_ptr<FootprintChecker> footprint_;  // points into grid_ and field_
   mutable ObstacleHeuristic obstacle_heuristic_;  // cached per goal, guarded by the mutex

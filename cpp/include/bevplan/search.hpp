@@ -106,17 +106,21 @@ struct JumpNode {
 };
 using JumpPointWorkspace = NodeTable<JumpNode>;
 
-/// The paper search's record of a cell: its eight (heading) states, and the cell's potential
-/// and cost-to-go, each worked out once per query instead of once per move into the cell.
-struct PaperNode {
+/// The paper search's record of a cell, one cache line: its eight (heading) states, the
+/// cell's potential and cost-to-go, each worked out once per query instead of once per move
+/// into the cell, and the relaxed backward search's own state for the cell. Keeping that here
+/// too means one table, and the pages of one table, for both searches over the same road.
+struct alignas(64) PaperNode {
   float g[8];                 ///< best cost so far per heading; 0 once expanded
   float potential;            ///< the cell's potential, -1 until computed
-  float cost_to_go;           ///< the relaxed heuristic, -1 until asked for
+  float cost_to_go;           ///< the relaxed heuristic in metres, -1 until asked for
   std::uint8_t came_from[8];  ///< heading of the previous state; flags in the high bits
   std::uint16_t stamp;        ///< the query that last touched the cell
   std::uint8_t free_moves;    ///< moves::free_moves of the cell, once known
   bool known : 1;             ///< free_moves and at_goal are set (on the cell's first pop)
   bool at_goal : 1;           ///< the cell is a goal cell
+  bool relaxed_closed : 1;    ///< the relaxed search has closed the cell: relaxed_g is final
+  std::uint64_t relaxed_g;    ///< the relaxed search's cost from the goal, in whole quanta
   static PaperNode fresh() {
     PaperNode n;
     for (int i = 0; i < 8; ++i) {
@@ -126,11 +130,17 @@ struct PaperNode {
     n.potential = n.cost_to_go = -1.0f;
     n.stamp = 0;
     n.free_moves = 0;
-    n.known = n.at_goal = false;
+    n.known = n.at_goal = n.relaxed_closed = false;
+    n.relaxed_g = std::numeric_limits<std::uint64_t>::max();
     return n;
   }
 };
-using PaperWorkspace = NodeTable<PaperNode>;
+static_assert(sizeof(PaperNode) == 64, "a paper record is one cache line");
+
+/// The paper search's table, and the open list of its relaxed backward search.
+struct PaperWorkspace : NodeTable<PaperNode> {
+  OpenListStorage relaxed_open;
+};
 
 /// A cell of plain A* (grid_astar).
 struct GridNode {
@@ -140,16 +150,6 @@ struct GridNode {
   static GridNode fresh() { return {std::numeric_limits<float>::infinity(), 0, 8}; }
 };
 using GridWorkspace = NodeTable<GridNode>;
-
-/// A cell of the paper search's relaxed cost-to-go: the cost in whole quanta (exact integer
-/// arithmetic, so the values are a true lower bound whatever the order of additions).
-struct CostToGoNode {
-  std::uint64_t g;       ///< best cost so far in quanta
-  std::uint16_t stamp;   ///< the query that last touched the cell
-  bool closed;           ///< the cost is final
-  static CostToGoNode fresh() { return {std::numeric_limits<std::uint64_t>::max(), 0, false}; }
-};
-using CostToGoWorkspace = NodeTable<CostToGoNode>;
 
 /// 8-connected A* without corner cutting; step cost = step length in metres. Expands every cell
 /// it settles: the plain reference for jump_point_search.
@@ -165,10 +165,8 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
                                 JumpPointWorkspace& ws);
 
 /// The paper's search over (row, col, heading) with steering penalty, pruning and potential.
-/// `heuristic_ws` holds the lazily computed relaxed cost-to-go (its own buffers).
 SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
                            const PlannerConfig& config, Cell start, Cell goal,
-                           const SearchLimits& limits, PaperWorkspace& ws,
-                           CostToGoWorkspace& heuristic_ws);
+                           const SearchLimits& limits, PaperWorkspace& ws);
 
 }  // namespace bevplan
