@@ -173,6 +173,13 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     return n;
   };
 
+  // Per heading, the three directions a turn of at most 45 degrees allows, in increasing order.
+  int three_moves[moves::kCount][3];
+  for (int d = 0; d < moves::kCount; ++d) {
+    int k = 0;
+    for (int d2 = 0; d2 < moves::kCount; ++d2)
+      if (moves::heading_delta(d, d2) <= 1) three_moves[d][k++] = d2;
+  }
   // Index offsets of the eight moves.
   std::ptrdiff_t offset[moves::kCount];
   for (int d = 0; d < moves::kCount; ++d) offset[d] = moves::kRow[d] * cols + moves::kCol[d];
@@ -250,10 +257,21 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     n.g[dir] = 0.0f;  // expanded: no move can improve it (each costs more than 0)
     // Only the moves the pruning rule allows from this heading, and only those that are free.
     const unsigned next_moves = n.free_moves & allowed[dir];
+    std::uint32_t next;
+    if (next_moves == allowed[dir] && max_delta == 1) {
+      // The common case, written out: ahead, and one heading either side, all free (a loop
+      // whose length varies costs a mispredicted branch an expansion). Same order as the loop.
+      const int* three = three_moves[dir];
+      for (int k = 0; k < 3; ++k) __builtin_prefetch(&ws[cell + offset[three[k]]]);
+      if (open.peek(next)) __builtin_prefetch(&ws[next / moves::kCount]);
+      relax(cell, g, dir, three[0]);
+      relax(cell, g, dir, three[1]);
+      relax(cell, g, dir, three[2]);
+      continue;
+    }
     // The records are scattered over the road: ask for them all before the first is needed.
     for (unsigned m = next_moves; m != 0; m &= m - 1)
       __builtin_prefetch(&ws[cell + offset[__builtin_ctz(m)]]);
-    std::uint32_t next;
     if (open.peek(next)) __builtin_prefetch(&ws[next / moves::kCount]);
     for (unsigned m = next_moves; m != 0; m &= m - 1) relax(cell, g, dir, __builtin_ctz(m));
   }
