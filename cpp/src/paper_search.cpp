@@ -102,8 +102,7 @@ class RelaxedCostToGo {
     const std::uint64_t enter_b = quanta(field_.potential_of(dist_[b]));
     const std::uint64_t g = here.relaxed_g;
     // The forward moves a -> b are the moves b -> a reversed: same length, same corners.
-    for (unsigned m = moves::free_moves(grid_, row, col); m != 0; m &= m - 1) {
-      const int back = __builtin_ctz(m);
+    const auto relax = [&](int back) __attribute__((always_inline)) {
       const int arow = row + moves::kRow[back], acol = col + moves::kCol[back];
       const auto a = static_cast<std::uint32_t>(arow * cols + acol);
       PaperNode& there = ws_.touch(a);
@@ -112,7 +111,13 @@ class RelaxedCostToGo {
         there.relaxed_g = ng;
         open_.push_key(ng + towards_start(arow, acol), a);
       }
+    };
+    const unsigned free = moves::free_moves(grid_, row, col);
+    if (free == 0xffu) {  // inside the road, the usual case: a loop of fixed length
+      for (int back = 0; back < moves::kCount; ++back) relax(back);
+      return;
     }
+    for (unsigned m = free; m != 0; m &= m - 1) relax(__builtin_ctz(m));
   }
 
   const GridView& grid_;
