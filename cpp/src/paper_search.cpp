@@ -99,7 +99,10 @@ class RelaxedCostToGo {
     }
     const int cols = grid_.cols();
     const int row = static_cast<int>(b / cols), col = static_cast<int>(b % cols);
-    const std::uint64_t enter_b = quanta(field_.potential_of(dist_[b]));
+    // The potential is kept in the record: the forward search, which reaches these cells
+    // later, finds it there.
+    if (here.potential < 0) here.potential = field_.potential_of(dist_[b]);
+    const std::uint64_t enter_b = quanta(here.potential);
     const std::uint64_t g = here.relaxed_g;
     // The forward moves a -> b are the moves b -> a reversed: same length, same corners.
     const auto relax = [&](int back) __attribute__((always_inline)) {
