@@ -56,7 +56,8 @@ struct OpenListStorage {
 /// One record per cell for a search, kept across queries. The table is calloc'd, so its zero
 /// pages (stamp 0 = never touched) are only faulted in as a search reaches them, and a query
 /// does not clear it: a record stamped by an older query reads as fresh. `Node` is a trivial
-/// struct with a `stamp` member and a static `fresh()` (an unvisited record).
+/// struct with a `stamp` member, a `fault_in` byte touch() writes (and nothing reads) and a
+/// static `fresh()` (an unvisited record).
 template <class Node>
 class NodeTable {
  public:
@@ -77,7 +78,11 @@ class NodeTable {
   /// The record of `cell`, reset to fresh if an older query last touched it.
   Node& touch(std::size_t cell) {
     Node& n = nodes_[cell];
-    if (n.stamp != query_) {
+    // Write before reading (volatile keeps the order): the first access to a page the table
+    // has not used yet then faults once, for a writable page, instead of once for the shared
+    // zero page and again to copy it on the first write (1.6 against 2.6 us a page here).
+    static_cast<volatile std::uint8_t&>(n.fault_in) = 0;
+    if (static_cast<const volatile std::uint16_t&>(n.stamp) != query_) {
       n = Node::fresh();
       n.stamp = query_;
     }
@@ -102,7 +107,8 @@ struct JumpNode {
   std::uint32_t parent;    ///< the jump point the run into this cell started from
   std::uint16_t stamp;     ///< the query that last touched the cell
   std::uint8_t came_from;  ///< direction of that run; flags in the high bits
-  static JumpNode fresh() { return {std::numeric_limits<float>::infinity(), 0, 0, 8}; }
+  std::uint8_t fault_in;   ///< see NodeTable::touch
+  static JumpNode fresh() { return {std::numeric_limits<float>::infinity(), 0, 0, 8, 0}; }
 };
 using JumpPointWorkspace = NodeTable<JumpNode>;
 
@@ -120,6 +126,7 @@ struct alignas(64) PaperNode {
   bool known : 1;             ///< free_moves and at_goal are set (on the cell's first pop)
   bool at_goal : 1;           ///< the cell is a goal cell
   bool relaxed_closed : 1;    ///< the relaxed search has closed the cell: relaxed_g is final
+  std::uint8_t fault_in;      ///< see NodeTable::touch
   std::uint64_t relaxed_g;    ///< the relaxed search's cost from the goal, in whole quanta
   static PaperNode fresh() {
     PaperNode n;
@@ -131,6 +138,7 @@ struct alignas(64) PaperNode {
     n.stamp = 0;
     n.free_moves = 0;
     n.known = n.at_goal = n.relaxed_closed = false;
+    n.fault_in = 0;
     n.relaxed_g = std::numeric_limits<std::uint64_t>::max();
     return n;
   }
@@ -147,7 +155,8 @@ struct GridNode {
   float g;                 ///< best cost so far
   std::uint16_t stamp;     ///< the query that last touched the cell
   std::uint8_t came_from;  ///< move into the cell; flags in the high bits
-  static GridNode fresh() { return {std::numeric_limits<float>::infinity(), 0, 8}; }
+  std::uint8_t fault_in;   ///< see NodeTable::touch
+  static GridNode fresh() { return {std::numeric_limits<float>::infinity(), 0, 8, 0}; }
 };
 using GridWorkspace = NodeTable<GridNode>;
 
