@@ -225,6 +225,19 @@ print(json.dumps({"total": total, "stages": stages, "bytes": (peak - before) * 1
 """
 
 
+def warm_stages(s, repeats: int) -> float:
+    """Median of field + search + smoothing in this (warm) process, a new planner each run: what
+    a replanner that receives a new map every cycle sees."""
+    def once() -> float:
+        planner = bevplan.Planner(s.grid, PlannerConfig(resolution=s.resolution))
+        plan = planner.plan(s.start, s.goal)
+        assert plan.ok, plan.message
+        return sum(plan.timings[k] for k in ("field", "search", "smoothing"))
+
+    once()  # warm-up: the first run in a process also pays for its allocator and thread pool
+    return statistics.median(once() for _ in range(repeats))
+
+
 def section_scale(repeats: int) -> list[str]:
     sizes = (400, 1000, 2000, 4000)
     rows = []
@@ -232,26 +245,37 @@ def section_scale(repeats: int) -> list[str]:
 
     for size in sizes:
         s = scenarios.generate(0, size=size)
+        warm = warm_stages(s, 2 * repeats + 1)
         with tempfile.TemporaryDirectory() as tmp:
             path = Path(tmp) / "grid.npy"
             np.save(path, s.grid)
             args = [sys.executable, "-c", MEMORY_PROBE, str(path), *map(str, (*s.start, *s.goal))]
             runs = [json.loads(subprocess.run(args, capture_output=True, text=True,
                                               check=True).stdout) for _ in range(repeats)]
-        rows.append((size, statistics.median(r["total"] for r in runs),
-                     statistics.median(r["stages"] for r in runs),
+        rows.append((size, warm, statistics.median(r["stages"] for r in runs),
+                     statistics.median(r["total"] for r in runs),
                      statistics.median(r["bytes"] for r in runs)))
     cells = np.array([row[0] ** 2 for row in rows], dtype=float)
-    totals = np.array([row[1] for row in rows])
-    exponent = float(np.polyfit(np.log(cells), np.log(totals), 1)[0])
-    lines = ["### Scale: `paper` end to end, fresh process per run", "",
-             "| map | planner + plan, all in (ms) | field + search + smoothing (ms) | "
-             "peak memory added (bytes per cell) |", "|---|---|---|---|"]
-    for size, total, stages, mem in rows:
-        lines.append(f"| {size}² | {1e3 * total:.0f} | {1e3 * stages:.0f} | {mem / (size * size):.0f} |")
-    lines += ["", f"Fitted growth exponent in cells (all in): **{exponent:.2f}**. \"All in\" is "
-              "`Planner(...)` plus `plan()` timed around the calls: the stages, the binding and the "
-              "plan's metrics (clearances, the truck's footprint along the path).", ""]
+
+    def exponent(column: int) -> float:
+        times = np.array([row[column] for row in rows])
+        return float(np.polyfit(np.log(cells), np.log(times), 1)[0])
+
+    lines = ["### Scale: `paper` end to end", "",
+             "| map | field + search + smoothing, warm process (ms) | the same, fresh process (ms) | "
+             "planner + plan all in, fresh process (ms) | peak memory added (bytes per cell) |",
+             "|---|---|---|---|---|"]
+    for size, warm, stages, total, mem in rows:
+        lines.append(f"| {size}² | **{1e3 * warm:.0f}** | {1e3 * stages:.0f} | {1e3 * total:.0f} | "
+                     f"{mem / (size * size):.0f} |")
+    lines += ["", f"Fitted growth exponent in cells: **{exponent(1):.2f}** (warm), "
+              f"{exponent(3):.2f} (fresh process, all in). \"Warm\" is this process after one "
+              f"untimed plan, a new planner (field and all) each of {2 * repeats + 1} runs: what a "
+              "replanner given a new map every cycle sees. A fresh process also pays for "
+              "its first memory and OpenCV's thread pool; it is where peak memory is measured. "
+              "\"All in\" is `Planner(...)` plus `plan()` timed around the calls: the stages, "
+              "the binding and the plan's metrics (clearances, the truck's footprint along the "
+              "path).", ""]
     print("\n".join(lines), flush=True)
     return lines
 
