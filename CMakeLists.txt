@@ -29,6 +29,7 @@ include(GNUInstallDirs)
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
 
 add_library(bevplan
   cpp/src/errors.cpp
@@ -39,6 +40,7 @@ add_library(bevplan
   cpp/src/jump_point_search.cpp
   cpp/src/grid_bits.cpp
   cpp/src/paper_search.cpp
+  cpp/src/relaxed_cost_to_go.cpp
   cpp/src/planner.cpp
   cpp/src/status.cpp
   cpp/src/footprint.cpp
@@ -52,7 +54,7 @@ set_target_properties(bevplan PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_EXTENS
 target_include_directories(bevplan PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(bevplan PUBLIC opencv_core opencv_imgproc Eigen3::Eigen)
+target_link_libraries(bevplan PUBLIC opencv_core opencv_imgproc Eigen3::Eigen Threads::Threads)
 target_compile_options(bevplan PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 
 include(CMakePackageConfigHelpers)

@@ -162,6 +162,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("goal_tolerance", &bevplan::PlannerConfig::goal_tolerance)
       .def_readwrite("max_expansions", &bevplan::PlannerConfig::max_expansions)
       .def_readwrite("max_planning_time", &bevplan::PlannerConfig::max_planning_time)
+      .def_readwrite("search_threads", &bevplan::PlannerConfig::search_threads)
       .def_readwrite("vehicle", &bevplan::PlannerConfig::vehicle)
       .def_readwrite("kinematic", &bevplan::PlannerConfig::kinematic)
       .def("validate", &bevplan::PlannerConfig::validate,

@@ -45,6 +45,8 @@ void PlannerConfig::validate() const {
           ">= 0 (0 = no limit)");
   require(std::isfinite(max_planning_time) && max_planning_time > 0.0, "max_planning_time",
           max_planning_time, "finite and > 0 seconds");
+  require(search_threads == 1 || search_threads == 2, "search_threads",
+          static_cast<double>(search_threads), "1 or 2");
   vehicle.validate();
   kinematic.validate();
 }

@@ -3,139 +3,23 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 #include "bevplan/moves.hpp"
 #include "bevplan/search.hpp"
+#include "relaxed_cost_to_go.hpp"
 #include "search_common.hpp"
 
 namespace bevplan {
 
 namespace {
 
-/// The cost-to-goal of the relaxed problem (the same moves and potential, no steering cost, no
-/// pruning), found lazily by a backward A* from the goal towards the start that is resumed
-/// whenever the forward search asks for a cell it has not closed yet ("reverse resumable A*").
-/// It knows the road: the forward search expands a narrow band round the best path instead of
-/// the whole road.
-///
-/// Costs are counted in whole quanta of r / 1024, each move's length and potential rounded
-/// down. In integers the search is exact whatever the order of its additions, so the answer is
-/// a true lower bound and consistent (each move costs at least its rounded-down quanta), and
-/// about 0.1 % of a step below the exact relaxed cost; and integer keys let the open list work
-/// in one bucket per key. Its state per cell lives in the forward search's records
-/// (PaperNode::relaxed_g), so both searches fault in the pages of one table.
-class RelaxedCostToGo {
- public:
-  RelaxedCostToGo(const GridView& grid, const SafetyField& field,
-                  const detail::GoalTest& at_goal, Cell goal, double goal_tolerance, Cell start,
-                  PaperWorkspace& ws, const SearchLimits& limits)
-      : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
-        quantum_(grid.resolution() / 1024.0), per_quantum_((1.0 - 1e-12) / quantum_),
-        cells_(static_cast<std::uint32_t>(grid.cell_count())), start_(start), ws_(ws),
-        open_(ws.relaxed_open),
-        limits_(limits) {
-    const double r = grid.resolution();
-    const std::uint64_t min_pot = quanta(field.min_free_potential());
-    straight_ = quanta(r);
-    diagonal_ = quanta(r * M_SQRT2);
-    // The least any straight or diagonal move costs, potential included.
-    least_straight_ = straight_ + min_pot;
-    least_diagonal_ = diagonal_ + min_pot;
-    // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
-    const int reach = static_cast<int>(std::ceil(goal_tolerance / r));
-    for (int row = goal.row - reach; row <= goal.row + reach; ++row)
-      for (int col = goal.col - reach; col <= goal.col + reach; ++col) {
-        if (!grid.contains(row, col) || grid.occupied(row, col) || !at_goal(row, col)) continue;
-        const auto cell = static_cast<std::uint32_t>(row * grid.cols() + col);
-        ws_.touch(cell).relaxed_g = 0;
-        open_.push_key(towards_start(row, col), cell);
-      }
-  }
-
-  /// Cost-to-go of `cell` (row-major index); +inf when the goal cannot be reached from it.
-  double operator()(std::uint32_t cell) {
-    const PaperNode& node = ws_.touch(cell);
-    while (!node.relaxed_closed) {
-      if (open_.empty()) return std::numeric_limits<double>::infinity();
-      if (out_of_time_) return 0.0;  // a lower bound; the forward search stops at its next pop
-      expand_next();
-    }
-    return static_cast<double>(node.relaxed_g) * quantum_;
-  }
-
-  bool out_of_time() const { return out_of_time_; }
-
- private:
-  /// Whole quanta in `cost`, rounded down (the factor below 1 keeps a cost that is a whole
-  /// number of quanta from rounding up).
-  std::uint64_t quanta(double cost) const {
-    return static_cast<std::uint64_t>(std::floor(cost * per_quantum_));
-  }
-  /// Octile distance to the start with the least move costs: consistent, in quanta.
-  std::uint64_t towards_start(int row, int col) const {
-    const auto dr = static_cast<std::uint64_t>(std::abs(row - start_.row));
-    const auto dc = static_cast<std::uint64_t>(std::abs(col - start_.col));
-    const std::uint64_t lo = std::min(dr, dc), hi = std::max(dr, dc);
-    return lo * least_diagonal_ + (hi - lo) * least_straight_;
-  }
-
-  void expand_next() {
-    const std::uint32_t b = open_.pop();
-    PaperNode& here = ws_[b];
-    if (here.relaxed_closed) return;
-    here.relaxed_closed = true;
-    std::uint32_t next;
-    const auto cols_u = static_cast<std::uint32_t>(grid_.cols());
-    if (open_.peek(next) && next > cols_u && next + cols_u + 1 < cells_) {
-      // The next cell's neighbours (a record a line: the first of each row of three) and its
-      // distance: scattered over the map, so asked for one expansion ahead. All nine records
-      // measured no faster.
-      for (int dr = -1; dr <= 1; ++dr) __builtin_prefetch(&ws_[next + dr * grid_.cols() - 1]);
-      __builtin_prefetch(dist_ + next);
-    }
-    if ((++expanded_ & 1023) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
-      // Out of time: stop refining. The forward search sees the deadline too and stops.
-      out_of_time_ = true;
-    }
-    const int cols = grid_.cols();
-    const int row = static_cast<int>(b / cols), col = static_cast<int>(b % cols);
-    // The potential is kept in the record: the forward search, which reaches these cells
-    // later, finds it there.
-    if (here.potential < 0) here.potential = field_.potential_of(dist_[b]);
-    const std::uint64_t enter_b = quanta(here.potential);
-    const std::uint64_t g = here.relaxed_g;
-    // The forward moves a -> b are the moves b -> a reversed: same length, same corners.
-    const auto relax = [&](int back) __attribute__((always_inline)) {
-      const int arow = row + moves::kRow[back], acol = col + moves::kCol[back];
-      const auto a = static_cast<std::uint32_t>(arow * cols + acol);
-      PaperNode& there = ws_.touch(a);
-      const std::uint64_t ng = g + (moves::is_diagonal(back) ? diagonal_ : straight_) + enter_b;
-      if (ng < there.relaxed_g && !there.relaxed_closed) {
-        there.relaxed_g = ng;
-        open_.push_key(ng + towards_start(arow, acol), a);
-      }
-    };
-    const unsigned free = moves::free_moves(grid_, row, col);
-    if (free == 0xffu) {  // inside the road, the usual case: a loop of fixed length
-      for (int back = 0; back < moves::kCount; ++back) relax(back);
-      return;
-    }
-    for (unsigned m = free; m != 0; m &= m - 1) relax(__builtin_ctz(m));
-  }
-
-  const GridView& grid_;
-  const SafetyField& field_;
-  const float* dist_;  // continuous: created by the field
-  double quantum_, per_quantum_;
-  std::uint32_t cells_;
-  std::uint64_t straight_ = 0, diagonal_ = 0, least_straight_ = 0, least_diagonal_ = 0;
-  Cell start_;
-  PaperWorkspace& ws_;  // shared with the forward search, which begins the query
-  detail::OpenList open_;
-  const SearchLimits& limits_;
-  std::int64_t expanded_ = 0;
-  bool out_of_time_ = false;
-};
+/// Maps of at least this many cells start the relaxed search on a helper thread (when
+/// search_threads allows): below it the thread costs more than it saves.
+constexpr std::int64_t kOverlapCells = std::int64_t{1} << 20;
+/// Forward expansions between the forward search's looks at the helper's progress.
+constexpr std::int64_t kForwardRound = 16384;
 
 }  // namespace
 
@@ -172,11 +56,11 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   ws.begin(static_cast<std::size_t>(grid.cell_count()));
   detail::OpenList open(ws.open);
   const float* dist = field.distance().ptr<float>(0);  // continuous: created by the field
-  RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start, ws,
+  detail::RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start, ws,
                             limits);
   // A cell's record with its potential filled in.
   const auto node_of = [&](std::uint32_t cell) -> PaperNode& {
-    PaperNode& n = ws.touch(cell);
+    PaperNode& n = ws.touch_forward(cell);
     if (n.potential < 0) n.potential = field.potential_of(dist[cell]);
     return n;
   };
@@ -192,6 +76,29 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   std::ptrdiff_t offset[moves::kCount];
   for (int d = 0; d < moves::kCount; ++d) offset[d] = moves::kRow[d] * cols + moves::kCol[d];
 
+  // On a big map the relaxed search starts on a helper thread while this one begins with a
+  // weaker estimate (phase 1): the distance to the goal at the least cost a step can have. Both
+  // are consistent, so states expanded with it are final too, and on a road nearly all of them
+  // are states the search expands anyway. When the helper has closed the start (checked at the
+  // end of each of this thread's rounds, so the switch comes at the same point on every run),
+  // the open states are keyed again with the relaxed cost-to-go (phase 2).
+  const bool overlap = config.search_threads >= 2 && grid.cell_count() >= kOverlapCells;
+  bool phase1 = overlap;
+  const std::uint32_t start_cell = static_cast<std::uint32_t>(start.row * cols + start.col);
+  std::optional<detail::BackgroundCostToGo> background;
+  if (overlap) background.emplace(heuristic, start_cell);
+  const detail::GridHeuristic length_to_goal(goal, config.goal_tolerance, r);
+  // With no tolerance, each remaining step also pays at least the smallest potential.
+  const double least_potential =
+      config.goal_tolerance > 0.0 ? 0.0 : field.min_free_potential() * (1.0 - 1e-6);  // float potentials
+  const auto phase1_estimate = [&](std::uint32_t cell) {
+    const int row = static_cast<int>(cell) / cols, col = static_cast<int>(cell) % cols;
+    const int steps = std::max(std::abs(row - goal.row), std::abs(col - goal.col));
+    return length_to_goal(row, col) + steps * least_potential;
+  };
+  std::int64_t round_end = kForwardRound;  // expansions at the end of this thread's round
+  std::vector<std::uint32_t> rekeyed;
+
   // Relaxes the move from `cell` along dir2, having arrived with heading `from_dir` (kNoParent
   // at the start, where the turn is free).
   const auto relax = [&](std::uint32_t from, double g, int from_dir, int dir2)
@@ -202,6 +109,10 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     if (ng < n.g[dir2]) {  // never for an expanded state: its g reads 0
       n.g[dir2] = static_cast<float>(ng);
       n.came_from[dir2] = static_cast<std::uint8_t>(from_dir);
+      if (phase1) {
+        open.push(ng + phase1_estimate(cell), cell * moves::kCount + static_cast<std::uint32_t>(dir2));
+        return;
+      }
       if (n.cost_to_go < 0) n.cost_to_go = static_cast<float>(heuristic(cell));
       if (n.cost_to_go == std::numeric_limits<float>::infinity()) return;  // goal not reachable
       open.push(ng + n.cost_to_go, cell * moves::kCount + static_cast<std::uint32_t>(dir2));
@@ -210,7 +121,6 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
 
   // The start has no heading: expand it once, every direction at no steering cost.
   if (limit.stopped(out)) return out;
-  const auto start_cell = static_cast<std::uint32_t>(start.row * cols + start.col);
   for (unsigned m = moves::free_moves(grid, start.row, start.col); m != 0; m &= m - 1)
     relax(start_cell, 0.0, kNoParent, __builtin_ctz(m));
 
@@ -220,7 +130,30 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
     const auto cell = s / moves::kCount;
     PaperNode& n = ws[cell];
     if (n.came_from[dir] & kClosed) continue;  // a stale duplicate
-    if (heuristic.out_of_time()) {
+    if (phase1 && limit.expansions() >= round_end) {
+      if (!background->rounds().finished_by(static_cast<int>(round_end / kForwardRound) - 1)) {
+        round_end += kForwardRound;
+      } else {  // phase 2: the helper is done; key the open states with the relaxed cost-to-go
+        background->join();
+        background.reset();
+        phase1 = false;
+        rekeyed.clear();
+        rekeyed.push_back(s);
+        while (!open.empty()) rekeyed.push_back(open.pop());
+        open.clear();
+        for (const std::uint32_t state : rekeyed) {
+          const int d = static_cast<int>(state % moves::kCount);
+          const auto c = state / moves::kCount;
+          PaperNode& m = ws[c];
+          if (m.came_from[d] & kClosed) continue;
+          if (m.cost_to_go < 0) m.cost_to_go = static_cast<float>(heuristic(c));
+          if (m.cost_to_go == std::numeric_limits<float>::infinity()) continue;
+          open.push(static_cast<double>(m.g[d]) + m.cost_to_go, state);
+        }
+        continue;
+      }
+    }
+    if (!phase1 && heuristic.out_of_time()) {
       // Cells reached since then carry the stand-in 0, not their cost-to-go: a goal popped now
       // might not be the best, so stop as the deadline says.
       out.status = Status::Timeout;

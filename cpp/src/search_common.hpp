@@ -28,7 +28,12 @@ constexpr std::uint8_t kNoParent = 8;    ///< came_from value: reached from the 
 class OpenList {
  public:
   /// Uses (and empties) the given storage, so its memory is reused across queries.
-  explicit OpenList(OpenListStorage& storage) : s_(storage) {
+  explicit OpenList(OpenListStorage& storage) : s_(storage) { clear(); }
+  /// Empties the list; the next key may be any.
+  void clear() {
+    current_ = 0;
+    free_ = kNone;
+    size_ = 0;
     if (s_.heads.size() != kWindow) {
       s_.heads.assign(kWindow, kNone);
       s_.occupied.assign(kWindow / 64, 0);

@@ -64,6 +64,7 @@ class PlannerConfig:
     goal_tolerance: float
     max_expansions: int
     max_planning_time: float
+    search_threads: int
     vehicle: VehicleConfig
     kinematic: KinematicConfig
     def __init__(self) -> None: ...

@@ -133,6 +133,9 @@ class PlannerConfig:
     goal_tolerance : metres; 0 means the goal cell itself.
     max_expansions : 0 means no limit.
     max_planning_time : seconds for the search, > 0.
+    search_threads : threads one ``paper`` plan may use, 1 or 2. With 2, on maps of a million
+        cells or more, the heuristic's backward search starts on a second thread while the search
+        begins; the result is the same either way. Set 1 when every core already runs a planner.
     smoothing : ``scipy.interpolate.splprep`` smoothing factor ``s`` (square metres).
     sample_spacing : metres between trajectory samples.
     vehicle : the truck (footprint, turning radius): :class:`VehicleConfig`.
@@ -148,6 +151,7 @@ class PlannerConfig:
     goal_tolerance: float = 0.0
     max_expansions: int = 0
     max_planning_time: float = 5.0
+    search_threads: int = 2
     smoothing: float = 1.0
     sample_spacing: float = 0.1
     vehicle: VehicleConfig = dataclasses.field(default_factory=VehicleConfig)
@@ -186,6 +190,7 @@ class PlannerConfig:
         core.goal_tolerance = float(self.goal_tolerance)
         core.max_expansions = int(self.max_expansions)
         core.max_planning_time = float(self.max_planning_time)
+        core.search_threads = int(self.search_threads)
         core.vehicle = self.vehicle.to_core()
         core.kinematic = self.kinematic.to_core()
         return core

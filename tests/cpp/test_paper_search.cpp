@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -162,4 +163,123 @@ TEST(PaperSearch, GoalToleranceAcceptsNearbyCell) {
   ASSERT_EQ(out.status, Status::Success);
   const Cell end = out.path.back();
   EXPECT_LE(std::hypot(end.row - 1, end.col - 9), 2.0 + 1e-9);
+}
+
+// --- Two threads: on maps of 2^20 cells or more the relaxed search starts on a helper thread.
+
+namespace {
+
+/// A winding road, 81 cells wide, across a 1024 x 1024 map (2^20 cells, the threshold). With
+/// `spur`, a dead end also leaves the start straight towards the goal: it draws in a search
+/// that knows only the distance to the goal, not one that knows the road.
+struct BigRoad {
+  static constexpr int kSide = 1024;
+  std::vector<std::uint8_t> cells = std::vector<std::uint8_t>(kSide * kSide, 1);
+  explicit BigRoad(bool spur = false) {
+    for (int col = 0; col < kSide; ++col) {
+      const int centre = kSide / 2 + static_cast<int>(300.0 * std::sin(col / 130.0));
+      for (int row = centre - 40; row <= centre + 40; ++row) cells[row * kSide + col] = 0;
+    }
+    if (spur)
+      for (int row = kSide / 2 - 7; row <= kSide / 2 + 7; ++row)
+        for (int col = 0; col < 400; ++col) cells[row * kSide + col] = 0;
+  }
+  GridView view() const { return GridView(cells.data(), kSide, kSide, 0.1); }
+  static Cell at(int col) {
+    return {kSide / 2 + static_cast<int>(300.0 * std::sin(col / 130.0)), col};
+  }
+};
+
+SearchOutcome run_big(const BigRoad& road, PaperWorkspace& ws, Cell s, Cell g, int threads,
+                      SearchLimits limits = {}, double tolerance = 0.0) {
+  const GridView view = road.view();
+  const SafetyField field(view, 1.0, 1.0);
+  PlannerConfig config;
+  config.search_threads = threads;
+  config.goal_tolerance = tolerance;
+  return paper_search(view, field, config, s, g, limits, ws);
+}
+
+}  // namespace
+
+TEST(PaperSearchTwoThreads, SameCostAsOneThreadAndRepeatable) {
+  const BigRoad road;
+  PaperWorkspace ws;  // reused by every run, as a planner reuses it
+  const Cell s = BigRoad::at(2), g = BigRoad::at(1020);
+  const SearchOutcome one = run_big(road, ws, s, g, 1);
+  const SearchOutcome two = run_big(road, ws, s, g, 2);
+  const SearchOutcome again = run_big(road, ws, s, g, 2);
+  ASSERT_EQ(one.status, Status::Success);
+  ASSERT_EQ(two.status, Status::Success);
+  EXPECT_NEAR(two.cost, one.cost, 1e-6 * one.cost);
+  EXPECT_TRUE(valid_grid_path(road.view(), two.path));
+  // The switch comes at the same point every time: the same expansions, the same path.
+  EXPECT_EQ(again.expansions, two.expansions);
+  EXPECT_EQ(again.path.size(), two.path.size());
+  for (std::size_t i = 0; i < two.path.size() && i < again.path.size(); ++i)
+    ASSERT_TRUE(again.path[i] == two.path[i]) << "cell " << i;
+}
+
+TEST(PaperSearchTwoThreads, TheFirstPhaseRunsWithoutTheRelaxedCostToGo) {
+  // On the road with a dead end towards the goal, the first phase (distance to the goal only)
+  // explores the dead end, which the relaxed cost-to-go rules out: more expansions than one
+  // thread, for the same cost. Were the helper not started, the counts would be equal.
+  const BigRoad road(true);
+  PaperWorkspace ws;
+  const Cell s = BigRoad::at(2), g = BigRoad::at(1020);
+  const SearchOutcome one = run_big(road, ws, s, g, 1);
+  const SearchOutcome two = run_big(road, ws, s, g, 2);
+  ASSERT_EQ(one.status, Status::Success);
+  ASSERT_EQ(two.status, Status::Success);
+  EXPECT_NEAR(two.cost, one.cost, 1e-6 * one.cost);
+  EXPECT_GT(two.expansions, one.expansions);
+}
+
+TEST(PaperSearchTwoThreads, SameCostWithAGoalTolerance) {
+  const BigRoad road;
+  PaperWorkspace ws;
+  const Cell s = BigRoad::at(5), g = BigRoad::at(900);
+  const SearchOutcome one = run_big(road, ws, s, g, 1, {}, 1.0);
+  const SearchOutcome two = run_big(road, ws, s, g, 2, {}, 1.0);
+  ASSERT_EQ(one.status, Status::Success);
+  ASSERT_EQ(two.status, Status::Success);
+  EXPECT_NEAR(two.cost, one.cost, 1e-6 * one.cost);
+}
+
+TEST(PaperSearchTwoThreads, AGoalReachedBeforeTheHelperIsDoneIsStillTheBest) {
+  const BigRoad road;
+  PaperWorkspace ws;
+  const Cell s = BigRoad::at(500), g = BigRoad::at(520);
+  const SearchOutcome one = run_big(road, ws, s, g, 1);
+  const SearchOutcome two = run_big(road, ws, s, g, 2);
+  ASSERT_EQ(one.status, Status::Success);
+  ASSERT_EQ(two.status, Status::Success);
+  EXPECT_NEAR(two.cost, one.cost, 1e-6 * one.cost);
+  EXPECT_LT(two.expansions, 16384);  // within the first round: the helper was still running
+}
+
+TEST(PaperSearchTwoThreads, BudgetsStopTheFirstPhase) {
+  const BigRoad road;
+  PaperWorkspace ws;
+  const Cell s = BigRoad::at(2), g = BigRoad::at(1020);
+  SearchLimits few;
+  few.max_expansions = 5000;
+  const SearchOutcome counted = run_big(road, ws, s, g, 2, few);
+  EXPECT_EQ(counted.status, Status::Timeout);
+  EXPECT_EQ(counted.expansions, 5000);
+  SearchLimits now;
+  now.deadline = std::chrono::steady_clock::now();
+  const SearchOutcome timed = run_big(road, ws, s, g, 2, now);
+  EXPECT_EQ(timed.status, Status::Timeout);
+  // The workspace is still good after searches that stopped with the helper running.
+  EXPECT_EQ(run_big(road, ws, s, g, 2).status, Status::Success);
+}
+
+TEST(PaperSearchTwoThreads, AnUnreachableGoalIsNoPath) {
+  BigRoad road;
+  // Wall the road off across its whole width at column 600.
+  for (int row = 0; row < BigRoad::kSide; ++row) road.cells[row * BigRoad::kSide + 600] = 1;
+  PaperWorkspace ws;
+  const SearchOutcome two = run_big(road, ws, BigRoad::at(2), BigRoad::at(1020), 2);
+  EXPECT_EQ(two.status, Status::NoPath);
 }

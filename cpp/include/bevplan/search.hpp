@@ -3,6 +3,7 @@
 // plain A*, the reference they are tested against. Each is a free function over a borrowed grid
 // so it can be tested alone; the Planner validates input and owns the reusable buffers.
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -90,6 +91,8 @@ class NodeTable {
   }
   /// The record of a cell already touched by this query.
   Node& operator[](std::size_t cell) { return nodes_[cell]; }
+  /// The current query's stamp.
+  std::uint16_t query() const noexcept { return query_; }
 
  private:
   struct Free {
@@ -115,32 +118,41 @@ using JumpPointWorkspace = NodeTable<JumpNode>;
 /// The paper search's record of a cell, one cache line: its eight (heading) states, the
 /// cell's potential and cost-to-go, each worked out once per query instead of once per move
 /// into the cell, and the relaxed backward search's own state for the cell. Keeping that here
-/// too means one table, and the pages of one table, for both searches over the same road.
+/// too means one table, and the pages of one table, for both searches over the same road. The
+/// two parts have their own stamps and are reset apart, so the two searches can run at once on
+/// two threads without writing to each other's part.
 struct alignas(64) PaperNode {
+  // The forward search's part.
   float g[8];                 ///< best cost so far per heading; 0 once expanded
   float potential;            ///< the cell's potential, -1 until computed
   float cost_to_go;           ///< the relaxed heuristic in metres, -1 until asked for
   std::uint8_t came_from[8];  ///< heading of the previous state; flags in the high bits
-  std::uint16_t stamp;        ///< the query that last touched the cell
+  std::uint16_t stamp;        ///< the query that last touched this part
   std::uint8_t free_moves;    ///< moves::free_moves of the cell, once known
   bool known : 1;             ///< free_moves and at_goal are set (on the cell's first pop)
   bool at_goal : 1;           ///< the cell is a goal cell
-  bool relaxed_closed : 1;    ///< the relaxed search has closed the cell: relaxed_g is final
-  std::uint8_t fault_in;      ///< see NodeTable::touch
-  std::uint64_t relaxed_g;    ///< the relaxed search's cost from the goal, in whole quanta
-  static PaperNode fresh() {
-    PaperNode n;
+  // The relaxed search's part.
+  std::uint16_t relaxed_stamp;  ///< the query that last touched this part
+  bool relaxed_closed;          ///< relaxed_g is final
+  /// Written before either part's stamp is read (see NodeTable::touch), by both searches, so
+  /// atomic; nothing reads it.
+  std::atomic<std::uint8_t> fault_in;
+  std::uint64_t relaxed_g;  ///< the relaxed search's cost from the goal, in whole quanta
+
+  void reset_forward(std::uint16_t query) {
     for (int i = 0; i < 8; ++i) {
-      n.g[i] = std::numeric_limits<float>::infinity();
-      n.came_from[i] = 8;  // detail::kNoParent
+      g[i] = std::numeric_limits<float>::infinity();
+      came_from[i] = 8;  // detail::kNoParent
     }
-    n.potential = n.cost_to_go = -1.0f;
-    n.stamp = 0;
-    n.free_moves = 0;
-    n.known = n.at_goal = n.relaxed_closed = false;
-    n.fault_in = 0;
-    n.relaxed_g = std::numeric_limits<std::uint64_t>::max();
-    return n;
+    potential = cost_to_go = -1.0f;
+    free_moves = 0;
+    known = at_goal = false;
+    stamp = query;
+  }
+  void reset_relaxed(std::uint16_t query) {
+    relaxed_closed = false;
+    relaxed_g = std::numeric_limits<std::uint64_t>::max();
+    relaxed_stamp = query;
   }
 };
 static_assert(sizeof(PaperNode) == 64, "a paper record is one cache line");
@@ -148,6 +160,28 @@ static_assert(sizeof(PaperNode) == 64, "a paper record is one cache line");
 /// The paper search's table, and the open list of its relaxed backward search.
 struct PaperWorkspace : NodeTable<PaperNode> {
   OpenListStorage relaxed_open;
+  /// The record of `cell` with its forward part reset if an older query last touched it.
+  PaperNode& touch_forward(std::size_t cell) {
+    PaperNode& n = fault_in(cell);
+    if (n.stamp != query()) n.reset_forward(query());
+    return n;
+  }
+  /// The same for the relaxed part.
+  PaperNode& touch_relaxed(std::size_t cell) {
+    PaperNode& n = fault_in(cell);
+    if (n.relaxed_stamp != query()) n.reset_relaxed(query());
+    return n;
+  }
+
+ private:
+  // NodeTable::touch's write before the first read, here as an atomic store (the two searches
+  // may fault in the same record at once) kept ahead of the stamp's read by a compiler fence.
+  PaperNode& fault_in(std::size_t cell) {
+    PaperNode& n = (*this)[cell];
+    n.fault_in.store(0, std::memory_order_relaxed);
+    std::atomic_signal_fence(std::memory_order_seq_cst);
+    return n;
+  }
 };
 
 /// A cell of plain A* (grid_astar).

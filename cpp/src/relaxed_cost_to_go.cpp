@@ -1,0 +1,46 @@
+#include "relaxed_cost_to_go.hpp"
+
+namespace bevplan::detail {
+
+RelaxedCostToGo::RelaxedCostToGo(const GridView& grid, const SafetyField& field,
+                                 const GoalTest& at_goal, Cell goal, double goal_tolerance,
+                                 Cell start, PaperWorkspace& ws, const SearchLimits& limits)
+    : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
+      quantum_(grid.resolution() / 1024.0), per_quantum_((1.0 - 1e-12) / quantum_),
+      cells_(static_cast<std::uint32_t>(grid.cell_count())), start_(start), ws_(ws),
+      open_(ws.relaxed_open), limits_(limits) {
+  const double r = grid.resolution();
+  const std::uint64_t min_pot = quanta(field.min_free_potential());
+  straight_ = quanta(r);
+  diagonal_ = quanta(r * M_SQRT2);
+  // The least any straight or diagonal move costs, potential included.
+  least_straight_ = straight_ + min_pot;
+  least_diagonal_ = diagonal_ + min_pot;
+  // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
+  const int reach = static_cast<int>(std::ceil(goal_tolerance / r));
+  for (int row = goal.row - reach; row <= goal.row + reach; ++row)
+    for (int col = goal.col - reach; col <= goal.col + reach; ++col) {
+      if (!grid.contains(row, col) || grid.occupied(row, col) || !at_goal(row, col)) continue;
+      const auto cell = static_cast<std::uint32_t>(row * grid.cols() + col);
+      ws_.touch_relaxed(cell).relaxed_g = 0;
+      open_.push_key(towards_start(row, col), cell);
+    }
+}
+
+void RelaxedCostToGo::close_through(std::uint32_t cell, Rounds& rounds,
+                                    const std::atomic<bool>& stop) {
+  const PaperNode& node = ws_.touch_relaxed(cell);
+  for (;;) {
+    for (std::int64_t i = 0; i < kRound; ++i) {
+      if (node.relaxed_closed || open_.empty() || out_of_time_ ||
+          stop.load(std::memory_order_relaxed)) {
+        rounds.finish();
+        return;
+      }
+      expand_next();
+    }
+    rounds.complete();
+  }
+}
+
+}  // namespace bevplan::detail
