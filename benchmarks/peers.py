@@ -294,7 +294,13 @@ def section_threads(queries: int) -> list[str]:
         return queries / (time.perf_counter() - t0)
 
     throughput(2)  # warm-up
-    one, two = throughput(1), throughput(2)
+    # Alternate the two, three times each, and take medians: drift on the shared machine then
+    # weighs on both alike.
+    ones, twos = [], []
+    for _ in range(3):
+        ones.append(throughput(1))
+        twos.append(throughput(2))
+    one, two = statistics.median(ones), statistics.median(twos)
     lines = ["### Threads: `paper` plans per second from Python (one planner per thread)", "",
              "| 1 thread | 2 threads | ratio |", "|---|---|---|",
              f"| {one:.1f} | {two:.1f} | **{two / one:.2f}x** |", ""]
