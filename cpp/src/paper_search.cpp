@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <system_error>
 #include <vector>
 
 #include "bevplan/moves.hpp"
@@ -82,15 +83,21 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   // are states the search expands anyway. When the helper has closed the start (checked at the
   // end of each of this thread's rounds, so the switch comes at the same point on every run),
   // the open states are keyed again with the relaxed cost-to-go (phase 2).
-  const bool overlap = config.search_threads >= 2 && grid.cell_count() >= kOverlapCells;
-  bool phase1 = overlap;
+  bool phase1 = config.search_threads >= 2 && grid.cell_count() >= kOverlapCells;
   const std::uint32_t start_cell = static_cast<std::uint32_t>(start.row * cols + start.col);
   std::optional<detail::BackgroundCostToGo> background;
-  if (overlap) background.emplace(heuristic, start_cell);
+  if (phase1) {
+    try {
+      background.emplace(heuristic, start_cell);
+    } catch (const std::system_error&) {  // no thread to be had: plan on this one alone
+      phase1 = false;
+    }
+  }
   const detail::GridHeuristic length_to_goal(goal, config.goal_tolerance, r);
-  // With no tolerance, each remaining step also pays at least the smallest potential.
+  // With no tolerance, each remaining step also pays at least the smallest potential (less a
+  // little: the searches keep potentials in float).
   const double least_potential =
-      config.goal_tolerance > 0.0 ? 0.0 : field.min_free_potential() * (1.0 - 1e-6);  // float potentials
+      config.goal_tolerance > 0.0 ? 0.0 : field.min_free_potential() * (1.0 - 1e-6);
   const auto phase1_estimate = [&](std::uint32_t cell) {
     const int row = static_cast<int>(cell) / cols, col = static_cast<int>(cell) % cols;
     const int steps = std::max(std::abs(row - goal.row), std::abs(col - goal.col));
@@ -110,7 +117,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
       n.g[dir2] = static_cast<float>(ng);
       n.came_from[dir2] = static_cast<std::uint8_t>(from_dir);
       if (phase1) {
-        open.push(ng + phase1_estimate(cell), cell * moves::kCount + static_cast<std::uint32_t>(dir2));
+        open.push(ng + phase1_estimate(cell),
+                  cell * moves::kCount + static_cast<std::uint32_t>(dir2));
         return;
       }
       if (n.cost_to_go < 0) n.cost_to_go = static_cast<float>(heuristic(cell));

@@ -18,7 +18,7 @@
 namespace bevplan::detail {
 
 /// How far the helper thread's relaxed search has got, in rounds of RelaxedCostToGo::kRound
-/// expansions: the forward search waits on it only at the ends of its own rounds.
+/// pops: the forward search waits on it only at the ends of its own rounds.
 class Rounds {
  public:
   void complete() {
@@ -78,9 +78,9 @@ class RelaxedCostToGo {
   bool out_of_time() const { return out_of_time_; }
 
   /// Runs the search until `cell` is closed (or it runs dry, out of time or is told to stop),
-  /// telling `rounds` after every kRound expansions: the helper thread's work while the forward
-  /// search begins without it. How far it gets each round depends on nothing but the map, so
-  /// the round it finishes in is the same on every run.
+  /// telling `rounds` after every kRound pops: the helper thread's work while the forward
+  /// search begins without it. How far it gets each round depends on nothing but the map and
+  /// the query, so the round it finishes in is the same on every run.
   void close_through(std::uint32_t cell, Rounds& rounds, const std::atomic<bool>& stop);
   static constexpr std::int64_t kRound = 8192;
 

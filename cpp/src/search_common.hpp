@@ -97,7 +97,9 @@ class OpenList {
   static constexpr std::uint32_t kWindow = 1u << 14;
   static constexpr std::uint32_t kMask = kWindow - 1;
   static constexpr std::uint32_t kNone = 0xffffffffu;
-  static std::uint32_t slot_of(std::uint64_t key) { return static_cast<std::uint32_t>(key & kMask); }
+  static std::uint32_t slot_of(std::uint64_t key) {
+    return static_cast<std::uint32_t>(key & kMask);
+  }
 
   void link(std::uint32_t slot, std::uint32_t state) {
     std::uint32_t i = free_;
