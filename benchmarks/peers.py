@@ -315,7 +315,7 @@ SECTIONS = {
     "field": lambda a: section_field(a.repeats),
     "kinematic": lambda a: section_kinematic(20),
     "scale": lambda a: section_scale(3),
-    "threads": lambda a: section_threads(40),
+    "threads": lambda a: section_threads(100),
 }
 
 
