@@ -60,7 +60,7 @@ def test_astar_stops_on_time_on_a_large_random_map() -> None:
 
 
 def test_paper_stops_on_time_on_a_long_road() -> None:
-    s = scenarios.generate(0, size=2000)  # about 250 ms of search unbounded
+    s = scenarios.generate(0, size=4000)  # about 300 ms of search unbounded (2000²: about 65 ms)
     planner = bevplan.Planner(s.grid, PlannerConfig(max_planning_time=BUDGET))
     result = planner.plan(s.start, s.goal)
     assert result.status is Status.TIMEOUT and "max_planning_time" in result.message
