@@ -245,7 +245,7 @@ def section_scale(repeats: int) -> list[str]:
 
     for size in sizes:
         s = scenarios.generate(0, size=size)
-        warm = warm_stages(s, 2 * repeats + 1)
+        warm = warm_stages(s, 5 * repeats)
         with tempfile.TemporaryDirectory() as tmp:
             path = Path(tmp) / "grid.npy"
             np.save(path, s.grid)
@@ -270,7 +270,7 @@ def section_scale(repeats: int) -> list[str]:
                      f"{mem / (size * size):.0f} |")
     lines += ["", f"Fitted growth exponent in cells: **{exponent(1):.2f}** (warm), "
               f"{exponent(3):.2f} (fresh process, all in). \"Warm\" is this process after one "
-              f"untimed plan, a new planner (field and all) each of {2 * repeats + 1} runs: what a "
+              f"untimed plan, a new planner (field and all) each of {5 * repeats} runs (median): what a "
               "replanner given a new map every cycle sees. A fresh process also pays for "
               "its first memory and OpenCV's thread pool; it is where peak memory is measured. "
               "\"All in\" is `Planner(...)` plus `plan()` timed around the calls: the stages, "
