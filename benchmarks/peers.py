@@ -281,31 +281,46 @@ def section_scale(repeats: int) -> list[str]:
 
 
 def section_threads(queries: int) -> list[str]:
-    s = scenarios.generate(1, size=400)
-    planners = [bevplan.Planner(s.grid, PlannerConfig(resolution=s.resolution)) for _ in range(2)]
-
-    def work(i: int) -> bool:
-        return planners[i % 2].plan(s.start, s.goal).ok
-
-    def throughput(threads: int) -> float:
-        t0 = time.perf_counter()
-        with concurrent.futures.ThreadPoolExecutor(threads) as pool:
-            assert all(pool.map(work, range(queries)))
-        return queries / (time.perf_counter() - t0)
-
-    throughput(2)  # warm-up
-    # Alternate the two, three times each, and take medians: drift on the shared machine then
-    # weighs on both alike.
-    ones, twos = [], []
-    for _ in range(3):
-        ones.append(throughput(1))
-        twos.append(throughput(2))
-    one, two = statistics.median(ones), statistics.median(twos)
+    """Plans per second on one and two Python threads (one planner each): the whole plan, and
+    the C++ planning call alone, whose GIL is released; the rest of a plan (scipy's B-spline,
+    the numpy metrics) holds it."""
     lines = ["### Threads: `paper` plans per second from Python (one planner per thread)", "",
-             "| 1 thread | 2 threads | ratio |", "|---|---|---|",
-             f"| {one:.1f} | {two:.1f} | **{two / one:.2f}x** |", ""]
-    print(lines[-2], flush=True)
-    return lines
+             "| map | plans | 1 thread | 2 threads | ratio | C++ call only: ratio |",
+             "|---|---|---|---|---|---|"]
+    for size, count in ((400, queries), (1000, max(10, queries // 4))):
+        s = scenarios.generate(1, size=size)
+        planners = [bevplan.Planner(s.grid, PlannerConfig(resolution=s.resolution))
+                    for _ in range(2)]
+
+        def whole(i: int) -> bool:
+            return planners[i % 2].plan(s.start, s.goal).ok
+
+        def core(i: int) -> bool:
+            return planners[i % 2]._core.plan(s.start, s.goal).status == bevplan.Status.SUCCESS
+
+        def throughput(work, threads: int) -> float:
+            t0 = time.perf_counter()
+            with concurrent.futures.ThreadPoolExecutor(threads) as pool:
+                assert all(pool.map(work, range(count)))
+            return count / (time.perf_counter() - t0)
+
+        def ratio(work) -> tuple[float, float, float]:
+            throughput(work, 2)  # warm-up
+            # One and two threads alternate, three times each (medians): drift on the shared
+            # machine then weighs on both alike.
+            ones, twos = [], []
+            for _ in range(3):
+                ones.append(throughput(work, 1))
+                twos.append(throughput(work, 2))
+            one, two = statistics.median(ones), statistics.median(twos)
+            return one, two, two / one
+
+        one, two, whole_ratio = ratio(whole)
+        core_ratio = ratio(core)[2]
+        lines.append(f"| {size}² | {count} | {one:.1f} | {two:.1f} | **{whole_ratio:.2f}x** | "
+                     f"{core_ratio:.2f}x |")
+        print(lines[-1], flush=True)
+    return lines + [""]
 
 
 SECTIONS = {
