@@ -283,3 +283,14 @@ TEST(PaperSearchTwoThreads, AnUnreachableGoalIsNoPath) {
   const SearchOutcome two = run_big(road, ws, BigRoad::at(2), BigRoad::at(1020), 2);
   EXPECT_EQ(two.status, Status::NoPath);
 }
+
+TEST(PaperWorkspace, RecordsAreCacheLineAligned) {
+  // calloc gives 16-byte alignment; the table aligns its records to their own (64 bytes), so a
+  // record is one cache line and not two.
+  for (std::size_t cells : {1u, 100u, 1u << 20}) {
+    PaperWorkspace ws;
+    ws.begin(cells);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(&ws[0]) % alignof(PaperNode), 0u) << cells;
+    EXPECT_EQ(ws.touch_forward(cells - 1).stamp, ws.query());  // the last record is inside
+  }
+}

@@ -69,9 +69,15 @@ class NodeTable {
     // A new size, or the counter wrapped (old stamps could match again): a fresh zero table,
     // which costs no more than the pages the next queries touch.
     if (cells_ != cells || ++query_ == 0) {
-      nodes_.reset();
-      nodes_.reset(static_cast<Node*>(std::calloc(cells, sizeof(Node))));
-      if (!nodes_) throw std::bad_alloc();
+      memory_.reset();
+      nodes_ = nullptr;
+      // calloc aligns to 16 bytes: one record more leaves room to align to the record's own
+      // alignment (a cache line for the paper search's), inside memory that is still zero.
+      memory_.reset(std::calloc(cells + 1, sizeof(Node)));
+      if (!memory_) throw std::bad_alloc();
+      void* start = memory_.get();
+      std::size_t room = (cells + 1) * sizeof(Node);
+      nodes_ = static_cast<Node*>(std::align(alignof(Node), cells * sizeof(Node), start, room));
       cells_ = cells;
       query_ = 1;
     }
@@ -96,9 +102,10 @@ class NodeTable {
 
  private:
   struct Free {
-    void operator()(Node* p) const noexcept { std::free(p); }
+    void operator()(void* p) const noexcept { std::free(p); }
   };
-  std::unique_ptr<Node[], Free> nodes_;
+  std::unique_ptr<void, Free> memory_;
+  Node* nodes_ = nullptr;  // inside memory_, aligned
   std::size_t cells_ = 0;
   std::uint16_t query_ = 0;
 };
