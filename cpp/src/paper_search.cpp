@@ -57,8 +57,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   ws.begin(static_cast<std::size_t>(grid.cell_count()));
   detail::OpenList open(ws.open);
   const float* dist = field.distance().ptr<float>(0);  // continuous: created by the field
-  detail::RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start, ws,
-                            limits);
+  detail::RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start,
+                                    ws, limits);
   // A cell's record with its potential filled in.
   const auto node_of = [&](std::uint32_t cell) -> PaperNode& {
     PaperNode& n = ws.touch_forward(cell);

@@ -22,9 +22,9 @@ constexpr std::uint8_t kNoParent = 8;    ///< came_from value: reached from the 
 /// live in a window of last-in-first-out lists, one per key: a push or a pop is a few
 /// instructions on memory that stays in cache, and an occupied bit per key finds the next one.
 /// Keys further ahead wait in a binary heap and move into the window as it reaches them, so any
-/// spread of keys works. Equal keys come out last-in
-/// first-out: the deepest node, which reaches the goal with fewer expansions; the order is
-/// deterministic.
+/// spread of keys works. Equal keys come out last-in first-out: the deepest node, which reaches
+/// the goal with fewer expansions; the order is deterministic. (It replaced a radix heap whose
+/// refills moved each entry five times on average: the paper search is 10-18 % faster.)
 class OpenList {
  public:
   /// Uses (and empties) the given storage, so its memory is reused across queries.
@@ -53,8 +53,8 @@ class OpenList {
   /// Pushes with key f: its float bits, which order non-negative floats as their values, less
   /// the kDropBits lowest. f to 16 float ulps (2e-6 relative) is about the precision the float
   /// g values keep after a few thousand steps anyway, and it keeps a road's keys within the
-  /// window (dropping no bit puts them beyond it and is 1.7x slower at 2000², for the same
-  /// cost there; dropping 8 was visibly off, 6e-6).
+  /// window (dropping no bit puts many beyond it: about 2x slower at 2000², for the same cost
+  /// there; dropping 8 was visibly off, 6e-6).
   void push(double f, std::uint32_t state) {
     const float value = static_cast<float>(f);
     std::uint32_t key;
