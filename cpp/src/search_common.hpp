@@ -63,7 +63,7 @@ class OpenList {
   }
   /// Pushes with an integer key, at least the last popped one (a smaller key, from rounding,
   /// is raised to it).
-  void push_key(std::uint64_t key, std::uint32_t state) {
+  __attribute__((always_inline)) void push_key(std::uint64_t key, std::uint32_t state) {
     if (key < current_) key = current_;
     ++size_;
     if (key - current_ < kWindow)
@@ -79,7 +79,7 @@ class OpenList {
     return true;
   }
   /// The state with the smallest key. Not on an empty list.
-  std::uint32_t pop() {
+  __attribute__((always_inline)) std::uint32_t pop() {
     std::uint32_t slot = slot_of(current_);
     if (s_.heads[slot] == kNone) slot = advance();
     const std::uint32_t i = s_.heads[slot];
@@ -101,7 +101,7 @@ class OpenList {
     return static_cast<std::uint32_t>(key & kMask);
   }
 
-  void link(std::uint32_t slot, std::uint32_t state) {
+  __attribute__((always_inline)) void link(std::uint32_t slot, std::uint32_t state) {
     std::uint32_t i = free_;
     if (i != kNone) {
       free_ = s_.links[i].next;
