@@ -13,7 +13,7 @@ struct Cell {
   friend bool operator!=(const Cell& a, const Cell& b) { return !(a == b); }
 };
 
-/// Largest map a planner accepts, in cells (8192 x 8192): the paper search reserves a 52-byte
+/// Largest map a planner accepts, in cells (8192 x 8192): the paper search reserves a 64-byte
 /// record of 8 states per cell (faulted in only where it searches), and a refusal up front is
 /// clearer than a failed allocation half-way through a plan.
 constexpr std::int64_t kMaxCells = std::int64_t{1} << 26;
