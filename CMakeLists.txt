@@ -16,9 +16,15 @@ option(BEVPLAN_BUILD_TESTS "Build the C++ tests (gtest) and register them with c
 option(BEVPLAN_BUILD_BENCHMARKS "Build the C++ benchmarks in benchmarks/cpp" OFF)
 option(BEVPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+option(BEVPLAN_SANITIZE_THREAD "Build with ThreadSanitizer (the paper search's helper thread)" OFF)
+
 if(BEVPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(BEVPLAN_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
 endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
