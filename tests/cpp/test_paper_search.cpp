@@ -200,6 +200,20 @@ SearchOutcome run_big(const BigRoad& road, PaperWorkspace& ws, Cell s, Cell g, i
   return paper_search(view, field, config, s, g, limits, ws);
 }
 
+struct OneAndTwo {
+  SearchOutcome one, two;
+};
+
+/// The same query on one thread and on two: both must succeed, with the same cost.
+OneAndTwo on_one_and_two_threads(const BigRoad& road, Cell s, Cell g, double tolerance = 0.0) {
+  PaperWorkspace ws;
+  OneAndTwo r{run_big(road, ws, s, g, 1, {}, tolerance), run_big(road, ws, s, g, 2, {}, tolerance)};
+  EXPECT_EQ(r.one.status, Status::Success);
+  EXPECT_EQ(r.two.status, Status::Success);
+  EXPECT_NEAR(r.two.cost, r.one.cost, 1e-6 * r.one.cost);
+  return r;
+}
+
 }  // namespace
 
 TEST(PaperSearchTwoThreads, SameCostAsOneThreadAndRepeatable) {
@@ -224,38 +238,17 @@ TEST(PaperSearchTwoThreads, TheFirstPhaseRunsWithoutTheRelaxedCostToGo) {
   // On the road with a dead end towards the goal, the first phase (distance to the goal only)
   // explores the dead end, which the relaxed cost-to-go rules out: more expansions than one
   // thread, for the same cost. Were the helper not started, the counts would be equal.
-  const BigRoad road(true);
-  PaperWorkspace ws;
-  const Cell s = BigRoad::at(2), g = BigRoad::at(1020);
-  const SearchOutcome one = run_big(road, ws, s, g, 1);
-  const SearchOutcome two = run_big(road, ws, s, g, 2);
-  ASSERT_EQ(one.status, Status::Success);
-  ASSERT_EQ(two.status, Status::Success);
-  EXPECT_NEAR(two.cost, one.cost, 1e-6 * one.cost);
-  EXPECT_GT(two.expansions, one.expansions);
+  const OneAndTwo r = on_one_and_two_threads(BigRoad(true), BigRoad::at(2), BigRoad::at(1020));
+  EXPECT_GT(r.two.expansions, r.one.expansions);
 }
 
 TEST(PaperSearchTwoThreads, SameCostWithAGoalTolerance) {
-  const BigRoad road;
-  PaperWorkspace ws;
-  const Cell s = BigRoad::at(5), g = BigRoad::at(900);
-  const SearchOutcome one = run_big(road, ws, s, g, 1, {}, 1.0);
-  const SearchOutcome two = run_big(road, ws, s, g, 2, {}, 1.0);
-  ASSERT_EQ(one.status, Status::Success);
-  ASSERT_EQ(two.status, Status::Success);
-  EXPECT_NEAR(two.cost, one.cost, 1e-6 * one.cost);
+  on_one_and_two_threads(BigRoad(), BigRoad::at(5), BigRoad::at(900), 1.0);
 }
 
 TEST(PaperSearchTwoThreads, AGoalReachedBeforeTheHelperIsDoneIsStillTheBest) {
-  const BigRoad road;
-  PaperWorkspace ws;
-  const Cell s = BigRoad::at(500), g = BigRoad::at(520);
-  const SearchOutcome one = run_big(road, ws, s, g, 1);
-  const SearchOutcome two = run_big(road, ws, s, g, 2);
-  ASSERT_EQ(one.status, Status::Success);
-  ASSERT_EQ(two.status, Status::Success);
-  EXPECT_NEAR(two.cost, one.cost, 1e-6 * one.cost);
-  EXPECT_LT(two.expansions, 16384);  // within the first round: the helper was still running
+  const OneAndTwo r = on_one_and_two_threads(BigRoad(), BigRoad::at(500), BigRoad::at(520));
+  EXPECT_LT(r.two.expansions, 16384);  // within the first round: the helper was still running
 }
 
 TEST(PaperSearchTwoThreads, BudgetsStopTheFirstPhase) {
