@@ -133,9 +133,10 @@ class PlannerConfig:
     goal_tolerance : metres; 0 means the goal cell itself.
     max_expansions : 0 means no limit.
     max_planning_time : seconds for the search, > 0.
-    search_threads : threads one ``paper`` plan may use, 1 or 2. With 2, on maps of a million
-        cells or more, the heuristic's backward search starts on a second thread while the search
-        begins; the result is the same either way. Set 1 when every core already runs a planner.
+    search_threads : threads one ``paper`` plan may use, 1 or 2. With 2, on maps of 2**20 cells
+        (1024 x 1024) or more, the heuristic's backward search starts on a second thread while
+        the search begins. The cost is the same either way (the path may be another of the same
+        cost); set 1 when every core already runs a planner.
     smoothing : ``scipy.interpolate.splprep`` smoothing factor ``s`` (square metres).
     sample_spacing : metres between trajectory samples.
     vehicle : the truck (footprint, turning radius): :class:`VehicleConfig`.
@@ -177,6 +178,8 @@ class PlannerConfig:
             raise InvalidConfigError(
                 f"sample_spacing must be a positive finite number of metres, got {self.sample_spacing}"
             )
+        if self.search_threads not in (1, 2):  # before it meets the C++ int
+            raise InvalidConfigError(f"search_threads must be 1 or 2, got {self.search_threads}")
         self.to_core().validate()  # the C++ rules for the search parameters, in one place
 
     def to_core(self) -> _core.PlannerConfig:

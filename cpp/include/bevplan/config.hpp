@@ -28,9 +28,10 @@ struct PlannerConfig {
   double goal_tolerance = 0.0;      ///< metres; 0 = the goal cell itself
   std::int64_t max_expansions = 0;  ///< 0 = no limit
   double max_planning_time = 5.0;   ///< seconds, > 0
-  /// Threads one paper plan may use, 1 or 2: with 2, on maps of a million cells or more, the
-  /// relaxed cost-to-go starts on a second thread while the search begins. The result is the
-  /// same either way; set 1 when every core already runs a planner.
+  /// Threads one paper plan may use, 1 or 2: with 2, on maps of 2^20 cells or more, the relaxed
+  /// cost-to-go starts on a second thread while the search begins. The cost is the same either
+  /// way (the path may be another of the same cost); set 1 when every core already runs a
+  /// planner.
   int search_threads = 2;
   VehicleConfig vehicle;            ///< the truck (kinematic profile)
   KinematicConfig kinematic;        ///< Hybrid A* settings (kinematic profile)
