@@ -37,10 +37,19 @@ def _check_numbers(obj: Any, prefix: str = "") -> None:
             raise InvalidConfigError(f"{name} must be true or false, got {value!r}")
 
 
-def _copy_fields(source: Any, core: Any) -> Any:
+def _set(core: Any, name: str, value: Any, prefix: str = "") -> None:
+    """``core.name = value``, refusing by name an integer too big for the C++ field (the binding
+    would raise a bare TypeError)."""
+    try:
+        setattr(core, name, value)
+    except TypeError:
+        raise InvalidConfigError(f"{prefix}{name} is out of range, got {value!r}") from None
+
+
+def _copy_fields(source: Any, core: Any, prefix: str) -> Any:
     """Each dataclass field of ``source`` onto the C++ config ``core`` of the same field names."""
     for field in dataclasses.fields(source):
-        setattr(core, field.name, getattr(source, field.name))
+        _set(core, field.name, getattr(source, field.name), prefix)
     return core
 
 
@@ -83,7 +92,7 @@ class VehicleConfig:
         return 1.0 / self.min_turning_radius
 
     def to_core(self) -> _core.VehicleConfig:
-        return _copy_fields(self, _core.VehicleConfig())
+        return _copy_fields(self, _core.VehicleConfig(), "vehicle.")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -113,7 +122,7 @@ class KinematicConfig:
         self.to_core().validate()
 
     def to_core(self) -> _core.KinematicConfig:
-        return _copy_fields(self, _core.KinematicConfig())
+        return _copy_fields(self, _core.KinematicConfig(), "kinematic.")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -178,22 +187,17 @@ class PlannerConfig:
             raise InvalidConfigError(
                 f"sample_spacing must be a positive finite number of metres, got {self.sample_spacing}"
             )
-        if self.search_threads not in (1, 2):  # before it meets the C++ int
-            raise InvalidConfigError(f"search_threads must be 1 or 2, got {self.search_threads}")
         self.to_core().validate()  # the C++ rules for the search parameters, in one place
 
     def to_core(self) -> _core.PlannerConfig:
         """The C++ configuration for these values."""
         core = _core.PlannerConfig()
         core.profile = _CORE_PROFILE[self.profile]
-        core.alpha = float(self.alpha)
-        core.eps = float(self.eps)
-        core.steer_weight = float(self.steer_weight)
-        core.max_steer_diff_deg = float(self.max_steer_diff_deg)
-        core.goal_tolerance = float(self.goal_tolerance)
-        core.max_expansions = int(self.max_expansions)
-        core.max_planning_time = float(self.max_planning_time)
-        core.search_threads = int(self.search_threads)
+        for name in ("alpha", "eps", "steer_weight", "max_steer_diff_deg", "goal_tolerance",
+                     "max_planning_time"):
+            _set(core, name, float(getattr(self, name)))
+        for name in ("max_expansions", "search_threads"):
+            _set(core, name, int(getattr(self, name)))
         core.vehicle = self.vehicle.to_core()
         core.kinematic = self.kinematic.to_core()
         return core

@@ -21,7 +21,7 @@ def test_defaults_are_the_papers() -> None:
     ("resolution", 0.0), ("resolution", -0.1), ("smoothing", -1.0), ("sample_spacing", 0.0),
     ("alpha", "1.0"), ("max_expansions", 2.5), ("alpha", True), ("profile", "dijkstra"),
     ("search_threads", 0), ("search_threads", 3), ("search_threads", 2.0),
-    ("search_threads", 2**40),
+    ("search_threads", 2**40), ("max_expansions", 2**70),
 ])
 def test_bad_values_are_refused_by_name(field: str, value: object) -> None:
     with pytest.raises(InvalidConfigError, match=field if field != "profile" else "profile"):

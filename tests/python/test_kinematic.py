@@ -211,7 +211,7 @@ def test_kinematic_needs_poses_and_fitting_endpoints() -> None:
     ("vehicle", "rear_overhang", -1.0), ("kinematic", "heading_bins", 4),
     ("kinematic", "steer_fraction", 1.5), ("kinematic", "collision_step", 0.5),
     ("kinematic", "reverse_penalty", 0.5), ("kinematic", "heuristic_weight", 0.5),
-    ("kinematic", "allow_reverse", 1),
+    ("kinematic", "allow_reverse", 1), ("kinematic", "heading_bins", 2**40),
 ])
 def test_bad_vehicle_and_kinematic_values(section: str, field: str, value: object) -> None:
     cls = VehicleConfig if section == "vehicle" else KinematicConfig
