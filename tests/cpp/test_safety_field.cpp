@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <opencv2/core.hpp>
+#include <random>
+#include <vector>
 
 #include "bevplan/errors.hpp"
 #include "bevplan/safety_field.hpp"
@@ -32,6 +35,36 @@ TEST(SafetyField, PotentialFollowsThePapersFormula) {
   }
   // Smallest free potential: at the farthest free cell (d = 4).
   EXPECT_NEAR(field.min_free_potential(), alpha / (4 * r + eps), 1e-12);
+}
+
+TEST(SafetyField, MinFreePotentialFindsTheFarthestCellInAnUnsampledRow) {
+  // The farthest cells (d = 2) lie in row 2 only, which the row sampling skips.
+  const TextMap map({"#######", ".......", ".......", ".......", "#######"});
+  const SafetyField field(map.view(0.1), 1.0, 1.0);
+  EXPECT_FLOAT_EQ(field.distance_at(2, 3), 2.0f);
+  EXPECT_NEAR(field.min_free_potential(), 1.0 / (2 * 0.1 + 1.0), 1e-12);
+}
+
+TEST(SafetyField, MinFreePotentialMatchesAScanOfTheWholeField) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int rows = 1 + static_cast<int>(rng() % 60), cols = 1 + static_cast<int>(rng() % 60);
+    const double density = (rng() % 100) / 400.0;  // 0 to 25 % obstacles
+    std::vector<std::uint8_t> cells(static_cast<std::size_t>(rows) * cols);
+    for (auto& c : cells) c = (rng() % 1000) < density * 1000 ? 1 : 0;
+    cells[rng() % cells.size()] = 1;  // at least one obstacle
+    const SafetyField field(GridView(cells.data(), rows, cols, 0.1), 1.0, 1.0);
+    double largest = 0.0;
+    cv::minMaxLoc(field.distance(), nullptr, &largest);
+    EXPECT_DOUBLE_EQ(field.min_free_potential(), 1.0 / (largest * 0.1 + 1.0))
+        << "trial " << trial << ": " << rows << " x " << cols;
+  }
+}
+
+TEST(SafetyField, MinFreePotentialOfAMapThatIsAllObstacleIsAtDistanceZero) {
+  const TextMap map({"###", "###"});
+  const SafetyField field(map.view(0.1), 2.0, 0.5);
+  EXPECT_DOUBLE_EQ(field.min_free_potential(), 2.0 / 0.5);
 }
 
 TEST(SafetyField, OutsideTheMapIsNotAnObstacle) {

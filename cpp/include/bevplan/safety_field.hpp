@@ -29,15 +29,16 @@ class SafetyField {
   }
   float potential_at(int row, int col) const { return potential_of(distance_at(row, col)); }
   /// The smallest potential of any free cell: a lower bound on the potential paid per step.
-  double min_free_potential() const noexcept { return min_free_potential_; }
+  /// Found on the first call (a scan of the field).
+  double min_free_potential() const;
 
  private:
   cv::Mat distance_;
   double alpha_ = 1.0, eps_ = 1.0, resolution_ = 1.0;
-  double min_free_potential_ = 0.0;
   struct Lazy {
-    std::once_flag once;
+    std::once_flag potential_once, min_potential_once;
     cv::Mat potential;
+    double min_potential = 0.0;
   };
   std::shared_ptr<Lazy> lazy_ = std::make_shared<Lazy>();
 };
