@@ -2,28 +2,51 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <mutex>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace bevplan {
 
 namespace {
+
+/// Asks the kernel to back the whole 2 MB pages inside `m` with transparent huge pages (Linux,
+/// where THP is enabled for madvise). The field's buffers are written in full, and a fresh
+/// 16 MB field then takes 8 page faults instead of 4096: 5-9 ms less at 2000 x 2000 here, the
+/// same as a buffer the allocator had already faulted in. Memory that is already backed, or a
+/// system without THP, is left as it is.
+void advise_huge_pages(const cv::Mat& m) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(m.datastart) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = reinterpret_cast<std::uintptr_t>(m.dataend) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)m;
+#endif
+}
 
 /// The free-space mask OpenCV's EDT wants (free 255, obstacle 0); the grid is viewed, not copied.
 cv::Mat free_space_of(const GridView& grid) {
   const cv::Mat cells(grid.rows(), grid.cols(), CV_8U, const_cast<std::uint8_t*>(grid.data()),
                       static_cast<std::size_t>(grid.row_stride()));
-  cv::Mat free_space;
+  cv::Mat free_space(grid.rows(), grid.cols(), CV_8U);
+  advise_huge_pages(free_space);
   cv::compare(cells, 0, free_space, cv::CMP_EQ);
   return free_space;
 }
 
 cv::Mat distance_of(const cv::Mat& free_space) {
   // OpenCV treats outside the image as free, as the paper's field does.
-  cv::Mat distance;
+  cv::Mat distance(free_space.size(), CV_32F);
+  advise_huge_pages(distance);
   cv::distanceTransform(free_space, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
   return distance;
 }
