@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <mutex>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -19,9 +18,10 @@ namespace {
 
 /// Asks the kernel to back the whole 2 MB pages inside `m` with transparent huge pages (Linux,
 /// where THP is enabled for madvise). The field's buffers are written in full, and a fresh
-/// 16 MB field then takes 8 page faults instead of 4096: 5-9 ms less at 2000 x 2000 here, the
-/// same as a buffer the allocator had already faulted in. Memory that is already backed, or a
-/// system without THP, is left as it is.
+/// 16 MB field then takes 8 page faults instead of 4096: the EDT into fresh memory took 5-9 ms
+/// less here, as fast as into memory the allocator had faulted in before (a new planner from
+/// Python gains about 2 ms, as its allocator often reuses such memory). Memory that is already
+/// backed, or a system without THP, is left as it is.
 void advise_huge_pages(const cv::Mat& m) {
 #ifdef MADV_HUGEPAGE
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
@@ -54,7 +54,7 @@ cv::Mat distance_of(const cv::Mat& free_space) {
 /// The largest value of a distance field, reading about a quarter of it. A Euclidean distance
 /// changes by at most one cell from a row to the next, so a row between sampled rows a and b
 /// can beat the best sampled value only if min(max_a + (r - a), max_b + (b - r)) does; only such
-/// rows are read. On a 2000 x 2000 map that is 1-2 ms less than one minMaxLoc over it all.
+/// rows are read. One minMaxLoc over a 2000 x 2000 field took 2-5 ms in a plan here.
 double largest_distance(const cv::Mat& distance) {
   constexpr int kStride = 4;
   const int rows = distance.rows;

@@ -29,7 +29,7 @@ class SafetyField {
   }
   float potential_at(int row, int col) const { return potential_of(distance_at(row, col)); }
   /// The smallest potential of any free cell: a lower bound on the potential paid per step.
-  /// Found on the first call (a scan of the field).
+  /// Found on the first call (a scan of the field; thread-safe).
   double min_free_potential() const;
 
  private:
