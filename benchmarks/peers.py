@@ -152,7 +152,10 @@ def section_field_cpp() -> list[str]:
         return ["(build/cpp/field_bench not built: run `make bench`)", ""]
     out = subprocess.run([str(binary)], capture_output=True, text=True, check=True).stdout
     lines = ["### Safety field against OpenCV's `cv::distanceTransform`, same library and buffer (C++)",
-             "", *out.strip().splitlines(), ""]
+             "", *out.strip().splitlines(), "",
+             "Both make a new field each run. bevplan's includes the free mask and asks the kernel "
+             "for transparent huge pages for its buffers (best effort), which is why it can be "
+             "below 1: a fresh 4000² field then misses the TLB less.", ""]
     print("\n".join(lines), flush=True)
     return lines
 
@@ -179,7 +182,8 @@ def section_field(repeats: int) -> list[str]:
                      f"{1e3 * sp:.0f} | **{sp / ours:.1f}x** |")
         print(lines[-1], flush=True)
     return lines + ["", "bevplan's field time is measured in C++ around the whole field build: "
-                        "free mask and exact EDT; the potential is computed from it as the searches go.", ""]
+                        "free mask and exact EDT; the least potential (the paper search's bound) and the "
+                        "potential map are made from it on first use.", ""]
 
 
 def section_kinematic(count: int) -> list[str]:
