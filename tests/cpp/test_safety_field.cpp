@@ -38,7 +38,7 @@ TEST(SafetyField, PotentialFollowsThePapersFormula) {
 }
 
 TEST(SafetyField, MinFreePotentialFindsTheFarthestCellInAnUnsampledRow) {
-  // The farthest cells (d = 2) lie in row 2 only, which the row sampling skips.
+  // The farthest cells (d = 2) lie in row 2 only, which is not one of the sampled rows (0, 4).
   const TextMap map({"#######", ".......", ".......", ".......", "#######"});
   const SafetyField field(map.view(0.1), 1.0, 1.0);
   EXPECT_FLOAT_EQ(field.distance_at(2, 3), 2.0f);
