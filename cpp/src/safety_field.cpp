@@ -18,7 +18,7 @@ namespace {
 
 /// Asks the kernel to back the whole 2 MB pages inside `m` with transparent huge pages (Linux,
 /// where THP is enabled for madvise). The field's buffers are written in full, and a fresh
-/// 16 MB field then takes 8 page faults instead of 4096: the EDT into fresh memory took 5-9 ms
+/// 16 MB field then takes a few faults of 2 MB pages instead of about 4096 of 4 KB: the EDT into fresh memory took 5-9 ms
 /// less here, as fast as into memory the allocator had faulted in before (a new planner from
 /// Python gains about 2 ms, as its allocator often reuses such memory). Memory that is already
 /// backed, or a system without THP, is left as it is.
@@ -57,26 +57,26 @@ cv::Mat distance_of(const cv::Mat& free_space) {
 /// rows are read. One minMaxLoc over a 2000 x 2000 field took 2-5 ms in a plan here.
 double largest_distance(const cv::Mat& distance) {
   constexpr int kStride = 4;
-  const int rows = distance.rows;
+  const int last = distance.rows - 1;
   const auto row_max = [&](int r) {
     double m = 0.0;
     cv::minMaxLoc(distance.row(r), nullptr, &m);
     return m;
   };
-  std::vector<int> sampled;
-  for (int r = 0; r < rows; r += kStride) sampled.push_back(r);
-  if (sampled.back() != rows - 1) sampled.push_back(rows - 1);
-  std::vector<double> sampled_max(sampled.size());
+  // Sampled rows: 0, 4, 8, ... and the last. All are read first, so that the best value is
+  // as large as it gets before any row between them is considered.
+  const auto sampled_row = [&](std::size_t i) { return std::min(static_cast<int>(i) * kStride, last); };
+  std::vector<double> sampled_max(static_cast<std::size_t>((last + kStride - 1) / kStride) + 1);
   double best = 0.0;
-  for (std::size_t i = 0; i < sampled.size(); ++i)
-    best = std::max(best, sampled_max[i] = row_max(sampled[i]));
+  for (std::size_t i = 0; i < sampled_max.size(); ++i)
+    best = std::max(best, sampled_max[i] = row_max(sampled_row(i)));
   constexpr double kSlack = 1e-3;  // the field is float: a step may read a hair above 1
-  for (std::size_t i = 0; i + 1 < sampled.size(); ++i)
-    for (int r = sampled[i] + 1; r < sampled[i + 1]; ++r) {
-      const double bound = std::min(sampled_max[i] + (r - sampled[i]),
-                                    sampled_max[i + 1] + (sampled[i + 1] - r)) + kSlack;
-      if (bound > best) best = std::max(best, row_max(r));
-    }
+  for (std::size_t i = 0; i + 1 < sampled_max.size(); ++i) {
+    const int a = sampled_row(i), b = sampled_row(i + 1);
+    for (int r = a + 1; r < b; ++r)
+      if (std::min(sampled_max[i] + (r - a), sampled_max[i + 1] + (b - r)) + kSlack > best)
+        best = std::max(best, row_max(r));
+  }
   return best;
 }
 
@@ -88,8 +88,9 @@ SafetyField::SafetyField(const GridView& grid, double alpha, double eps)
     : alpha_(alpha), eps_(eps), resolution_(grid.resolution()) {
   const cv::Mat free_space = free_space_of(grid);
   distance_ = distance_of(free_space);
-  // Without any obstacle OpenCV reports a large finite sentinel: make it +inf.
-  if (cv::countNonZero(free_space) == grid.cell_count())
+  // Without any obstacle OpenCV reports a large finite sentinel, in every cell: make it +inf.
+  // With one, no distance exceeds the map's diagonal, so one cell tells.
+  if (distance_.at<float>(0, 0) > std::hypot(grid.rows(), grid.cols()) + 1.0)
     distance_.setTo(std::numeric_limits<float>::infinity());
 }
 
