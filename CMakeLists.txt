@@ -53,6 +53,7 @@ add_library(bevplan
   cpp/src/curves.cpp
   cpp/src/obstacle_heuristic.cpp
   cpp/src/kinematic_search.cpp
+  cpp/src/goal.cpp
 )
 add_library(bevplan::bevplan ALIAS bevplan)
 target_compile_features(bevplan PUBLIC cxx_std_17)

@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <array>
 #include <string>
 
@@ -49,8 +50,28 @@ class PyPlanner {
     return planner_.plan({start[0], start[1]}, {goal[0], goal[1]});
   }
 
-  bevplan::PlanResult plan_poses(std::array<double, 3> start, std::array<double, 3> goal) const {
-    return planner_.plan_poses({start[0], start[1], start[2]}, {goal[0], goal[1], goal[2]});
+  bevplan::PlanResult plan_pose(std::array<double, 3> start, const bevplan::Goal& goal) const {
+    return planner_.plan_pose({start[0], start[1], start[2]}, goal);
+  }
+
+  /// For each of the N - 1 motions between consecutive rows of an N x 3 array: does the grown
+  /// footprint collide anywhere along it?
+  py::array_t<bool> motion_collides(
+      const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) const {
+    if (poses.ndim() != 2 || poses.shape(1) != 3)
+      throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidMap,
+                                  "poses must be an N x 3 array of (x, y, yaw)");
+    const auto n = std::max<py::ssize_t>(0, poses.shape(0) - 1);
+    py::array_t<bool> out(n);
+    auto in = poses.unchecked<2>();
+    auto o = out.mutable_unchecked<1>();
+    const auto& fp = planner_.footprint();
+    {
+      py::gil_scoped_release release;
+      for (py::ssize_t i = 0; i < n; ++i)
+        o(i) = fp.motion_collides({in(i, 0), in(i, 1), in(i, 2)}, {in(i + 1, 0), in(i + 1, 1), in(i + 1, 2)});
+    }
+    return out;
   }
 
   /// Applies `check` to every row (x, y, yaw) of an N x 3 array.
@@ -150,7 +171,37 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("heuristic_weight", &bevplan::KinematicConfig::heuristic_weight)
       .def_readwrite("analytic_max_length", &bevplan::KinematicConfig::analytic_max_length)
       .def_readwrite("collision_step", &bevplan::KinematicConfig::collision_step)
+      .def_readwrite("bin_size", &bevplan::KinematicConfig::bin_size)
       .def("validate", &bevplan::KinematicConfig::validate);
+
+  py::class_<bevplan::Goal>(m, "Goal", "A goal pose with tolerances and an optional straight approach.")
+      .def(py::init<>())
+      .def_property(
+          "pose", [](const bevplan::Goal& g) { return std::array<double, 3>{g.pose.x, g.pose.y, g.pose.yaw}; },
+          [](bevplan::Goal& g, std::array<double, 3> p) { g.pose = {p[0], p[1], p[2]}; })
+      .def_readwrite("position_tolerance", &bevplan::Goal::position_tolerance)
+      .def_readwrite("heading_tolerance_deg", &bevplan::Goal::heading_tolerance_deg)
+      .def_readwrite("longitudinal_tolerance", &bevplan::Goal::longitudinal_tolerance)
+      .def_readwrite("lateral_tolerance", &bevplan::Goal::lateral_tolerance)
+      .def_readwrite("approach_length", &bevplan::Goal::approach_length)
+      .def_readwrite("approach_direction", &bevplan::Goal::approach_direction)
+      .def("validate", &bevplan::Goal::validate)
+      .def("approach_start", [](const bevplan::Goal& g) {
+        const bevplan::Pose p = g.approach_start();
+        return std::array<double, 3>{p.x, p.y, p.yaw};
+      });
+
+  py::class_<bevplan::KinematicSettings>(m, "KinematicSettings",
+                                         "The values a kinematic search runs with.")
+      .def_readonly("radius", &bevplan::KinematicSettings::radius)
+      .def_readonly("step", &bevplan::KinematicSettings::step)
+      .def_readonly("bin_size", &bevplan::KinematicSettings::bin_size)
+      .def_readonly("min_segment", &bevplan::KinematicSettings::min_segment)
+      .def_readonly("gear_penalty", &bevplan::KinematicSettings::gear_penalty)
+      .def_readonly("shot_max_length", &bevplan::KinematicSettings::shot_max_length)
+      .def("describe", &bevplan::KinematicSettings::describe);
+  m.def("derive_settings", &bevplan::derive_settings, py::arg("config"), py::arg("resolution"),
+        "The kinematic search's settings with every unset one derived from the vehicle.");
 
   py::class_<bevplan::PlannerConfig>(m, "PlannerConfig", "C++ planner configuration.")
       .def(py::init<>())
@@ -210,7 +261,7 @@ Raises
 ------
 OutOfBoundsError, OccupiedError
 )doc")
-      .def("plan_poses", &PyPlanner::plan_poses, py::arg("start"), py::arg("goal"),
+      .def("plan_pose", &PyPlanner::plan_pose, py::arg("start"), py::arg("goal"),
            py::call_guard<py::gil_scoped_release>(),
            R"doc(Plan between grid-frame poses (x, y, yaw), metres and radians. The GIL is released.
 
@@ -229,7 +280,12 @@ OutOfBoundsError, OccupiedError
              const auto& fp = p.planner().footprint();
              return p.per_pose<double>(poses, [&](const bevplan::Pose& q) { return fp.clearance(q); });
            },
-           py::arg("poses"), "For each (x, y, yaw) row: metres from the body outline to the nearest obstacle.")
+           py::arg("poses"),
+           "For each (x, y, yaw) row: metres from the grown body to the nearest obstacle cell centre.")
+      .def("footprint_motion_collides", &PyPlanner::motion_collides, py::arg("poses"),
+           "For each motion between consecutive (x, y, yaw) rows: does the grown footprint collide?")
+      .def_property_readonly("footprint_reach",
+                             [](const PyPlanner& p) { return p.planner().footprint().reach(); })
       .def_property_readonly(
           "distance",
           [](const py::object& self) {

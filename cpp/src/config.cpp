@@ -69,11 +69,7 @@ void KinematicConfig::validate() const {
           steering_samples, "an integer in [0, 10]");
   require(std::isfinite(steer_fraction) && steer_fraction > 0.0 && steer_fraction <= 1.0,
           "kinematic.steer_fraction", steer_fraction, "in (0, 1]");
-  require(std::isfinite(step_length) && step_length >= 0.0, "kinematic.step_length", step_length,
-          ">= 0 m (0 = automatic)");
   for (const auto& [name, value] : {std::pair{"kinematic.reverse_penalty", reverse_penalty},
-                                    {"kinematic.gear_switch_penalty", gear_switch_penalty},
-                                    {"kinematic.min_segment_length", min_segment_length},
                                     {"kinematic.steer_penalty", steer_penalty},
                                     {"kinematic.steer_change_penalty", steer_change_penalty},
                                     {"kinematic.safety_weight", safety_weight},
@@ -81,13 +77,20 @@ void KinematicConfig::validate() const {
                                     {"kinematic.goal_position_tolerance", goal_position_tolerance},
                                     {"kinematic.goal_heading_tolerance_deg", goal_heading_tolerance_deg}})
     require(std::isfinite(value) && value >= 0.0, name, value, "finite and >= 0");
+  for (const auto& [name, value] : {std::pair{"kinematic.gear_switch_penalty", gear_switch_penalty},
+                                    {"kinematic.min_segment_length", min_segment_length}})
+    if (value) require(std::isfinite(*value) && *value >= 0.0, name, *value, "finite and >= 0 (or unset)");
+  for (const auto& [name, value] : {std::pair{"kinematic.step_length", step_length},
+                                    {"kinematic.bin_size", bin_size},
+                                    {"kinematic.analytic_max_length", analytic_max_length}})
+    if (value) require(std::isfinite(*value) && *value > 0.0, name, *value, "finite and > 0 m (or unset)");
   require(reverse_penalty >= 1.0, "kinematic.reverse_penalty", reverse_penalty, ">= 1");
+  require(goal_heading_tolerance_deg <= 180.0, "kinematic.goal_heading_tolerance_deg",
+          goal_heading_tolerance_deg, "at most 180");
   require(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0 && heuristic_weight <= 10.0,
           "kinematic.heuristic_weight", heuristic_weight, "in [1, 10]");
-  require(std::isfinite(analytic_max_length) && analytic_max_length > 0.0,
-          "kinematic.analytic_max_length", analytic_max_length, "finite and > 0 m");
-  require(std::isfinite(collision_step) && collision_step > 0.0 && collision_step <= 0.1 + 1e-12,
-          "kinematic.collision_step", collision_step, "in (0, 0.1] m");
+  require(std::isfinite(collision_step) && collision_step >= 0.01 && collision_step <= 0.1 + 1e-12,
+          "kinematic.collision_step", collision_step, "in [0.01, 0.1] m");
 }
 
 }  // namespace bevplan

@@ -6,6 +6,7 @@
 #include "bevplan/curves.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -45,34 +46,74 @@ void relative(const Pose& s, const Pose& g, double radius, double& x, double& y,
   phi = wrap(g.yaw - s.yaw);
 }
 
-/// Keeps the shortest candidate: steering letters and unit-radius signed lengths.
+/// A candidate word at unit radius: up to five pieces (steering letter, signed length).
+struct Word {
+  std::array<int, 5> steer{};
+  std::array<double, 5> length{};
+  int pieces = 0;
+};
+
+/// Cost of a word scaled to `radius` under `costs`.
+double word_cost(const Word& w, double radius, const CurveCosts& costs) {
+  double total = 0.0;
+  int direction = 0;
+  for (int i = 0; i < w.pieces; ++i) {
+    const double m = std::abs(w.length[i]) * radius;
+    if (m <= 1e-12) continue;
+    const int d = w.length[i] < 0 ? -1 : 1;
+    total += m * (d < 0 ? costs.reverse : 1.0) + (w.steer[i] != 0 ? costs.turn * m : 0.0);
+    if (direction != 0 && d != direction) total += costs.cusp;
+    direction = d;
+  }
+  return total;
+}
+
+/// The candidate words of one query (at most 4 symmetries of 12 Reeds-Shepp families, or the 8
+/// Dubins words), kept without allocating.
 class Best {
  public:
   void offer(std::initializer_list<int> steer, std::initializer_list<double> lengths) {
-    double total = 0.0;
-    for (double l : lengths) total += std::abs(l);
-    candidates_.push_back({{}, total});
+    if (count_ == words_.size()) return;
+    Word& w = words_[count_++];
     auto s = steer.begin();
-    for (double l : lengths) candidates_.back().segments.push_back({*s++, l});
+    for (double l : lengths) {
+      w.steer[w.pieces] = *s++;
+      w.length[w.pieces++] = l;
+    }
   }
-  /// The shortest candidate that, integrated, really reaches the goal.
-  CurvePath result(const Pose& start, const Pose& goal, double radius) {
-    std::sort(candidates_.begin(), candidates_.end(),
-              [](const CurvePath& a, const CurvePath& b) { return a.length < b.length; });
-    for (CurvePath& c : candidates_) {
-      for (auto& seg : c.segments) seg.length *= radius;
-      c.length *= radius;
+  double lowest_cost(double radius, const CurveCosts& costs) const {
+    double best = kInf;
+    for (std::size_t i = 0; i < count_; ++i) best = std::min(best, word_cost(words_[i], radius, costs));
+    return best;
+  }
+  /// The candidates that, integrated, really reach the goal, cheapest first.
+  std::vector<CurvePath> paths(const Pose& start, const Pose& goal, double radius,
+                               const CurveCosts& costs) const {
+    std::array<std::pair<double, std::size_t>, kMaxWords> order;
+    for (std::size_t i = 0; i < count_; ++i) order[i] = {word_cost(words_[i], radius, costs), i};
+    std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(count_));
+    std::vector<CurvePath> out;
+    for (std::size_t k = 0; k < count_; ++k) {
+      const Word& w = words_[order[k].second];
+      CurvePath c;
+      c.length = 0.0;
       Pose p = start;
-      for (const auto& seg : c.segments) p = drive(p, seg.steer / radius, seg.length);
+      for (int i = 0; i < w.pieces; ++i) {
+        c.segments.push_back({w.steer[i], w.length[i] * radius});
+        c.length += std::abs(w.length[i]) * radius;
+        p = drive(p, w.steer[i] / radius, w.length[i] * radius);
+      }
       if (std::hypot(p.x - goal.x, p.y - goal.y) < 1e-6 * std::max(1.0, radius) &&
           std::abs(wrap(p.yaw - goal.yaw)) < 1e-6)
-        return c;
+        out.push_back(std::move(c));
     }
-    return CurvePath{{}, kInf};
+    return out;
   }
 
  private:
-  std::vector<CurvePath> candidates_;
+  static constexpr std::size_t kMaxWords = 64;
+  std::array<Word, kMaxWords> words_;
+  std::size_t count_ = 0;
 };
 
 constexpr int L = 1, S = 0, R = -1;
@@ -306,21 +347,69 @@ Pose drive(const Pose& from, double curvature, double distance) {
   return to;
 }
 
-CurvePath dubins_shortest(const Pose& start, const Pose& goal, double radius) {
+namespace {
+
+void dubins_words(const Pose& start, const Pose& goal, double radius, Best& best) {
   const double dx = goal.x - start.x, dy = goal.y - start.y;
   const double d = std::hypot(dx, dy) / radius;
   const double theta = d > 0 ? std::atan2(dy, dx) : 0.0;
-  Best best;
   dubins_candidates(d, wrap_positive(start.yaw - theta), wrap_positive(goal.yaw - theta), best);
-  return best.result(start, goal, radius);
+}
+
+void reeds_shepp_words(const Pose& start, const Pose& goal, double radius, Best& best) {
+  double x, y, phi;
+  relative(start, goal, radius, x, y, phi);
+  reeds_shepp_candidates(x, y, phi, best);
+}
+
+CurvePath first_or_none(std::vector<CurvePath>&& paths) {
+  return paths.empty() ? CurvePath{{}, kInf} : std::move(paths.front());
+}
+
+}  // namespace
+
+double path_cost(const CurvePath& path, const CurveCosts& costs) {
+  Word w;
+  for (const auto& seg : path.segments) {
+    if (w.pieces == 5) break;
+    w.steer[w.pieces] = seg.steer;
+    w.length[w.pieces++] = seg.length;
+  }
+  return path.valid() ? word_cost(w, 1.0, costs) : kInf;
+}
+
+double dubins_cost(const Pose& start, const Pose& goal, double radius, const CurveCosts& costs) {
+  Best best;
+  dubins_words(start, goal, radius, best);
+  return best.lowest_cost(radius, costs);
+}
+
+double reeds_shepp_cost(const Pose& start, const Pose& goal, double radius, const CurveCosts& costs) {
+  Best best;
+  reeds_shepp_words(start, goal, radius, best);
+  return best.lowest_cost(radius, costs);
+}
+
+std::vector<CurvePath> dubins_paths(const Pose& start, const Pose& goal, double radius,
+                                    const CurveCosts& costs) {
+  Best best;
+  dubins_words(start, goal, radius, best);
+  return best.paths(start, goal, radius, costs);
+}
+
+std::vector<CurvePath> reeds_shepp_paths(const Pose& start, const Pose& goal, double radius,
+                                         const CurveCosts& costs) {
+  Best best;
+  reeds_shepp_words(start, goal, radius, best);
+  return best.paths(start, goal, radius, costs);
+}
+
+CurvePath dubins_shortest(const Pose& start, const Pose& goal, double radius) {
+  return first_or_none(dubins_paths(start, goal, radius, CurveCosts{}));
 }
 
 CurvePath reeds_shepp_shortest(const Pose& start, const Pose& goal, double radius) {
-  double x, y, phi;
-  relative(start, goal, radius, x, y, phi);
-  Best best;
-  reeds_shepp_candidates(x, y, phi, best);
-  return best.result(start, goal, radius);
+  return first_or_none(reeds_shepp_paths(start, goal, radius, CurveCosts{}));
 }
 
 std::vector<PathSample> sample_path(const Pose& start, const CurvePath& path, double radius,

@@ -4,13 +4,62 @@
 #include <cmath>
 #include <limits>
 
+#include "bevplan/curves.hpp"
+
 namespace bevplan {
 
 namespace {
 constexpr double kHalfDiagonal = 0.70710678118654757;  // cell centre to corner, in cells
 constexpr double kBoundaryEps = 1e-9;                  // points on the boundary are inside
 constexpr double kOutlineSpacing = 0.5;                // metres between clearance samples
-constexpr int kDiscs = 5;                              // discs covering the body for the shortcut
+/// The EDT shortcut covers the body with discs along its axis, each of a piece at most this
+/// share of the half width long: the discs then reach only a little beyond the body's sides.
+constexpr double kDiscPiece = 0.2;
+constexpr int kMaxDiscs = 16;
+/// The first subdivision of a motion keeps every point of the body within this many metres of
+/// a checked pose, so that the grown test rectangles stay close to the body's own size.
+constexpr double kFirstPieceReach = 0.25;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Poses farther than this many cells from the map are outside it; closer ones convert to int.
+constexpr double kFarCells = 1e8;
+
+// Floor, ceil and round for values well inside the int range, without a libm call.
+int floor_int(double v) {
+  const int i = static_cast<int>(v);
+  return i - (v < i);
+}
+int ceil_int(double v) {
+  const int i = static_cast<int>(v);
+  return i + (v > i);
+}
+int round_int(double v) { return floor_int(v + 0.5); }
+
+/// Whether some pose of a motion collides: `pose_at(t)` for t in [0, 1], and `rate`, how far (m)
+/// any point of the body moves per unit of t. A pose whose clearance is c keeps every pose
+/// within |t - tm| <= c / rate of it free, so each checked pose certifies a stretch round it
+/// and only the rest is searched further, down to pieces whose spread is `resolution`.
+template <class PoseAt>
+bool motion_hits(const FootprintChecker& fp, const PoseAt& pose_at, double rate, double extra,
+                 double resolution) {
+  const auto piece_hits = [&](auto&& self, double t0, double t1) -> bool {
+    const double tm = 0.5 * (t0 + t1), spread = 0.5 * (t1 - t0) * rate;
+    if (spread <= 1e-12) return false;  // covered by the stretches certified round it
+    const Pose p = pose_at(tm);
+    if (fp.surely_free(p, extra + spread)) return false;
+    // The clearance comes back capped at the spread; rounding may leave it a hair below.
+    const double c = fp.clearance(p, extra, spread);
+    if (c >= spread * (1.0 - 1e-9)) return false;
+    if (c <= 0.0 || spread <= resolution) return true;
+    const double certified = c / rate;
+    return self(self, t0, tm - certified) || self(self, tm + certified, t1);
+  };
+  const int pieces = std::max(1, ceil_int(rate / (2 * kFirstPieceReach)));
+  for (int i = 0; i < pieces; ++i)
+    if (piece_hits(piece_hits, static_cast<double>(i) / pieces, static_cast<double>(i + 1) / pieces))
+      return true;
+  return false;
+}
+
 }  // namespace
 
 FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& field,
@@ -20,12 +69,21 @@ FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& fiel
   half_length_cells_ = (vehicle.length / 2 + margin) / r;
   half_width_cells_ = (vehicle.width / 2 + margin) / r;
   centre_offset_ = vehicle.length / 2 - vehicle.rear_overhang;
+  const double front = vehicle.length - vehicle.rear_overhang + margin;
+  const double rear = vehicle.rear_overhang + margin;
+  reach_ = std::hypot(std::max(front, rear), vehicle.width / 2 + margin);
 
   const int rows = grid.rows(), cols = grid.cols();
-  row_prefix_.assign(static_cast<std::size_t>(rows) * (cols + 1), 0);
+  const std::size_t n = static_cast<std::size_t>(rows) * cols;
+  next_.resize(n);
+  previous_.resize(n);
   for (int row = 0; row < rows; ++row) {
-    std::int32_t* prefix = &row_prefix_[static_cast<std::size_t>(row) * (cols + 1)];
-    for (int col = 0; col < cols; ++col) prefix[col + 1] = prefix[col] + (grid.occupied(row, col) ? 1 : 0);
+    std::int32_t* next = &next_[static_cast<std::size_t>(row) * cols];
+    std::int32_t* previous = &previous_[static_cast<std::size_t>(row) * cols];
+    std::int32_t last = -1;
+    for (int col = 0; col < cols; ++col) previous[col] = last = grid.occupied(row, col) ? col : last;
+    last = cols;
+    for (int col = cols - 1; col >= 0; --col) next[col] = last = grid.occupied(row, col) ? col : last;
   }
 
   // Outline of the body (not grown), in the vehicle frame, about kOutlineSpacing apart.
@@ -35,94 +93,202 @@ FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& fiel
   for (int side = 0; side < 4; ++side) {
     const double dx = corners[side + 1][0] - corners[side][0];
     const double dy = corners[side + 1][1] - corners[side][1];
-    const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(dx, dy) / kOutlineSpacing)));
-    for (int i = 0; i < n; ++i) {
-      outline_x_.push_back(corners[side][0] + dx * i / n);
-      outline_y_.push_back(corners[side][1] + dy * i / n);
+    const int pieces = std::max(1, static_cast<int>(std::ceil(std::hypot(dx, dy) / kOutlineSpacing)));
+    for (int i = 0; i < pieces; ++i) {
+      outline_x_.push_back(corners[side][0] + dx * i / pieces);
+      outline_y_.push_back(corners[side][1] + dy * i / pieces);
     }
   }
 }
 
-void FootprintChecker::centre_cells(const Pose& pose, double& col, double& row) const {
+FootprintChecker::Placed FootprintChecker::place(const Pose& pose) const {
   const double r = grid_->resolution();
-  col = (pose.x + centre_offset_ * std::cos(pose.yaw)) / r;
-  row = (pose.y + centre_offset_ * std::sin(pose.yaw)) / r;
+  Placed p;
+  p.ux = std::cos(pose.yaw);
+  p.uy = std::sin(pose.yaw);
+  p.cx = (pose.x + centre_offset_ * p.ux) / r;
+  p.cy = (pose.y + centre_offset_ * p.uy) / r;
+  p.far = !(std::abs(p.cx) < kFarCells && std::abs(p.cy) < kFarCells);  // NaN is far too
+  return p;
 }
 
-bool FootprintChecker::collides(const Pose& pose) const {
-  // The grown rectangle is covered by kDiscs discs along its axis: when no obstacle centre lies
-  // in any of them (EDT at the nearest cell, less half a cell diagonal) the pose is free; an
-  // obstacle in a disc round an axis point that fits inside the body is a collision. Otherwise: the exact test.
-  double cx, cy;
-  centre_cells(pose, cx, cy);
-  const double ux = std::cos(pose.yaw), uy = std::sin(pose.yaw);
-  const double piece = half_length_cells_ / kDiscs;
-  const double disc = std::hypot(piece, half_width_cells_);
-  bool all_clear = true;
-  for (int i = 0; i < kDiscs; ++i) {
-    const double along = -half_length_cells_ + piece * (2 * i + 1);
-    const double px = cx + ux * along, py = cy + uy * along;
-    const int nc = static_cast<int>(std::lround(px)), nr = static_cast<int>(std::lround(py));
-    if (!grid_->contains(nr, nc)) return true;  // the body's axis leaves the map
-    const double d = field_->distance_at(nr, nc);  // cells; +inf on an obstacle-free map
-    // The largest disc round this axis point that stays inside the rectangle.
-    const double inner = std::min(half_width_cells_, half_length_cells_ - std::abs(along));
-    if (d + kHalfDiagonal < inner) return true;
-    const bool inside_map = px - disc > -1.0 && py - disc > -1.0 && px + disc < grid_->cols() &&
-                            py + disc < grid_->rows();
-    if (!inside_map || d - kHalfDiagonal <= disc) all_clear = false;
-  }
-  return all_clear ? false : collides_exact(pose);
-}
-
-bool FootprintChecker::collides_exact(const Pose& pose) const {
-  double cx, cy;
-  centre_cells(pose, cx, cy);
-  const double ux = std::cos(pose.yaw), uy = std::sin(pose.yaw);
-  const double a = half_length_cells_, b = half_width_cells_;
-  const double row_reach = a * std::abs(uy) + b * std::abs(ux);
-  const int row_lo = static_cast<int>(std::ceil(cy - row_reach - kBoundaryEps));
-  const int row_hi = static_cast<int>(std::floor(cy + row_reach + kBoundaryEps));
+int FootprintChecker::edt_verdict(const Placed& placed, double a, double b) const {
+  // The rectangle is covered by discs along its axis: when no obstacle centre lies in any of
+  // them (EDT at the nearest cell, less half a cell diagonal) the pose is free; an obstacle in a
+  // disc round an axis point that fits inside the body is a collision.
+  if (placed.far) return -1;
+  const int discs = std::clamp(ceil_int(a / (kDiscPiece * b)), 1, kMaxDiscs);
+  const double piece = a / discs;
+  const double disc = std::sqrt(piece * piece + b * b);
+  const double step_x = 2 * piece * placed.ux, step_y = 2 * piece * placed.uy;
+  double along = -a + piece;
+  double px = placed.cx + placed.ux * along, py = placed.cy + placed.uy * along;
   const int rows = grid_->rows(), cols = grid_->cols();
-  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const float* distance = field_->distance().ptr<float>();
+  const std::size_t stride = field_->distance().step1();
+  for (int i = 0; i < discs; ++i, along += 2 * piece, px += step_x, py += step_y) {
+    const int nc = round_int(px), nr = round_int(py);
+    // An axis point outside the map: the rectangle covers the virtual cell centre beside it.
+    if (nr < 0 || nc < 0 || nr >= rows || nc >= cols) return b > kHalfDiagonal ? -1 : 0;
+    const double d = distance[static_cast<std::size_t>(nr) * stride + static_cast<std::size_t>(nc)];
+    const double inner = std::min(b, a - std::abs(along));  // largest disc inside the rectangle
+    if (d + kHalfDiagonal < inner) return -1;
+    const bool inside_map = px - disc > -1.0 && py - disc > -1.0 && px + disc < cols && py + disc < rows;
+    if (!inside_map || d - kHalfDiagonal <= disc) return 0;
+  }
+  return 1;
+}
+
+bool FootprintChecker::surely_free(const Pose& pose, double extra) const {
+  const double r = grid_->resolution();
+  return edt_verdict(place(pose), half_length_cells_ + extra / r, half_width_cells_ + extra / r) > 0;
+}
+
+bool FootprintChecker::collides(const Pose& pose, double extra) const {
+  const double r = grid_->resolution();
+  const Placed placed = place(pose);
+  const int verdict = edt_verdict(placed, half_length_cells_ + extra / r, half_width_cells_ + extra / r);
+  return verdict == 0 ? exact_hit(placed, extra) : verdict < 0;
+}
+
+bool FootprintChecker::collides_exact(const Pose& pose, double extra) const {
+  return exact_hit(place(pose), extra);
+}
+
+bool FootprintChecker::exact_hit(const Placed& placed, double extra) const {
+  if (placed.far) return true;
+  const double cx = placed.cx, cy = placed.cy, ux = placed.ux, uy = placed.uy;
+  const double a = half_length_cells_ + extra / grid_->resolution();
+  const double b = half_width_cells_ + extra / grid_->resolution();
+  const double row_reach = a * std::abs(uy) + b * std::abs(ux);
+  const int row_lo = ceil_int(cy - row_reach - kBoundaryEps);
+  const int row_hi = floor_int(cy + row_reach + kBoundaryEps);
+  const int rows = grid_->rows(), cols = grid_->cols();
+  // On row cy + dy the rectangle spans offsets x - cx in [lo, hi], the overlap of the slabs
+  // |(t, dy).u| <= a and |(t, dy).v| <= b. Each slab's ends move linearly with dy; a slab
+  // parallel to the rows holds every t, or none once dy leaves it.
+  struct Slab {
+    double lo0, hi0, step;  // ends at dy = 0 and their change per row
+    double along, half;     // for a slab parallel to the rows: |dy * along| <= half
+    bool parallel;
+  };
+  const auto slab = [](double across, double along, double half) {
+    if (std::abs(across) <= 1e-12) return Slab{-kInf, kInf, 0.0, along, half, true};
+    const double p = -half / across, q = half / across;
+    return Slab{std::min(p, q), std::max(p, q), -along / across, along, half, false};
+  };
+  const Slab s1 = slab(ux, uy, a), s2 = slab(-uy, ux, b);
   for (int row = row_lo; row <= row_hi; ++row) {
     const double dy = row - cy;
-    // Offsets t = x - cx on this row inside both slabs |(t, dy).u| <= a and |(t, dy).v| <= b.
-    double lo = -kInf, hi = kInf;
-    if (std::abs(ux) > 1e-12) {
-      const double p = (-a - dy * uy) / ux, q = (a - dy * uy) / ux;
-      lo = std::max(lo, std::min(p, q));
-      hi = std::min(hi, std::max(p, q));
-    } else if (std::abs(dy * uy) > a + kBoundaryEps) {
+    if ((s1.parallel && std::abs(dy * s1.along) > s1.half + kBoundaryEps) ||
+        (s2.parallel && std::abs(dy * s2.along) > s2.half + kBoundaryEps))
       continue;
-    }
-    if (std::abs(uy) > 1e-12) {
-      const double p = (-b - dy * ux) / -uy, q = (b - dy * ux) / -uy;
-      lo = std::max(lo, std::min(p, q));
-      hi = std::min(hi, std::max(p, q));
-    } else if (std::abs(dy * ux) > b + kBoundaryEps) {
-      continue;
-    }
-    const double col_lo_f = std::ceil(cx + lo - kBoundaryEps);
-    const double col_hi_f = std::floor(cx + hi + kBoundaryEps);
-    if (col_lo_f > col_hi_f) continue;
-    if (row < 0 || row >= rows || col_lo_f < 0 || col_hi_f >= cols) return true;  // leaves the map
-    const int c0 = static_cast<int>(col_lo_f), c1 = static_cast<int>(col_hi_f);
-    const std::int32_t* prefix = &row_prefix_[static_cast<std::size_t>(row) * (cols + 1)];
-    if (prefix[c1 + 1] - prefix[c0] > 0) return true;
+    const double lo = std::max(s1.lo0 + dy * s1.step, s2.lo0 + dy * s2.step);
+    const double hi = std::min(s1.hi0 + dy * s1.step, s2.hi0 + dy * s2.step);
+    const int col_lo = ceil_int(cx + lo - kBoundaryEps), col_hi = floor_int(cx + hi + kBoundaryEps);
+    if (col_lo > col_hi) continue;
+    if (row < 0 || row >= rows || col_lo < 0 || col_hi >= cols) return true;  // leaves the map
+    if (next_[static_cast<std::size_t>(row) * cols + static_cast<std::size_t>(col_lo)] <= col_hi) return true;
   }
   return false;
 }
 
-double FootprintChecker::clearance(const Pose& pose) const {
+bool FootprintChecker::motion_collides(const Pose& a, const Pose& b, double extra) const {
+  const double dx = b.x - a.x, dy = b.y - a.y, dyaw = std::remainder(b.yaw - a.yaw, 2 * M_PI);
+  const auto pose_at = [&](double t) { return Pose{a.x + t * dx, a.y + t * dy, a.yaw + t * dyaw}; };
+  const double rate = std::hypot(dx, dy) + std::abs(dyaw) * (reach_ + extra);
+  return motion_hits(*this, pose_at, rate, extra, kMotionResolution);
+}
+
+bool FootprintChecker::arc_collides(const Pose& from, double curvature, double distance,
+                                    double extra, double resolution) const {
+  const auto pose_at = [&](double t) { return drive(from, curvature, t * distance); };
+  const double rate = std::abs(distance) * (1.0 + std::abs(curvature) * (reach_ + extra));
+  return motion_hits(*this, pose_at, rate, extra, resolution);
+}
+
+namespace {
+
+/// The rectangle of a placed pose seen from the rows of the grid (all in cells): where each row
+/// crosses it, and the squared distance from it to a cell centre.
+struct RowView {
+  double cx, cy, ux, uy, a, b;
+  double lo1, hi1, s1, lo2, hi2, s2, limit;
+
+  RowView(double cx_, double cy_, double ux_, double uy_, double a_, double b_)
+      : cx(cx_), cy(cy_), a(a_), b(b_) {
+    // Tiny axis components stand in for zero: the slab ends then lie far outside the map.
+    ux = std::abs(ux_) < 1e-12 ? std::copysign(1e-12, ux_) : ux_;
+    uy = std::abs(uy_) < 1e-12 ? std::copysign(1e-12, uy_) : uy_;
+    // Offsets t = x - cx on row cy + dy inside both slabs |(t, dy).u| <= a and |(t, dy).v| <= b;
+    // each slab's ends move linearly with dy.
+    lo1 = std::min(-a / ux, a / ux), hi1 = std::max(-a / ux, a / ux), s1 = -uy / ux;
+    lo2 = std::min(b / uy, -b / uy), hi2 = std::max(b / uy, -b / uy), s2 = ux / uy;
+    limit = a + b + 1.0;
+  }
+  double reach() const { return a * std::abs(uy) + b * std::abs(ux); }
+  double squared(double col, double dy) const {
+    const double px = col - cx;
+    const double lx = std::max(std::abs(px * ux + dy * uy) - a, 0.0);
+    const double ly = std::max(std::abs(dy * ux - px * uy) - b, 0.0);
+    return lx * lx + ly * ly;
+  }
+};
+
+}  // namespace
+
+double FootprintChecker::clearance(const Pose& pose, double extra, double cap) const {
+  const Placed placed = place(pose);
+  if (placed.far) return 0.0;
+  const double r = grid_->resolution();
+  const RowView v(placed.cx, placed.cy, placed.ux, placed.uy, half_length_cells_ + extra / r,
+                  half_width_cells_ + extra / r);
+  const double y_lo = v.cy - v.reach(), y_hi = v.cy + v.reach();
+  // The corners with the smallest and the largest y: the nearest points to rows beyond them.
+  const double x_bottom = v.cx + (v.uy > 0 ? -v.a : v.a) * v.ux + (v.ux > 0 ? v.b : -v.b) * v.uy;
+  const double x_top = 2 * v.cx - x_bottom;
+  const int rows = grid_->rows(), cols = grid_->cols();
+  // Along a row the distance to a convex set is convex, smallest on the stretch [x_left,
+  // x_right] where the row crosses the rectangle (or below its nearest corner): only the first
+  // obstacle on either side of the stretch, or one inside it (distance 0), can be nearest.
+  // Outside the map every cell centre is an obstacle.
+  double best = (cap / r) * (cap / r);
+  const auto visit = [&](int row, double x_left, double x_right) {
+    int right = ceil_int(x_left), left = floor_int(x_right);
+    if (row >= 0 && row < rows) {
+      const std::int32_t* next = next_.data() + static_cast<std::size_t>(row) * cols;
+      const std::int32_t* previous = previous_.data() + static_cast<std::size_t>(row) * cols;
+      if (right >= 0 && right < cols) right = next[right];
+      if (left >= 0 && left < cols) left = previous[left];
+    }
+    const double dy = row - v.cy;
+    best = std::min(best, std::min(v.squared(right, dy), v.squared(left, dy)));
+  };
+  const int first = std::max(-1, ceil_int(y_lo)), last = std::min(rows, floor_int(y_hi));
+  for (int row = first; row <= last && best > 0.0; ++row) {
+    const double dy = row - v.cy;
+    double lo = std::max(std::max(v.lo1 + dy * v.s1, v.lo2 + dy * v.s2), -v.limit);
+    double hi = std::min(std::min(v.hi1 + dy * v.s1, v.hi2 + dy * v.s2), v.limit);
+    if (lo > hi) lo = hi = 0.5 * (lo + hi);
+    visit(row, v.cx + lo, v.cx + hi);
+  }
+  // Rows beyond the rectangle's extent, outwards, while they could still hold a nearer obstacle.
+  for (int row = first - 1; row >= -1 && (y_lo - row) * (y_lo - row) < best; --row)
+    visit(row, x_bottom, x_bottom);
+  for (int row = last + 1; row <= rows && (row - y_hi) * (row - y_hi) < best; ++row)
+    visit(row, x_top, x_top);
+  return std::sqrt(best) * r;
+}
+
+double FootprintChecker::approximate_clearance(const Pose& pose) const {
   const double r = grid_->resolution();
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  double best = std::numeric_limits<double>::infinity();
+  double best = kInf;
   for (std::size_t i = 0; i < outline_x_.size(); ++i) {
     const double x = pose.x + c * outline_x_[i] - s * outline_y_[i];
     const double y = pose.y + s * outline_x_[i] + c * outline_y_[i];
-    const int col = static_cast<int>(std::lround(x / r));
-    const int row = static_cast<int>(std::lround(y / r));
+    if (!(std::abs(x / r) < kFarCells && std::abs(y / r) < kFarCells)) return 0.0;
+    const int col = round_int(x / r), row = round_int(y / r);
     if (!grid_->contains(row, col)) return 0.0;
     best = std::min(best, static_cast<double>(field_->distance_at(row, col)) * r);
   }

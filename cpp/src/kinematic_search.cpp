@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <unordered_map>
 
@@ -12,21 +13,129 @@ namespace bevplan {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// The search keeps this much room beyond the footprint margin, so that the verification of its
+/// path (which resolves motions to FootprintChecker::kMotionResolution) never rejects it.
+constexpr double kSearchSlack = 0.005;
+/// The search resolves its own motions to this many metres: a motion that passes within it of
+/// the margin counts as a collision.
+constexpr double kSearchResolution = 0.01;
+/// Shots (cheapest first) checked for collision from one node.
+constexpr int kShotCandidates = 3;
+/// Expansions each of the two searches makes in its turn.
+constexpr int kTurn = 16;
 
-double wrap(double a) {
-  a = std::fmod(a + M_PI, 2 * M_PI);
-  if (a < 0) a += 2 * M_PI;
-  return a - M_PI;
-}
+double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+int sign(double v) { return v < 0 ? -1 : 1; }
+
+/// A stretch of constant gear next to a shot: its direction (0: none) and metres driven.
+struct Run {
+  int direction = 0;
+  double metres = 0.0;
+};
+
+/// One motion of the real trajectory: from a pose on a curvature for a signed distance.
+struct Motion {
+  Pose from;
+  double curvature = 0.0;
+  double distance = 0.0;
+};
+
+/// What both searches share: the query, the settings and the checks.
+struct Context {
+  const GridView& grid;
+  const FootprintChecker& fp;
+  const PlannerConfig& config;
+  const KinematicConfig& k;
+  KinematicSettings s;
+  Pose start;
+  ResolvedGoal goal;
+  Pose target;  ///< where the approach begins (the goal pose without one)
+  Run approach;  ///< the straight approach as a run of the real trajectory
+  std::vector<double> curvatures;
+  CurveCosts costs;
+
+  Context(const GridView& g, const FootprintChecker& f, const PlannerConfig& c, const Pose& from,
+          const ResolvedGoal& to)
+      : grid(g), fp(f), config(c), k(c.kinematic), s(derive_settings(c, g.resolution())),
+        start(from), goal(to), target(to.goal.approach_start()) {
+    if (goal.goal.approach_length > 0) approach = {goal.goal.approach_direction, goal.goal.approach_length};
+    const double kmax = 1.0 / s.radius;
+    const int n = std::max(0, k.steering_samples);
+    curvatures.push_back(0.0);
+    for (int i = n + 1; i >= 1; --i) {
+      curvatures.push_back(kmax * i / (n + 1));
+      curvatures.push_back(-kmax * i / (n + 1));
+    }
+    costs = CurveCosts{k.reverse_penalty, k.steer_penalty, s.gear_penalty};
+  }
+
+  double curve_cost(const Pose& from, const Pose& to) const {
+    return k.allow_reverse ? reeds_shepp_cost(from, to, s.radius, costs)
+                           : dubins_cost(from, to, s.radius, costs);
+  }
+  std::vector<CurvePath> curve_paths(const Pose& from, const Pose& to) const {
+    return k.allow_reverse ? reeds_shepp_paths(from, to, s.radius, costs)
+                           : dubins_paths(from, to, s.radius, costs);
+  }
+  double safety_cost(const Pose& p, double metres) const {
+    return k.safety_weight * config.alpha / (fp.approximate_clearance(p) + config.eps) * metres;
+  }
+  bool motion_free(const Pose& from, double curvature, double distance) const {
+    return !fp.arc_collides(from, curvature, distance, kSearchSlack, kSearchResolution);
+  }
+  /// The cost of driving a motion (without the steering-change and gear terms).
+  double motion_cost(const Pose& from, double curvature, double distance) const {
+    const double m = std::abs(distance);
+    const int pieces = std::max(1, static_cast<int>(std::ceil(m / s.step)));
+    double safety = 0.0;
+    for (int i = 1; i <= pieces; ++i)
+      safety += safety_cost(drive(from, curvature, distance * i / pieces), m / pieces);
+    return m * (distance < 0 ? k.reverse_penalty : 1.0) +
+           k.steer_penalty * std::abs(curvature) * s.radius * m + safety;
+  }
+  /// Whether a path's gear changes keep min_segment apart, given the runs before and after it.
+  bool runs_ok(const CurvePath& path, Run before, const Run& after) const {
+    const double need = s.min_segment - 1e-9;
+    bool cusp = false;
+    for (const auto& seg : path.segments) {
+      if (std::abs(seg.length) <= 1e-9) continue;
+      const int d = sign(seg.length);
+      if (before.direction != 0 && d != before.direction) {
+        if (before.metres < need) return false;
+        before.metres = 0.0;
+        cusp = true;
+      }
+      before.direction = d;
+      before.metres += std::abs(seg.length);
+    }
+    if (after.direction != 0 && after.direction != before.direction)
+      return before.metres >= need && after.metres >= need;
+    return !cusp || before.metres >= need;
+  }
+  /// The goal test on the pose after the approach.
+  bool within_tolerance(const Pose& p) const {
+    const Pose& g = goal.goal.pose;
+    const double dx = p.x - g.x, dy = p.y - g.y;
+    if (std::hypot(dx, dy) > goal.position_tolerance + 1e-12) return false;
+    if (std::abs(wrap(p.yaw - g.yaw)) > goal.heading_tolerance + 1e-12) return false;
+    const double along = dx * std::cos(g.yaw) + dy * std::sin(g.yaw);
+    const double across = -dx * std::sin(g.yaw) + dy * std::cos(g.yaw);
+    if (goal.goal.longitudinal_tolerance && std::abs(along) > *goal.goal.longitudinal_tolerance + 1e-12)
+      return false;
+    return !(goal.goal.lateral_tolerance && std::abs(across) > *goal.goal.lateral_tolerance + 1e-12);
+  }
+};
 
 struct Node {
   Pose pose;
   double g = 0.0;
   int parent = -1;
-  int direction = 0;     ///< of the motion that reached it; 0 at the start
-  double curvature = 0;  ///< of that motion
-  double run = 0.0;      ///< metres driven in the current direction
+  int direction = 0;      ///< search-time direction of the motion that reached it; 0 at the root
+  double curvature = 0;   ///< of that motion
+  double run = 0.0;       ///< metres in the current direction
+  bool after_cusp = false;  ///< the current run began at a change of gear
   bool closed = false;
+  bool keyed = false;       ///< its open-list key holds the full heuristic, not only the obstacle part
 };
 
 struct Open {
@@ -40,226 +149,352 @@ bool worse(const Open& a, const Open& b) {
   return a.g < b.g;
 }
 
-class HybridAStar {
+/// One Hybrid A* tree. The forward tree grows from the start towards the approach start; the
+/// backward tree grows from the approach start, driving every motion reversed in time, and its
+/// shots come from the start. Everything a tree reports is in real time.
+class Tree {
  public:
-  HybridAStar(const GridView& grid, const FootprintChecker& footprint, ObstacleHeuristic& h,
-              const PlannerConfig& config, const Pose& goal)
-      : grid_(grid), fp_(footprint), obstacle_h_(h), cfg_(config), k_(config.kinematic),
-        goal_(goal), radius_(planning_radius(config)), kmax_(1.0 / radius_),
-        step_(primitive_length(config, grid.resolution())) {
-    const int n = std::max(0, k_.steering_samples);
-    curvatures_.push_back(0.0);
-    for (int i = n + 1; i >= 1; --i) {
-      curvatures_.push_back(kmax_ * i / (n + 1));
-      curvatures_.push_back(-kmax_ * i / (n + 1));
+  enum class Step { Running, Found, Exhausted };
+
+  Tree(const Context& ctx, bool backward, const ObstacleHeuristic& h)
+      : ctx_(ctx), backward_(backward), h_(h) {
+    const double r = ctx.grid.resolution();
+    bin_cols_ = static_cast<std::int64_t>(std::ceil(ctx.grid.cols() * r / ctx.s.bin_size)) + 2;
+    Node root;
+    root.pose = backward ? ctx.target : ctx.start;
+    if (backward && ctx.approach.direction != 0) {
+      root.direction = -ctx.approach.direction;  // the approach, driven backwards
+      root.run = ctx.approach.metres;
+      root.after_cusp = true;  // nothing before it in search time
     }
-    obstacle_h_.set_goal(goal.x, goal.y);
+    nodes_.push_back(root);
+    best_[key(root.pose)] = 0;
+    push(0);
   }
 
-  KinematicOutcome run(const Pose& start, const SearchLimits& limits);
+  Step expand_one();
+  /// The real trajectory of the path found, and its cost.
+  std::vector<Motion> motions() const;
+  double cost() const { return cost_; }
+  bool analytic() const { return !shot_.segments.empty(); }
 
  private:
-  std::uint64_t key(const Pose& p) const {
-    const double r = grid_.resolution();
-    const auto row = static_cast<std::int64_t>(std::lround(p.y / r));
-    const auto col = static_cast<std::int64_t>(std::lround(p.x / r));
+  std::int64_t key(const Pose& p) const {
+    const double half = 0.5 * ctx_.grid.resolution(), bin = ctx_.s.bin_size;
+    const auto row = static_cast<std::int64_t>(std::floor((p.y + half) / bin)) + 1;
+    const auto col = static_cast<std::int64_t>(std::floor((p.x + half) / bin)) + 1;
+    const int bins = ctx_.k.heading_bins;
     double t = std::fmod(p.yaw, 2 * M_PI);
     if (t < 0) t += 2 * M_PI;
-    const int bins = k_.heading_bins;
-    const auto bin = static_cast<std::int64_t>(std::lround(t / (2 * M_PI / bins))) % bins;
-    return static_cast<std::uint64_t>((row * grid_.cols() + col) * bins + bin);
+    const auto heading = static_cast<std::int64_t>(std::lround(t / (2 * M_PI / bins))) % bins;
+    return (row * bin_cols_ + col) * bins + heading;
   }
-  double curve_length(const Pose& from) const {
-    const CurvePath path = k_.allow_reverse ? reeds_shepp_shortest(from, goal_, radius_)
-                                            : dubins_shortest(from, goal_, radius_);
-    return path.length;
+  /// The curve half of the heuristic: the obstacle-free Dubins / Reeds-Shepp cost.
+  double curve_heuristic(const Pose& p) const {
+    return backward_ ? ctx_.curve_cost(ctx_.start, p) : ctx_.curve_cost(p, ctx_.target);
   }
-  double heuristic(const Pose& p) const {
-    return k_.heuristic_weight * std::max(obstacle_h_(p.x, p.y), curve_length(p));
+  /// A node enters the open list keyed by the cheap obstacle half of the heuristic; when it
+  /// comes up, the curve half is added and it goes back in, so that the curve is computed only
+  /// for the nodes that come near expansion (both halves are lower bounds, and so is their max).
+  void push(int index, double h) {
+    if (!std::isfinite(h)) return;  // the target cannot be reached from here
+    open_.push_back({nodes_[index].g + ctx_.k.heuristic_weight * h, nodes_[index].g, index});
+    std::push_heap(open_.begin(), open_.end(), worse);
   }
-  bool at_goal(const Pose& p) const {
-    return std::hypot(p.x - goal_.x, p.y - goal_.y) <= k_.goal_position_tolerance &&
-           std::abs(wrap(p.yaw - goal_.yaw)) <= k_.goal_heading_tolerance_deg * M_PI / 180.0;
-  }
-  double safety_cost(const Pose& p, double metres) const {
-    return k_.safety_weight * cfg_.alpha / (fp_.clearance(p) + cfg_.eps) * metres;
-  }
-  /// Every pose along the arc, at most collision_step apart, is collision-free.
-  bool arc_free(const Pose& from, double curvature, double distance) const {
-    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(distance) / k_.collision_step)));
-    for (int i = 1; i <= n; ++i)
-      if (fp_.collides(drive(from, curvature, distance * i / n))) return false;
-    return true;
-  }
-  bool try_analytic(int node, KinematicOutcome& out);
-  void reconstruct(int node, KinematicOutcome& out) const;
+  void push(int index) { push(index, h_(nodes_[index].pose.x, nodes_[index].pose.y)); }
+  /// The real direction of a search-time motion.
+  int real(int search_direction) const { return backward_ ? -search_direction : search_direction; }
+  bool arrives(int index);
+  bool try_shot(int index);
+  void expand(int index);
 
-  const GridView& grid_;
-  const FootprintChecker& fp_;
-  ObstacleHeuristic& obstacle_h_;
-  const PlannerConfig& cfg_;
-  const KinematicConfig& k_;
-  Pose goal_;
-  double radius_, kmax_, step_;
-  std::vector<double> curvatures_;
+  const Context& ctx_;
+  bool backward_;
+  const ObstacleHeuristic& h_;
+  std::int64_t bin_cols_ = 0;
   std::vector<Node> nodes_;
-  std::vector<PathSample> shot_;
+  std::vector<Open> open_;
+  std::unordered_map<std::int64_t, int> best_;
+  std::int64_t expanded_ = 0;
+  int found_ = -1;
+  CurvePath shot_;
+  double cost_ = 0.0;
 };
 
-bool HybridAStar::try_analytic(int index, KinematicOutcome& out) {
-  const Node& node = nodes_[index];
-  const CurvePath path = k_.allow_reverse ? reeds_shepp_shortest(node.pose, goal_, radius_)
-                                          : dubins_shortest(node.pose, goal_, radius_);
-  if (!path.valid() || path.length > k_.analytic_max_length) return false;
-  // Gear changes inside the shot must respect the minimum segment length between cusps.
-  double run = node.run;
-  int direction = node.direction;
-  bool cusp = false;
-  for (const auto& seg : path.segments) {
-    if (std::abs(seg.length) < 1e-9) continue;
-    const int d = seg.length < 0 ? -1 : 1;
-    if (direction != 0 && d != direction) {
-      if (run < k_.min_segment_length - 1e-9) return false;
-      run = 0.0;
-      cusp = true;
+/// The forward tree's goal test: the approach from here is free and ends within tolerance.
+bool Tree::arrives(int index) {
+  const Node& n = nodes_[index];
+  const Run& approach = ctx_.approach;
+  const Pose end = approach.direction ? drive(n.pose, 0.0, approach.direction * approach.metres) : n.pose;
+  if (!ctx_.within_tolerance(end)) return false;
+  if (n.after_cusp && n.run < ctx_.s.min_segment - 1e-9) return false;
+  if (approach.direction == 0) return true;
+  if (n.direction != 0 && n.direction != approach.direction &&
+      (n.run < ctx_.s.min_segment - 1e-9 || approach.metres < ctx_.s.min_segment - 1e-9))
+    return false;
+  return ctx_.motion_free(n.pose, 0.0, approach.direction * approach.metres);
+}
+
+bool Tree::try_shot(int index) {
+  const Node& n = nodes_[index];
+  // Shots run in real time: forward from the node to the target, backward from the start to
+  // the node, whose tree then drives the real path on to the goal.
+  const Pose from = backward_ ? ctx_.start : n.pose;
+  const Pose to = backward_ ? n.pose : ctx_.target;
+  const Run here{real(n.direction), n.run};
+  const Run before = backward_ ? Run{} : here;
+  const Run after = backward_ ? here : ctx_.approach;
+  int checked = 0;
+  for (CurvePath& path : ctx_.curve_paths(from, to)) {
+    if (path.length > ctx_.s.shot_max_length || !ctx_.runs_ok(path, before, after)) continue;
+    if (++checked > kShotCandidates) return false;
+    Pose at = from;
+    bool free = true;
+    double cost = 0.0;
+    for (const auto& seg : path.segments) {
+      if (std::abs(seg.length) <= 1e-12) continue;
+      const double curvature = seg.steer / ctx_.s.radius;
+      if (!ctx_.motion_free(at, curvature, seg.length)) {
+        free = false;
+        break;
+      }
+      cost += ctx_.motion_cost(at, curvature, seg.length);
+      at = drive(at, curvature, seg.length);
     }
-    direction = d;
-    run += std::abs(seg.length);
+    if (!free) continue;
+    shot_ = std::move(path);
+    cost_ = n.g + cost;
+    // Gear changes inside the shot and where it meets the tree.
+    Run run = before;
+    for (const auto& seg : shot_.segments) {
+      if (std::abs(seg.length) <= 1e-12) continue;
+      if (run.direction != 0 && sign(seg.length) != run.direction) cost_ += ctx_.s.gear_penalty;
+      run.direction = sign(seg.length);
+    }
+    if (after.direction != 0 && run.direction != 0 && after.direction != run.direction)
+      cost_ += ctx_.s.gear_penalty;
+    return true;
   }
-  // A shot that changes gear also drives at least the minimum after its last cusp.
-  if (cusp && run < k_.min_segment_length - 1e-9) return false;
-  std::vector<PathSample> samples = sample_path(node.pose, path, radius_, k_.collision_step);
-  for (std::size_t i = 1; i < samples.size(); ++i)
-    if (fp_.collides(samples[i].pose)) return false;
-  double cost = node.g;
-  int prev_dir = node.direction;
-  for (const auto& seg : path.segments) {
-    const double m = std::abs(seg.length);
-    const int d = seg.length < 0 ? -1 : 1;
-    cost += m * (d < 0 ? k_.reverse_penalty : 1.0) + k_.steer_penalty * std::abs(seg.steer) * m;
-    if (prev_dir != 0 && d != prev_dir && m > 1e-9) cost += k_.gear_switch_penalty;
-    if (m > 1e-9) prev_dir = d;
-  }
-  for (std::size_t i = 1; i < samples.size(); ++i)
-    cost += safety_cost(samples[i].pose, k_.collision_step);
-  shot_ = std::move(samples);
-  out.cost = cost;
-  out.analytic = true;
-  return true;
+  return false;
 }
 
-void HybridAStar::reconstruct(int index, KinematicOutcome& out) const {
-  std::vector<int> chain;
-  for (int i = index; i >= 0; i = nodes_[i].parent) chain.push_back(i);
-  std::reverse(chain.begin(), chain.end());
-  const PathSample first = chain.size() > 1
-                               ? PathSample{{}, nodes_[chain[1]].direction, nodes_[chain[1]].curvature}
-                               : (!shot_.empty() ? shot_.front() : PathSample{});
-  out.samples.push_back({nodes_[chain[0]].pose, first.direction, first.curvature});
-  for (std::size_t c = 1; c < chain.size(); ++c) {
-    const Node& from = nodes_[chain[c - 1]];
-    const Node& to = nodes_[chain[c]];
-    const double distance = to.direction * step_;
-    const int n = std::max(1, static_cast<int>(std::ceil(step_ / k_.collision_step)));
-    for (int i = 1; i <= n; ++i)
-      out.samples.push_back({drive(from.pose, to.curvature, distance * i / n), to.direction, to.curvature});
+void Tree::expand(int index) {
+  const Node node = nodes_[index];
+  const KinematicConfig& k = ctx_.k;
+  const double step = ctx_.s.step;
+  for (int real_direction : {1, -1}) {
+    if (real_direction < 0 && !k.allow_reverse) continue;
+    const int direction = backward_ ? -real_direction : real_direction;
+    const bool gear_change = node.direction != 0 && direction != node.direction;
+    if (gear_change && node.run < ctx_.s.min_segment - 1e-9) continue;
+    for (double curvature : ctx_.curvatures) {
+      const double distance = direction * step;
+      if (!ctx_.motion_free(node.pose, curvature, distance)) continue;
+      const Pose end = drive(node.pose, curvature, distance);
+      double g = node.g + step * (real_direction < 0 ? k.reverse_penalty : 1.0) +
+                 k.steer_penalty * std::abs(curvature) * ctx_.s.radius * step +
+                 ctx_.safety_cost(end, step);
+      if (node.direction != 0)
+        g += k.steer_change_penalty * std::abs(curvature - node.curvature) * ctx_.s.radius;
+      if (gear_change) g += ctx_.s.gear_penalty;
+      const std::int64_t bin = key(end);
+      const auto found = best_.find(bin);
+      if (found != best_.end()) {
+        Node& other = nodes_[found->second];
+        if (other.closed || other.g <= g) continue;
+        other.closed = true;  // superseded: its open-list entry is skipped
+      }
+      Node child{end, g, index, direction, curvature, gear_change ? step : node.run + step,
+                 gear_change || node.after_cusp, false};
+      nodes_.push_back(child);
+      const int c = static_cast<int>(nodes_.size()) - 1;
+      best_[bin] = c;
+      push(c);
+    }
   }
-  for (std::size_t i = 1; i < shot_.size(); ++i) out.samples.push_back(shot_[i]);
 }
 
-KinematicOutcome HybridAStar::run(const Pose& start, const SearchLimits& limits) {
-  KinematicOutcome out;
-  detail::LimitCheck limit(limits, 1);  // an expansion costs tens of microseconds
-  std::unordered_map<std::uint64_t, int> best;
-  std::vector<Open> open;
-  const auto push = [&](int node) {
-    const double h = heuristic(nodes_[node].pose);
-    if (!std::isfinite(h)) return;  // the goal cannot be reached from here
-    open.push_back({nodes_[node].g + h, nodes_[node].g, node});
-    std::push_heap(open.begin(), open.end(), worse);
-  };
-  nodes_.push_back(Node{start, 0.0, -1, 0, 0.0, 0.0, false});
-  best[key(start)] = 0;
-  push(0);
-
-  while (!open.empty()) {
-    std::pop_heap(open.begin(), open.end(), worse);
-    const Open top = open.back();
-    open.pop_back();
+Tree::Step Tree::expand_one() {
+  while (!open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end(), worse);
+    const Open top = open_.back();
+    open_.pop_back();
     if (nodes_[top.node].closed || top.g > nodes_[top.node].g) continue;
     const int index = top.node;
-    if (at_goal(nodes_[index].pose)) {
-      out.status = Status::Success;
-      out.cost = nodes_[index].g;
-      reconstruct(index, out);
-      out.expansions = limit.expansions();
-      return out;
+    if (!nodes_[index].keyed) {
+      nodes_[index].keyed = true;
+      const double obstacle = (top.f - top.g) / ctx_.k.heuristic_weight;
+      push(index, std::max(obstacle, curve_heuristic(nodes_[index].pose)));
+      continue;
     }
-    if (limit.stopped(out)) return out;
+    if (!backward_ && arrives(index)) {
+      found_ = index;
+      cost_ = nodes_[index].g;
+      return Step::Found;
+    }
     nodes_[index].closed = true;
-    // Shots to the goal: every few expansions far away, every expansion close by.
-    const Node node = nodes_[index];
-    const double distance = std::hypot(node.pose.x - goal_.x, node.pose.y - goal_.y);
-    const auto every = std::max<std::int64_t>(1, static_cast<std::int64_t>(distance / 10.0));
-    if (distance <= k_.analytic_max_length && limit.expansions() % every == 0 &&
-        try_analytic(index, out)) {
-      out.status = Status::Success;
-      reconstruct(index, out);
-      out.expansions = limit.expansions();
-      return out;
+    // Shots: every expansion close to the target, every few farther away.
+    const Pose& p = nodes_[index].pose;
+    const Pose& aim = backward_ ? ctx_.start : ctx_.target;
+    const double distance = std::hypot(p.x - aim.x, p.y - aim.y);
+    const auto every = std::max<std::int64_t>(1, static_cast<std::int64_t>(distance / (2 * ctx_.s.radius)));
+    if (distance <= ctx_.s.shot_max_length && expanded_++ % every == 0 && try_shot(index)) {
+      found_ = index;
+      return Step::Found;
     }
-    for (int direction : {1, -1}) {
-      if (direction < 0 && !k_.allow_reverse) continue;
-      const bool gear_change = node.direction != 0 && direction != node.direction;
-      if (gear_change && node.run < k_.min_segment_length - 1e-9) continue;
-      for (double curvature : curvatures_) {
-        const double distance_signed = direction * step_;
-        if (!arc_free(node.pose, curvature, distance_signed)) continue;
-        const Pose end = drive(node.pose, curvature, distance_signed);
-        double g = node.g + step_ * (direction < 0 ? k_.reverse_penalty : 1.0) +
-                   k_.steer_penalty * std::abs(curvature) / kmax_ * step_ +
-                   safety_cost(end, step_);
-        if (node.direction != 0)
-          g += k_.steer_change_penalty * std::abs(curvature - node.curvature) / kmax_;
-        if (gear_change) g += k_.gear_switch_penalty;
-        const std::uint64_t k = key(end);
-        const auto found = best.find(k);
-        if (found != best.end()) {
-          Node& other = nodes_[found->second];
-          if (other.closed || other.g <= g) continue;
-          other.closed = true;  // superseded: its open-list entry is skipped
-        }
-        const double run = gear_change ? step_ : node.run + step_;
-        nodes_.push_back(Node{end, g, index, direction, curvature, run, false});
-        const int child = static_cast<int>(nodes_.size()) - 1;
-        best[k] = child;
-        push(child);
-      }
+    expand(index);
+    return Step::Running;
+  }
+  return Step::Exhausted;
+}
+
+std::vector<Motion> Tree::motions() const {
+  std::vector<Motion> out;
+  std::vector<int> chain;
+  for (int i = found_; i >= 0; i = nodes_[i].parent) chain.push_back(i);  // found .. root
+  const auto shot = [&](Pose at) {
+    for (const auto& seg : shot_.segments) {
+      if (std::abs(seg.length) <= 1e-12) continue;
+      out.push_back({at, seg.steer / ctx_.s.radius, seg.length});
+      at = drive(at, seg.steer / ctx_.s.radius, seg.length);
+    }
+  };
+  if (!backward_) {
+    for (std::size_t c = chain.size() - 1; c-- > 0;) {
+      const Node& to = nodes_[chain[c]];
+      out.push_back({nodes_[to.parent].pose, to.curvature, to.direction * ctx_.s.step});
+    }
+    shot(nodes_[found_].pose);
+  } else {
+    shot(ctx_.start);
+    for (std::size_t c = 0; c + 1 < chain.size(); ++c) {
+      const Node& from = nodes_[chain[c]];  // driven from here back to its parent
+      out.push_back({from.pose, from.curvature, -from.direction * ctx_.s.step});
     }
   }
-  out.status = Status::NoPath;
-  out.message = "no collision-free drivable path: every reachable pose bin was expanded";
-  out.expansions = limit.expansions();
+  if (ctx_.approach.direction != 0) {
+    const Pose from = out.empty() ? (backward_ ? ctx_.target : nodes_[found_].pose)
+                                  : drive(out.back().from, out.back().curvature, out.back().distance);
+    out.push_back({from, 0.0, ctx_.approach.direction * ctx_.approach.metres});
+  }
   return out;
 }
 
+/// The motions sampled at most `step` apart; each sample carries the direction and curvature of
+/// the motion arriving at it (the first: leaving it).
+std::vector<PathSample> sample(const Pose& start, const std::vector<Motion>& motions, double step) {
+  std::vector<PathSample> out;
+  const PathSample first{start, motions.empty() ? 1 : sign(motions.front().distance),
+                         motions.empty() ? 0.0 : motions.front().curvature};
+  out.push_back(first);
+  for (const Motion& m : motions) {
+    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(m.distance) / step - 1e-9)));
+    for (int i = 1; i <= n; ++i)
+      out.push_back({drive(m.from, m.curvature, m.distance * i / n), sign(m.distance), m.curvature});
+  }
+  return out;
+}
+
+double approach_cost(const Context& ctx) {
+  if (ctx.approach.direction == 0) return 0.0;
+  return ctx.motion_cost(ctx.target, 0.0, ctx.approach.direction * ctx.approach.metres);
+}
+
+std::string fixed(double v, int digits = 2) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+  return buffer;
+}
+
 }  // namespace
+
+std::string KinematicSettings::describe() const {
+  return "turning radius " + fixed(radius) + " m, " +
+         (reverse ? "forward and reverse with at least " + fixed(min_segment) +
+                        " m between gear changes"
+                  : std::string("forward only")) +
+         ", primitives of " + fixed(step) + " m, bins of " + fixed(bin_size) + " m x " +
+         std::to_string(heading_bins) + " headings, footprint margin " + fixed(margin) + " m";
+}
+
+KinematicSettings derive_settings(const PlannerConfig& config, double resolution) {
+  const KinematicConfig& k = config.kinematic;
+  const VehicleConfig& v = config.vehicle;
+  KinematicSettings s;
+  s.radius = planning_radius(config);
+  s.step = primitive_length(config, resolution);
+  s.bin_size = k.bin_size.value_or(std::max(resolution, 0.5 * s.step));
+  s.min_segment = k.min_segment_length.value_or(s.step);
+  s.gear_penalty = k.gear_switch_penalty.value_or(v.wheelbase);
+  s.shot_max_length = k.analytic_max_length.value_or(std::max(30.0, 8.0 * s.radius));
+  s.reverse = k.allow_reverse;
+  s.heading_bins = k.heading_bins;
+  s.margin = k.footprint_margin;
+  return s;
+}
 
 double planning_radius(const PlannerConfig& config) {
   return config.vehicle.min_turning_radius() / config.kinematic.steer_fraction;
 }
 
 double primitive_length(const PlannerConfig& config, double resolution) {
-  if (config.kinematic.step_length > 0) return config.kinematic.step_length;
+  if (config.kinematic.step_length) return *config.kinematic.step_length;
   const double one_bin = planning_radius(config) * 2 * M_PI / config.kinematic.heading_bins;
   return std::max(one_bin, 1.5 * M_SQRT2 * resolution);
 }
 
 KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& footprint,
-                                  ObstacleHeuristic& heuristic, const PlannerConfig& config,
-                                  const Pose& start, const Pose& goal, const SearchLimits& limits) {
-  HybridAStar search(grid, footprint, heuristic, config, goal);
-  return search.run(start, limits);
+                                  KinematicHeuristics& heuristics, const PlannerConfig& config,
+                                  const Pose& start, const ResolvedGoal& goal,
+                                  const SearchLimits& limits) {
+  KinematicOutcome out;
+  const Context ctx(grid, footprint, config, start, goal);
+  if (ctx.approach.direction != 0 &&
+      !ctx.motion_free(ctx.target, 0.0, ctx.approach.direction * ctx.approach.metres)) {
+    out.message = "the straight approach of " + fixed(ctx.approach.metres) + " m " +
+                  (ctx.approach.direction < 0 ? "reversing" : "driving forward") +
+                  " onto the goal is blocked: the footprint collides along it";
+    return out;
+  }
+  if (!heuristics.to_goal.set_goal(ctx.target.x, ctx.target.y, limits.deadline) ||
+      !heuristics.to_start.set_goal(start.x, start.y, limits.deadline)) {
+    out.status = Status::Timeout;
+    out.message = "max_planning_time ran out while building the obstacle heuristic";
+    return out;
+  }
+  if (!std::isfinite(heuristics.to_goal(start.x, start.y))) {
+    out.message = "no passage wide enough for the vehicle (its inscribed circle grown by the "
+                  "footprint margin) connects the start to the goal";
+    return out;
+  }
+  Tree forward(ctx, false, heuristics.to_goal), backward(ctx, true, heuristics.to_start);
+  Tree* trees[2] = {&forward, &backward};
+  bool active[2] = {true, true};
+  detail::LimitCheck limit(limits, 1);  // an expansion checks many footprints
+  while (active[0] || active[1]) {
+    for (int t = 0; t < 2; ++t) {
+      for (int i = 0; i < kTurn && active[t]; ++i) {
+        if (limit.stopped(out)) return out;
+        const Tree::Step step = trees[t]->expand_one();
+        if (step == Tree::Step::Exhausted) active[t] = false;
+        if (step != Tree::Step::Found) continue;
+        out.status = Status::Success;
+        out.samples = sample(start, trees[t]->motions(), config.kinematic.collision_step);
+        out.cost = trees[t]->cost() + approach_cost(ctx);
+        out.analytic = trees[t]->analytic();
+        out.expansions = limit.expansions();
+        return out;
+      }
+    }
+  }
+  out.status = Status::NoPath;
+  out.message = "no drivable path found: the searches from the start and back from the goal "
+                "expanded every reachable bin under these limits: " + ctx.s.describe() +
+                ". The binning and the limits prune motions; a finer bin_size, a shorter "
+                "min_segment_length" + std::string(config.kinematic.allow_reverse ? "" : ", allow_reverse") +
+                " or a smaller footprint_margin may find one";
+  out.expansions = limit.expansions();
+  return out;
 }
 
 }  // namespace bevplan

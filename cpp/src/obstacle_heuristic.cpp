@@ -1,6 +1,7 @@
 #include "bevplan/obstacle_heuristic.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -42,18 +43,20 @@ ObstacleHeuristic::ObstacleHeuristic(const GridView& grid, const SafetyField& fi
                                 (std::max(0.0, best_clearance[b] + 0.5 * M_SQRT2 * r_ - body_inradius) + eps);
 }
 
-void ObstacleHeuristic::set_goal(double x, double y) {
+bool ObstacleHeuristic::set_goal(double x, double y, std::chrono::steady_clock::time_point deadline) {
   const int gr = std::clamp(static_cast<int>(std::lround(y / r_)) / block_, 0, rows_ - 1);
   const int gc = std::clamp(static_cast<int>(std::lround(x / r_)) / block_, 0, cols_ - 1);
   const int goal = gr * cols_ + gc;
-  if (goal == goal_block_) return;  // reuse across replans to the same goal
-  goal_block_ = goal;
+  if (goal == goal_block_) return true;  // reuse across replans to the same goal
+  goal_block_ = -1;
   cost_.assign(free_.size(), kInf);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   cost_[goal] = 0.0;
   open.push({0.0, goal});
+  std::int64_t popped = 0;
   while (!open.empty()) {
+    if ((++popped & 1023) == 0 && std::chrono::steady_clock::now() >= deadline) return false;
     const auto [c, b] = open.top();
     open.pop();
     if (c > cost_[b]) continue;
@@ -72,6 +75,8 @@ void ObstacleHeuristic::set_goal(double x, double y) {
       }
     }
   }
+  goal_block_ = goal;
+  return true;
 }
 
 double ObstacleHeuristic::operator()(double x, double y) const {

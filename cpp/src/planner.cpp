@@ -39,9 +39,10 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
     // Every point of the body, the rear axle centre included, lies at least this far inside it.
     const VehicleConfig& v = config_.vehicle;
     const double inradius = std::min({v.width / 2, v.rear_overhang, v.length - v.rear_overhang});
-    obstacle_heuristic_ = ObstacleHeuristic(grid_, field_, block, config_.alpha, config_.eps,
+    heuristics_.to_goal = ObstacleHeuristic(grid_, field_, block, config_.alpha, config_.eps,
                                             config_.kinematic.safety_weight,
                                             inradius + config_.kinematic.footprint_margin, inradius);
+    heuristics_.to_start = heuristics_.to_goal;
   }
   field_time_s_ = seconds_since(t0);
 }
@@ -77,25 +78,39 @@ Cell Planner::cell_of(const Pose& pose, const char* name) const {
   return Cell{static_cast<int>(row), static_cast<int>(col)};
 }
 
-PlanResult Planner::plan_poses(const Pose& start, const Pose& goal) const {
+void Planner::check_pose(const Pose& pose, const char* name) const {
+  check_endpoint(cell_of(pose, name), name);
+  if (footprint().collides(pose))
+    throw Occupied(std::string(name) + " pose: the vehicle footprint (grown by footprint_margin) "
+                   "covers an obstacle or leaves the map");
+}
+
+PlanResult Planner::plan_pose(const Pose& start, const Goal& goal) const {
+  goal.validate();
   const Cell start_cell = cell_of(start, "start");
-  const Cell goal_cell = cell_of(goal, "goal");
-  if (config_.profile != Profile::Kinematic) return plan(start_cell, goal_cell);
-  check_endpoint(start_cell, "start");
-  check_endpoint(goal_cell, "goal");
-  if (footprint().collides(start))
-    throw Occupied("start pose: the vehicle footprint (grown by footprint_margin) covers an "
-                   "obstacle or leaves the map");
-  if (footprint().collides(goal))
-    throw Occupied("goal pose: the vehicle footprint (grown by footprint_margin) covers an "
-                   "obstacle or leaves the map");
+  const Cell goal_cell = cell_of(goal.pose, "goal");
+  if (config_.profile != Profile::Kinematic) {
+    if (goal.approach_length > 0)
+      throw InvalidConfig("goal.approach_length needs the kinematic profile");
+    return plan(start_cell, goal_cell);
+  }
+  check_pose(start, "start");
+  check_pose(goal.pose, "goal");
+  const KinematicConfig& k = config_.kinematic;
+  const ResolvedGoal resolved{goal, goal.position_tolerance.value_or(k.goal_position_tolerance),
+                              goal.heading_tolerance_deg.value_or(k.goal_heading_tolerance_deg) *
+                                  M_PI / 180.0};
   const auto t0 = std::chrono::steady_clock::now();
   KinematicOutcome outcome;
   {
     const std::lock_guard<std::mutex> lock(workspace_mutex_);
-    outcome = kinematic_search(grid_, footprint(), obstacle_heuristic_, config_, start, goal,
+    outcome = kinematic_search(grid_, footprint(), heuristics_, config_, start, resolved,
                                limits_from_now());
   }
+  return finish(std::move(outcome), t0);
+}
+
+PlanResult Planner::finish(KinematicOutcome&& outcome, std::chrono::steady_clock::time_point t0) const {
   PlanResult result;
   result.status = outcome.status;
   result.message = std::move(outcome.message);
@@ -137,7 +152,7 @@ void Planner::check_endpoint(const Cell& cell, const char* name) const {
 
 PlanResult Planner::plan(Cell start, Cell goal) const {
   if (config_.profile == Profile::Kinematic)
-    throw InvalidConfig("the kinematic profile plans between poses (x, y, yaw): use plan_poses");
+    throw InvalidConfig("the kinematic profile plans between poses (x, y, yaw): use plan_pose");
   check_endpoint(start, "start");
   check_endpoint(goal, "goal");
   const auto t0 = std::chrono::steady_clock::now();

@@ -23,7 +23,7 @@ int main() {
   bevplan::PlannerConfig config;
   config.profile = bevplan::Profile::Kinematic;  // the default truck: 10.5 m x 6.5 m, R ~ 10.3 m
   const bevplan::Planner truck(grid, config);
-  const bevplan::PlanResult drive = truck.plan_poses({8.0, 16.0, 0.0}, {85.0, 34.0, 0.0});
+  const bevplan::PlanResult drive = truck.plan_pose({8.0, 16.0, 0.0}, {85.0, 34.0, 0.0});
   if (!drive.ok()) {
     std::printf("kinematic: %s (%s)\n", bevplan::to_string(drive.status), drive.message.c_str());
     return 1;

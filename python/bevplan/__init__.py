@@ -18,11 +18,13 @@ from ._core import (
 )
 from . import maps, metrics, scenarios
 from .config import KinematicConfig, PlannerConfig, VehicleConfig
+from .goal import Goal
 from .metrics import PathMetrics
 from .planner import Plan, Planner, plan
 from .trajectory import Trajectory
 
 __all__ = [
+    "Goal",
     "InvalidConfigError",
     "InvalidInputError",
     "InvalidMapError",

@@ -27,10 +27,12 @@ def _check_numbers(obj: Any, prefix: str = "") -> None:
     for field in dataclasses.fields(obj):
         value = getattr(obj, field.name)
         name = prefix + field.name
+        if field.type == "float | None" and value is None:
+            continue
         if field.type == "int":
             if isinstance(value, bool) or not isinstance(value, Integral):
                 raise InvalidConfigError(f"{name} must be an integer, got {value!r}")
-        elif field.type == "float":
+        elif field.type in ("float", "float | None"):
             if isinstance(value, bool) or not isinstance(value, Real):
                 raise InvalidConfigError(f"{name} must be a number, got {value!r}")
         elif field.type == "bool" and not isinstance(value, bool):
@@ -97,24 +99,29 @@ class VehicleConfig:
 
 @dataclasses.dataclass(frozen=True)
 class KinematicConfig:
-    """Hybrid A* settings of the ``kinematic`` profile (see the C++ ``KinematicConfig``)."""
+    """Hybrid A* settings of the ``kinematic`` profile (see the C++ ``KinematicConfig``). The
+    settings left None are derived from the vehicle: ``step_length`` (one heading bin at the
+    tightest planning turn), ``bin_size`` (half a step), ``min_segment_length`` (half the
+    wheelbase), ``gear_switch_penalty`` (the wheelbase) and ``analytic_max_length`` (8 planning
+    radii, at least 30 m); :meth:`bevplan.Planner.kinematic_settings` gives the values used."""
 
     heading_bins: int = 72
     steering_samples: int = 1
     steer_fraction: float = 0.85
-    step_length: float = 0.0
+    step_length: float | None = None
+    bin_size: float | None = None
     allow_reverse: bool = False
     reverse_penalty: float = 2.0
-    gear_switch_penalty: float = 10.0
-    min_segment_length: float = 3.0
+    gear_switch_penalty: float | None = None
+    min_segment_length: float | None = None
     steer_penalty: float = 0.2
     steer_change_penalty: float = 0.5
     safety_weight: float = 1.0
     footprint_margin: float = 0.1
     goal_position_tolerance: float = 0.5
     goal_heading_tolerance_deg: float = 5.0
-    heuristic_weight: float = 1.5
-    analytic_max_length: float = 60.0
+    heuristic_weight: float = 2.0
+    analytic_max_length: float | None = None
     collision_step: float = 0.1
 
     def __post_init__(self) -> None:

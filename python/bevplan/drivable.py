@@ -1,6 +1,7 @@
-"""Smoothing that keeps a kinematic path drivable: a B-spline per forward/reverse segment,
-verified (curvature within 1/R, footprint collision-free at <= 0.1 m spacing, heading continuous,
-end poses kept) before it is returned; smooth less on failure; finally the raw path."""
+"""Smoothing that keeps a kinematic path drivable: a B-spline per forward/reverse segment (the
+straight approach onto the goal kept as it is), verified (curvature within 1/R, the footprint
+collision-free along the continuous motion, heading continuous, end poses and approach kept)
+before it is returned; smooth less on failure; finally the raw path."""
 
 from __future__ import annotations
 
@@ -30,13 +31,18 @@ Collides = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
 
 
 @dataclasses.dataclass(frozen=True)
-class Goal:
-    """Where the trajectory must start and end, and how closely."""
+class Endpoints:
+    """Where the trajectory must start and end, how closely, and its straight approach."""
 
     start: tuple[float, float, float]
     goal: tuple[float, float, float]
     position_tolerance: float
     heading_tolerance: float  # radians
+    approach_length: float = 0.0
+    approach_direction: int = 1
+
+#: Slack (m) on the straightness and length of the approach: numerical noise of the samples.
+APPROACH_SLACK = 1e-6
 
 
 def wrap(angle: NDArray[np.float64] | float) -> NDArray[np.float64]:
@@ -63,7 +69,28 @@ def segments(direction: NDArray[np.int8]) -> list[slice]:
     return [slice(max(a - 1, 0) if i else a, b) for i, (a, b) in enumerate(zip(bounds[:-1], bounds[1:]))]
 
 
-def check(traj: Trajectory, collides: Collides, max_curvature: float, goal: Goal) -> str | None:
+def approach_problem(traj: Trajectory, goal: Endpoints) -> str | None:
+    """None when the trajectory ends with the straight approach the goal asks for."""
+    if goal.approach_length <= 0:
+        return None
+    tail = traj.s >= traj.s[-1] - goal.approach_length - APPROACH_SLACK
+    first = int(np.argmax(tail))
+    if traj.s[-1] - traj.s[first] < goal.approach_length - 1e-3:
+        return "the trajectory is shorter than the approach"
+    # The samples from the approach start on: one direction, on the line through the last one.
+    part = slice(max(first, 0), len(traj))
+    if np.any(traj.direction[part][1:] != goal.approach_direction):
+        return "the approach is not driven in the asked direction"
+    heading = traj.yaw[-1] + (np.pi if goal.approach_direction < 0 else 0.0)
+    offsets = (-(traj.x[part] - traj.x[-1]) * math.sin(heading)
+               + (traj.y[part] - traj.y[-1]) * math.cos(heading))
+    if np.abs(offsets).max() > APPROACH_SLACK or np.abs(wrap(traj.yaw[part] - traj.yaw[-1])).max() > 1e-6:
+        return f"the approach bends ({np.abs(offsets).max():.2e} m off its line)"
+    return None
+
+
+def check(traj: Trajectory, collides: Collides, max_curvature: float,
+          goal: Endpoints) -> str | None:
     """None when the trajectory is drivable, else the first reason it is not."""
     if len(traj) == 0:
         return "empty trajectory"
@@ -89,9 +116,12 @@ def check(traj: Trajectory, collides: Collides, max_curvature: float, goal: Goal
     if (math.hypot(traj.x[-1] - gx, traj.y[-1] - gy) > goal.position_tolerance + 1e-9
             or abs(wrap(traj.yaw[-1] - gyaw)) > goal.heading_tolerance + 1e-9):
         return "the trajectory does not end at the goal pose"
+    reason = approach_problem(traj, goal)
+    if reason is not None:
+        return reason
     hits = collides(traj.poses)
     if hits.any():
-        return f"footprint collides at {int(hits.sum())} samples"
+        return f"footprint collides at or after {int(hits.sum())} samples"
     return None
 
 
@@ -121,26 +151,41 @@ def _smooth_segment(x: NDArray[np.float64], y: NDArray[np.float64], direction: i
                                direction=np.full(len(px), -1, dtype=np.int8))
 
 
-def smooth(raw: Trajectory, smoothing: float) -> Trajectory:
-    """Each segment smoothed (raw where too short), joined at the cusps."""
+def _slice(traj: Trajectory, part: slice) -> Trajectory:
+    return Trajectory(x=traj.x[part], y=traj.y[part], yaw=traj.yaw[part],
+                      curvature=traj.curvature[part], s=traj.s[part], direction=traj.direction[part])
+
+
+def _join(parts: list[Trajectory]) -> Trajectory:
+    """Consecutive pieces that share their end samples, as one trajectory."""
+    first = parts[0]
+    columns = {name: [getattr(first, name)] for name in ("x", "y", "yaw", "curvature", "direction")}
+    for piece in parts[1:]:
+        for name in columns:
+            columns[name].append(getattr(piece, name)[1:])  # the shared sample once
+    x, y = np.concatenate(columns["x"]), np.concatenate(columns["y"])
+    return Trajectory(x=x, y=y, yaw=np.concatenate(columns["yaw"]),
+                      curvature=np.concatenate(columns["curvature"]), s=arc_length(x, y),
+                      direction=np.concatenate(columns["direction"]).astype(np.int8))
+
+
+def smooth(raw: Trajectory, smoothing: float, approach_length: float = 0.0) -> Trajectory:
+    """Each segment smoothed (raw where too short), joined at the cusps; the last
+    ``approach_length`` metres are kept as they are."""
+    if approach_length > 0:
+        cut = int(np.searchsorted(raw.s, raw.s[-1] - approach_length + APPROACH_SLACK))
+        cut = min(max(cut, 0), len(raw) - 1)
+        if cut == 0:
+            return raw
+        return _join([smooth(_slice(raw, slice(0, cut + 1)), smoothing), _slice(raw, slice(cut, None))])
     parts: list[Trajectory] = []
     for part in segments(raw.direction):
         d = int(raw.direction[part][-1])
         piece = _smooth_segment(raw.x[part], raw.y[part], d, smoothing)
         if piece is None:
-            piece = Trajectory(x=raw.x[part], y=raw.y[part], yaw=raw.yaw[part],
-                               curvature=raw.curvature[part], s=raw.s[part],
-                               direction=raw.direction[part])
+            piece = _slice(raw, part)
         parts.append(piece)
-    first = parts[0]
-    columns = {name: [getattr(first, name)] for name in ("x", "y", "yaw", "curvature", "direction")}
-    for piece in parts[1:]:
-        for name in columns:
-            columns[name].append(getattr(piece, name)[1:])  # the cusp sample once
-    x, y = np.concatenate(columns["x"]), np.concatenate(columns["y"])
-    return Trajectory(x=x, y=y, yaw=np.concatenate(columns["yaw"]),
-                      curvature=np.concatenate(columns["curvature"]), s=arc_length(x, y),
-                      direction=np.concatenate(columns["direction"]).astype(np.int8))
+    return _join(parts)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -153,7 +198,7 @@ class DrivableResult:
 
 
 def make_drivable(raw: Trajectory, smoothing: float, collides: Collides, max_curvature: float,
-                  goal: Goal, deadline: float) -> DrivableResult:
+                  goal: Endpoints, deadline: float) -> DrivableResult:
     """The smoothest verified trajectory: the configured factor, smaller ones, interpolation,
     then the raw kinematic path (feasible by construction, and verified too)."""
     attempts: list[str] = []
@@ -161,7 +206,7 @@ def make_drivable(raw: Trajectory, smoothing: float, collides: Collides, max_cur
     for factor in [*factors, 0.0]:
         if time.perf_counter() > deadline:
             return DrivableResult(None, None, "none", attempts, timed_out=True)
-        candidate = smooth(raw, factor)
+        candidate = smooth(raw, factor, goal.approach_length)
         reason = check(candidate, collides, max_curvature, goal)
         if reason is None:
             return DrivableResult(candidate, factor, "smoothed", attempts)

@@ -13,7 +13,8 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._core import InvalidInputError, InvalidMapError, OutOfBoundsError, Status
 from .config import PlannerConfig
-from .drivable import Goal, make_drivable
+from .drivable import Endpoints, make_drivable
+from .goal import Goal, as_goal, as_pose
 from .metrics import PathMetrics, evaluate
 from .smoothing import smooth_in_free_space
 from .trajectory import Trajectory, arc_length
@@ -89,17 +90,6 @@ def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[i
     return cell[0], cell[1]
 
 
-def as_pose(value: Sequence[float], name: str) -> tuple[float, float, float]:
-    """An (x, y, yaw) triple of finite numbers."""
-    try:
-        x, y, yaw = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be an (x, y, yaw) pose, got {value!r}") from None
-    if not all(math.isfinite(v) for v in (x, y, yaw)):
-        raise InvalidInputError(f"{name} pose must be finite, got {value!r}")
-    return x, y, yaw
-
-
 class Planner:
     """A map with its safety field, answering many queries (the field is built once).
 
@@ -138,8 +128,30 @@ class Planner:
         return self._core.footprint_collides(np.asarray(poses, dtype=np.float64).reshape(-1, 3))
 
     def footprint_clearance(self, poses: ArrayLike) -> NDArray[np.float64]:
-        """For each grid-frame (x, y, yaw): metres from the body outline to the nearest obstacle."""
+        """For each grid-frame (x, y, yaw): the exact distance (m) from the body grown by the
+        footprint margin to the nearest obstacle cell centre (0 when it collides)."""
         return self._core.footprint_clearance(np.asarray(poses, dtype=np.float64).reshape(-1, 3))
+
+    def footprint_motion_collides(self, poses: ArrayLike) -> NDArray[np.bool_]:
+        """For each motion between consecutive grid-frame poses (x, y and yaw interpolated
+        linearly, the shorter way round): does the grown body cover an obstacle cell centre or
+        leave the map at any pose of it? N poses give N - 1 answers."""
+        return self._core.footprint_motion_collides(
+            np.asarray(poses, dtype=np.float64).reshape(-1, 3))
+
+    def trajectory_collides(self, poses: ArrayLike) -> NDArray[np.bool_]:
+        """For each grid-frame pose: does it, or the motion on to the next pose, collide?"""
+        poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+        hits = self.footprint_collides(poses)
+        if len(poses) > 1:
+            hits[:-1] |= self.footprint_motion_collides(poses)
+        return hits
+
+    @property
+    def kinematic_settings(self) -> _core.KinematicSettings:
+        """The values the kinematic search runs with: the configuration with every unset
+        setting derived from the vehicle."""
+        return _core.derive_settings(self.config.to_core(), self.config.resolution)
 
     def plan(self, start: Sequence[float], goal: Sequence[float]) -> Plan:
         """Plan from ``start`` to ``goal``: (row, col) cells for ``astar`` and ``paper``;
@@ -158,17 +170,19 @@ class Planner:
             poses.append((cell[1] * r, cell[0] * r, as_pose((0, 0, yaw), name)[2]))
         return self.plan_pose(poses[0], poses[1])
 
-    def plan_pose(self, start: Sequence[float], goal: Sequence[float]) -> Plan:
+    def plan_pose(self, start: Sequence[float], goal: Goal | Sequence[float]) -> Plan:
         """Plan between grid-frame poses (x, y, yaw): metres with x = col * r, y = row * r.
-        The grid profiles plan between the cells containing the positions."""
+        ``goal`` is an (x, y, yaw) pose (with the configured tolerances) or a :class:`Goal`
+        with its own tolerances and approach. The grid profiles plan between the cells
+        containing the positions."""
         t0 = time.perf_counter()
-        start_pose, goal_pose = as_pose(start, "start"), as_pose(goal, "goal")
-        raw = self._core.plan_poses(start_pose, goal_pose)
-        return self._finish(raw, t0, start_pose, goal_pose)
+        start_pose, goal_spec = as_pose(start, "start"), as_goal(goal)
+        raw = self._core.plan_pose(start_pose, goal_spec.to_core())
+        return self._finish(raw, t0, start_pose, goal_spec)
 
     def _finish(self, raw: _core.PlanResult, t0: float,
                 start: tuple[float, float, float] | None = None,
-                goal: tuple[float, float, float] | None = None) -> Plan:
+                goal: Goal | None = None) -> Plan:
         """Smooth (and for ``kinematic`` verify) the raw result, then measure it."""
         config = self.config
         timings = {"field": raw.field_time, "search": raw.search_time, "smoothing": 0.0}
@@ -188,11 +202,15 @@ class Planner:
                     s=arc_length(poses[:, 0], poses[:, 1]),
                     direction=np.asarray(raw.directions, dtype=np.int8))
                 k = config.kinematic
+                tolerance = (k.goal_position_tolerance if goal.position_tolerance is None
+                             else goal.position_tolerance)
+                heading = (k.goal_heading_tolerance_deg if goal.heading_tolerance_deg is None
+                           else goal.heading_tolerance_deg)
                 result = make_drivable(
-                    raw_traj, config.smoothing, self.footprint_collides,
+                    raw_traj, config.smoothing, self.trajectory_collides,
                     config.vehicle.max_curvature,
-                    Goal(start, goal, k.goal_position_tolerance,
-                         math.radians(k.goal_heading_tolerance_deg)),
+                    Endpoints(start, goal.pose, tolerance, math.radians(heading),
+                              goal.approach_length, goal.approach_direction),
                     deadline=t0 + config.max_planning_time)
                 trajectory, factor, source = result.trajectory, result.smoothing_factor, result.source
                 attempts = tuple(result.attempts)
@@ -212,7 +230,7 @@ class Planner:
             kinematic = config.profile == "kinematic"
             metrics = evaluate(raw.cells, raw.points, trajectory, self.distance,
                                config.resolution, self.footprint_clearance,
-                               self.footprint_collides, config.vehicle.max_curvature,
+                               self.trajectory_collides, config.vehicle.max_curvature,
                                poses=poses if kinematic else None,
                                curvatures=np.asarray(raw.curvatures) if kinematic else None)
         else:

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+
+#include "bevplan/curves.hpp"
 
 #include "bevplan/footprint.hpp"
 #include "grid_fixtures.hpp"
@@ -96,14 +99,135 @@ TEST(Footprint, LeavingTheMapCollides) {
   EXPECT_TRUE(checker.collides({5.0, 9.5, M_PI / 2}));
 }
 
-TEST(Footprint, ClearanceFromTheOutline) {
+TEST(Footprint, ClearanceIsTheExactDistanceToTheGrownBody) {
   std::vector<std::uint8_t> cells(100 * 100, 0);
   cells[70 * 100 + 60] = 1;  // obstacle at x = 6.0, y = 7.0
   const GridView grid(cells.data(), 100, 100, 0.1);
   const SafetyField field(grid, 1.0, 1.0);
   const VehicleConfig v = small_vehicle();
   const FootprintChecker checker(grid, field, v, 0.1);
-  // Body from x = 4 to 8 and y = 4 to 6: the obstacle is 1 m beyond its side at x = 6.
-  EXPECT_NEAR(checker.clearance({5.0, 5.0, 0.0}), 1.0, 1e-6);
-  EXPECT_LT(checker.clearance({5.0, 5.5, 0.0}), 0.6);
+  // Body from x = 4 to 8 and y = 4 to 6, grown to y = 6.1: the obstacle is 0.9 m beyond it.
+  EXPECT_NEAR(checker.clearance({5.0, 5.0, 0.0}), 0.9, 1e-9);
+  // Beyond the grown corner (8.1, 6.1): the obstacle at (8.5, 7.0) is at hypot(0.4, 0.9).
+  cells[70 * 100 + 60] = 0;
+  cells[70 * 100 + 85] = 1;
+  const FootprintChecker moved(grid, field, v, 0.1);
+  EXPECT_NEAR(moved.clearance({5.0, 5.0, 0.0}), std::hypot(0.4, 0.9), 1e-9);
+  // Cells outside the map are obstacles: the nearest is the virtual row y = -0.1.
+  EXPECT_NEAR(moved.clearance({5.0, 1.5, 0.0}), 1.5 - 1.1 + 0.1, 1e-9);
+  EXPECT_EQ(moved.clearance({8.0, 7.0, 0.0}), 0.0);  // covers the obstacle
+  EXPECT_NEAR(moved.clearance({5.0, 5.0, 0.0}, 0.2, 0.3), 0.3, 1e-12);  // capped
+}
+
+namespace {
+
+/// Distance from the grown rectangle to the nearest obstacle centre, by brute force over every
+/// cell centre of the map and a band of virtual cells round it.
+double brute_clearance(const GridView& grid, const VehicleConfig& v, double margin, const Pose& p) {
+  const double r = grid.resolution();
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  const double x0 = -v.rear_overhang - margin, x1 = v.length - v.rear_overhang + margin;
+  const double y0 = -v.width / 2 - margin, y1 = v.width / 2 + margin;
+  double best = std::numeric_limits<double>::infinity();
+  for (int row = -2; row <= grid.rows() + 1; ++row)
+    for (int col = -2; col <= grid.cols() + 1; ++col) {
+      if (grid.contains(row, col) && !grid.occupied(row, col)) continue;
+      const double dx = col * r - p.x, dy = row * r - p.y;
+      const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+      const double ex = std::max({x0 - lx, lx - x1, 0.0}), ey = std::max({y0 - ly, ly - y1, 0.0});
+      best = std::min(best, std::hypot(ex, ey));
+    }
+  return best;
+}
+
+struct RockField {
+  static constexpr int kRows = 90, kCols = 120;
+  std::vector<std::uint8_t> cells;
+  explicit RockField(std::mt19937& rng) : cells(kRows * kCols, 0) {
+    std::bernoulli_distribution rock(0.0015);
+    for (auto& cell : cells) cell = rock(rng) ? 1 : 0;
+    for (int col = 30; col < 60; ++col) cells[45 * kCols + col] = 1;  // a wall
+  }
+  GridView view() const { return GridView(cells.data(), kRows, kCols, 0.1); }
+};
+
+VehicleConfig car() {
+  VehicleConfig v;
+  v.length = 3.0;
+  v.width = 1.6;
+  v.wheelbase = 1.8;
+  v.rear_overhang = 0.6;
+  return v;
+}
+
+}  // namespace
+
+TEST(Footprint, ClearanceMatchesBruteForceOnRandomPoses) {
+  std::mt19937 rng(7);
+  const RockField map(rng);
+  const GridView grid = map.view();
+  const SafetyField field(grid, 1.0, 1.0);
+  const VehicleConfig v = car();
+  const FootprintChecker checker(grid, field, v, 0.1);
+  std::uniform_real_distribution<double> x(0.5, 11.5), y(0.5, 8.5), yaw(-M_PI, M_PI);
+  int positive = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Pose p{x(rng), y(rng), yaw(rng)};
+    const double expected = checker.collides(p) ? 0.0 : brute_clearance(grid, v, 0.1, p);
+    ASSERT_NEAR(checker.clearance(p), expected, 1e-9) << p.x << " " << p.y << " " << p.yaw;
+    positive += expected > 0;
+  }
+  EXPECT_GT(positive, 200);
+}
+
+TEST(Footprint, MotionChecksCatchWhatDenseSamplingFinds) {
+  // A motion is reported free only if no pose of it collides; reported colliding only if some
+  // pose of it comes within kMotionResolution of colliding. Checked against 2,000 samples each.
+  std::mt19937 rng(11);
+  const RockField map(rng);
+  const GridView grid = map.view();
+  const SafetyField field(grid, 1.0, 1.0);
+  const VehicleConfig v = car();
+  const FootprintChecker checker(grid, field, v, 0.1);
+  std::uniform_real_distribution<double> x(2.0, 10.0), y(2.0, 7.0), yaw(-M_PI, M_PI);
+  std::uniform_real_distribution<double> step(-0.6, 0.6), turn(-0.5, 0.5), kappa(-0.6, 0.6);
+  int hits = 0, misses = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const Pose a{x(rng), y(rng), yaw(rng)};
+    if (checker.collides(a)) continue;
+    const Pose b{a.x + step(rng), a.y + step(rng), a.yaw + turn(rng)};
+    const double k = kappa(rng), d = step(rng);
+    bool dense_hit = false, dense_near = false, arc_hit = false, arc_near = false;
+    for (int j = 0; j <= 2000; ++j) {
+      const double t = j / 2000.0;
+      const Pose q{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y),
+                   a.yaw + t * std::remainder(b.yaw - a.yaw, 2 * M_PI)};
+      dense_hit |= checker.collides(q);
+      dense_near |= checker.collides(q, 2 * FootprintChecker::kMotionResolution);
+      const Pose on_arc = drive(a, k, t * d);
+      arc_hit |= checker.collides(on_arc);
+      arc_near |= checker.collides(on_arc, 0.02);
+    }
+    const bool reported = checker.motion_collides(a, b);
+    if (dense_hit) EXPECT_TRUE(reported) << "missed a collision, motion " << i;
+    if (reported) EXPECT_TRUE(dense_near) << "no pose within the resolution, motion " << i;
+    const bool arc_reported = checker.arc_collides(a, k, d, 0.0, 0.01);
+    if (arc_hit) EXPECT_TRUE(arc_reported) << "missed a collision, arc " << i;
+    if (arc_reported) EXPECT_TRUE(arc_near) << "no pose within the resolution, arc " << i;
+    (reported ? hits : misses)++;
+  }
+  EXPECT_GT(hits, 40);
+  EXPECT_GT(misses, 40);
+}
+
+TEST(Footprint, FarAndNonFinitePosesCollideWithoutReadingTheMap) {
+  std::vector<std::uint8_t> cells(50 * 50, 0);
+  const GridView grid(cells.data(), 50, 50, 0.1);
+  const SafetyField field(grid, 1.0, 1.0);
+  const FootprintChecker checker(grid, field, small_vehicle(), 0.1);
+  for (const Pose& p : {Pose{1e300, 2.0, 0.0}, Pose{2.0, -1e12, 0.0}, Pose{NAN, 2.0, 0.0},
+                        Pose{2.0, 2.0, INFINITY}}) {
+    EXPECT_TRUE(checker.collides(p));
+    EXPECT_EQ(checker.clearance(p), 0.0);
+  }
 }

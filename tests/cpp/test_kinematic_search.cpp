@@ -66,7 +66,7 @@ TEST(KinematicSearch, OpenRoadStraightAhead) {
   const Map map(200, 400, 0.2);  // 80 m x 40 m
   const Planner planner(map.view(), kinematic());
   const Pose start{10, 20, 0}, goal{60, 20, 0};
-  const PlanResult r = planner.plan_poses(start, goal);
+  const PlanResult r = planner.plan_pose(start, goal);
   expect_drivable(planner, r, goal);
   EXPECT_TRUE((r.directions.array() == 1).all());
   EXPECT_TRUE(r.analytic);  // the straight shot reaches the goal pose exactly
@@ -78,7 +78,7 @@ TEST(KinematicSearch, AroundARockIntoAnOffsetLane) {
   map.block(35, 10, 45, 32);  // a rock across the direct line
   const Planner planner(map.view(), kinematic());
   const Pose start{8, 20, 0}, goal{85, 38, 0};
-  const PlanResult r = planner.plan_poses(start, goal);
+  const PlanResult r = planner.plan_pose(start, goal);
   expect_drivable(planner, r, goal);
   EXPECT_GT(r.expansions, 1);
 }
@@ -93,11 +93,11 @@ TEST(KinematicSearch, DeadEndNeedsReverse) {
   forward.max_planning_time = 2.0;
   const Pose start{40, 15, 0}, goal{15, 15, 0};
   const Planner forward_only(map.view(), forward);
-  EXPECT_NE(forward_only.plan_poses(start, goal).status, Status::Success);
+  EXPECT_NE(forward_only.plan_pose(start, goal).status, Status::Success);
   PlannerConfig both = forward;
   both.kinematic.allow_reverse = true;
   const Planner with_reverse(map.view(), both);
-  const PlanResult r = with_reverse.plan_poses(start, goal);
+  const PlanResult r = with_reverse.plan_pose(start, goal);
   expect_drivable(with_reverse, r, goal);
   EXPECT_TRUE((r.directions.array() == -1).any());
 }
@@ -109,12 +109,12 @@ TEST(KinematicSearch, EnclosedGoalIsNoPathAndBadPosesThrow) {
   map.block(50, 33, 75, 35);
   map.block(73, 5, 75, 35);
   const Planner planner(map.view(), kinematic());
-  const PlanResult r = planner.plan_poses({10, 20, 0}, {62, 20, 0});
+  const PlanResult r = planner.plan_pose({10, 20, 0}, {62, 20, 0});
   EXPECT_EQ(r.status, Status::NoPath);
   EXPECT_FALSE(r.message.empty());
-  EXPECT_THROW(planner.plan_poses({1, 20, 0}, {30, 20, 0}), Occupied);     // rear leaves the map
-  EXPECT_THROW(planner.plan_poses({10, 20, 0}, {51, 20, 0}), Occupied);    // goal on the wall
-  EXPECT_THROW(planner.plan_poses({10, 20, 0}, {500, 20, 0}), OutOfBounds);
+  EXPECT_THROW(planner.plan_pose({1, 20, 0}, {30, 20, 0}), Occupied);     // rear leaves the map
+  EXPECT_THROW(planner.plan_pose({10, 20, 0}, {51, 20, 0}), Occupied);    // goal on the wall
+  EXPECT_THROW(planner.plan_pose({10, 20, 0}, {500, 20, 0}), OutOfBounds);
   EXPECT_THROW(planner.plan({0, 0}, {1, 1}), InvalidConfig);  // cells are for the grid profiles
 }
 
@@ -124,7 +124,7 @@ TEST(KinematicSearch, ExpansionBudgetGivesTimeout) {
   PlannerConfig c = kinematic();
   c.max_expansions = 5;
   const Planner planner(map.view(), c);
-  const PlanResult r = planner.plan_poses({8, 20, 0}, {85, 38, 0});
+  const PlanResult r = planner.plan_pose({8, 20, 0}, {85, 38, 0});
   EXPECT_EQ(r.status, Status::Timeout);
   EXPECT_EQ(r.expansions, 5);
 }

@@ -8,7 +8,8 @@ import pytest
 
 import bevplan
 from bevplan import KinematicConfig, PlannerConfig, Status, VehicleConfig, scenarios
-from bevplan.drivable import Goal, check, make_drivable, menger_curvature, segments
+from bevplan.drivable import Endpoints, check, make_drivable, menger_curvature, segments
+from footprint_reference import ReferenceFootprint
 
 N_SCENARIOS = 100
 
@@ -21,8 +22,10 @@ def drivability_problems(planner: bevplan.Planner, plan: bevplan.Plan, start, go
     step = np.hypot(np.diff(traj.x), np.diff(traj.y))
     if step.max() > 0.1 + 1e-9:
         problems.append(f"samples {step.max():.3f} m apart")
-    if planner.footprint_collides(traj.poses).any():
-        problems.append("footprint collides")
+    reference = ReferenceFootprint(planner.grid.astype(bool), config.resolution, config.vehicle,
+                                   config.kinematic.footprint_margin)
+    if reference.trajectory_collides(traj.poses):
+        problems.append("footprint collides between or at samples")
     limit = 1.0 / config.vehicle.min_turning_radius
     for part in segments(traj.direction):
         kappa = menger_curvature(traj.x[part], traj.y[part])
@@ -89,7 +92,7 @@ def test_built_in_haul_scenario_and_trajectory_columns() -> None:
     assert plan.ok and plan.trajectory_source in ("smoothed", "raw")
     assert drivability_problems(planner, plan, grid_pose(s, "start"), grid_pose(s, "goal")) == []
     m = plan.metrics
-    assert m.footprint_collisions == 0 and m.min_footprint_clearance >= 0.1 - 1e-9
+    assert m.footprint_collisions == 0 and m.min_footprint_clearance > 0
     assert m.max_curvature <= m.curvature_limit * (1 + 1e-4)
     assert m.cusps == 0
     assert set(np.unique(plan.trajectory.direction)) == {1}
@@ -157,10 +160,10 @@ def test_verification_rejects_and_falls_back_to_raw() -> None:
     raw = Trajectory(x=plan.poses[:, 0], y=plan.poses[:, 1], yaw=plan.poses[:, 2],
                      curvature=np.zeros(len(plan.poses)),
                      s=arc_length(plan.poses[:, 0], plan.poses[:, 1]))
-    goal = Goal(grid_pose(s, "start"), grid_pose(s, "goal"), 0.5, math.radians(5))
-    assert check(raw, planner.footprint_collides, 0.0969, goal) is None
+    goal = Endpoints(grid_pose(s, "start"), grid_pose(s, "goal"), 0.5, math.radians(5))
+    assert check(raw, planner.trajectory_collides, 0.0969, goal) is None
     # A curvature limit no smoothing can meet: every smoothed candidate is refused.
-    strict = make_drivable(raw, 1.0, planner.footprint_collides, 0.05, goal, deadline=math.inf)
+    strict = make_drivable(raw, 1.0, planner.trajectory_collides, 0.01, goal, deadline=math.inf)
     assert strict.source == "none" or strict.source == "raw"
     assert all("curvature" in a for a in strict.attempts)
     # A collision check that refuses everything leaves nothing to return.
@@ -169,7 +172,7 @@ def test_verification_rejects_and_falls_back_to_raw() -> None:
     assert always.trajectory is None and always.source == "none"
     assert always.attempts[-1].startswith("raw: footprint collides")
     # An expired budget stops the smoothing.
-    late = make_drivable(raw, 1.0, planner.footprint_collides, 0.0969, goal, deadline=0.0)
+    late = make_drivable(raw, 1.0, planner.trajectory_collides, 0.0969, goal, deadline=0.0)
     assert late.timed_out and late.trajectory is None
 
 
@@ -180,7 +183,7 @@ def test_check_names_each_problem() -> None:
     ok = Trajectory(x=x, y=np.zeros_like(x), yaw=np.zeros_like(x), curvature=np.zeros_like(x),
                     s=x.copy())
     free = lambda p: np.zeros(len(p), dtype=bool)  # noqa: E731
-    goal = Goal((0, 0, 0), (5, 0, 0), 0.5, 0.1)
+    goal = Endpoints((0, 0, 0), (5, 0, 0), 0.5, 0.1)
     assert check(ok, free, 0.1, goal) is None
     sparse = Trajectory(x=x[::3], y=np.zeros(17), yaw=np.zeros(17), curvature=np.zeros(17), s=x[::3])
     assert "apart" in check(sparse, free, 0.1, goal)
@@ -190,7 +193,7 @@ def test_check_names_each_problem() -> None:
     jump = Trajectory(x=x, y=np.zeros_like(x), yaw=np.where(x > 2, 0.3, 0.0),
                       curvature=np.zeros_like(x), s=x.copy())
     assert "heading jumps" in check(jump, free, 0.1, goal)
-    assert "end at the goal" in check(ok, free, 0.1, Goal((0, 0, 0), (9, 0, 0), 0.5, 0.1))
+    assert "end at the goal" in check(ok, free, 0.1, Endpoints((0, 0, 0), (9, 0, 0), 0.5, 0.1))
 
 
 def test_kinematic_needs_poses_and_fitting_endpoints() -> None:

@@ -2,6 +2,7 @@
 // Everything a vehicle-software user needs: #include <bevplan/bevplan.hpp>.
 #include "bevplan/config.hpp"
 #include "bevplan/errors.hpp"
+#include "bevplan/goal.hpp"
 #include "bevplan/grid_view.hpp"
 #include "bevplan/plan_result.hpp"
 #include "bevplan/planner.hpp"

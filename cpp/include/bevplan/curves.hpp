@@ -28,6 +28,27 @@ struct PathSample {
   double curvature = 0.0;  ///< of the motion arriving here (the first sample: leaving)
 };
 
+/// What a curve path costs, ranked the way the kinematic search ranks motions: a forward metre
+/// costs 1, a reverse metre `reverse`, a metre on a turn `turn` more, a change of direction
+/// `cusp`. The defaults rank by length.
+struct CurveCosts {
+  double reverse = 1.0;
+  double turn = 0.0;
+  double cusp = 0.0;
+};
+
+double path_cost(const CurvePath& path, const CurveCosts& costs);
+/// The lowest cost among the candidate paths, from their closed forms alone (not integrated):
+/// a fast heuristic value. +inf when there is none.
+double dubins_cost(const Pose& start, const Pose& goal, double radius, const CurveCosts& costs);
+double reeds_shepp_cost(const Pose& start, const Pose& goal, double radius,
+                        const CurveCosts& costs);
+/// Every candidate path that, integrated, ends on `goal`, cheapest first.
+std::vector<CurvePath> dubins_paths(const Pose& start, const Pose& goal, double radius,
+                                    const CurveCosts& costs);
+std::vector<CurvePath> reeds_shepp_paths(const Pose& start, const Pose& goal, double radius,
+                                         const CurveCosts& costs);
+
 /// Shortest forward-only path with turning radius `radius`.
 CurvePath dubins_shortest(const Pose& start, const Pose& goal, double radius);
 /// Shortest path with forward and reverse motion and turning radius `radius`.

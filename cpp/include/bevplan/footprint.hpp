@@ -1,12 +1,14 @@
 #pragma once
-// Footprint collision and clearance of the rectangular vehicle body on the occupancy grid.
+// Footprint collision and clearance of the rectangular vehicle body on the occupancy grid, at a
+// pose and along a continuous motion.
 //
 // Definition used by every check: a pose collides when the centre of any obstacle cell lies
 // inside the body rectangle grown by `margin` metres on every side; cells outside the map count
-// as obstacles. The EDT answers most poses at once (far from everything: free; an obstacle
-// inside the inscribed circle: collision); the rest get an exact scanline test against per-row
-// prefix counts of obstacle cells.
+// as obstacles. A motion collides when any pose of it does, not only its samples: between two
+// poses the motion is the linear interpolation of x, y and yaw (for the search's own arcs, the
+// arc itself), and it is checked by bounding how far any point of the body moves.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "bevplan/grid_view.hpp"
@@ -17,25 +19,58 @@ namespace bevplan {
 
 class FootprintChecker {
  public:
+  /// Largest distance (m) the body may pass closer to an obstacle than the margin and still be
+  /// reported free by motion_collides: the recursion stops once every point of the body is
+  /// known to within this distance, and then calls the motion a collision.
+  static constexpr double kMotionResolution = 0.002;
+
   FootprintChecker() = default;
   /// `field` must be the safety field of `grid`; both must outlive the checker.
   FootprintChecker(const GridView& grid, const SafetyField& field, const VehicleConfig& vehicle,
                    double margin);
 
-  /// True when the grown body at `pose` covers an obstacle cell centre or leaves the map.
-  bool collides(const Pose& pose) const;
+  /// True when the body grown by margin + `extra` at `pose` covers an obstacle cell centre or
+  /// leaves the map.
+  bool collides(const Pose& pose, double extra = 0.0) const;
   /// The exact test alone, without the EDT shortcuts (for tests and benchmarks).
-  bool collides_exact(const Pose& pose) const;
-  /// Distance (m) from the body outline (not grown) to the nearest obstacle cell centre,
-  /// sampled along the outline; 0 when the body touches or covers an obstacle.
-  double clearance(const Pose& pose) const;
+  bool collides_exact(const Pose& pose, double extra = 0.0) const;
 
+  /// True when some pose of the straight-line interpolation from `a` to `b` (x, y and the
+  /// shorter turn of yaw) collides with the body grown by margin + `extra`. Motions that pass
+  /// within kMotionResolution of that are reported as collisions too.
+  bool motion_collides(const Pose& a, const Pose& b, double extra = 0.0) const;
+  /// The same for the arc driven from `from` on `curvature` for `distance` metres (negative:
+  /// reverse), checked down to `resolution` metres.
+  bool arc_collides(const Pose& from, double curvature, double distance, double extra,
+                    double resolution) const;
+
+  /// Exact distance (m) from the body rectangle grown by margin + `extra` to the nearest obstacle
+  /// cell centre (cells outside the map included); 0 when the pose collides. A distance above
+  /// `cap` is reported as `cap` (less work).
+  double clearance(const Pose& pose, double extra = 0.0,
+                   double cap = std::numeric_limits<double>::infinity()) const;
+  /// The EDT shortcut alone: true when the body grown by margin + `extra` is certainly free.
+  bool surely_free(const Pose& pose, double extra) const;
+  /// A fast estimate of the distance (m) from the body outline (not grown) to the nearest
+  /// obstacle, from the EDT at outline samples: what the search's safety cost reads.
+  double approximate_clearance(const Pose& pose) const;
+
+  /// Largest distance (m) from the reference point to a point of the grown rectangle: a turn by
+  /// dyaw moves no point of the body farther than |dyaw| * reach().
+  double reach() const noexcept { return reach_; }
   double margin() const noexcept { return margin_; }
   const VehicleConfig& vehicle() const noexcept { return vehicle_; }
 
  private:
-  /// Centre of the body rectangle for a reference-point pose, in cell units.
-  void centre_cells(const Pose& pose, double& col, double& row) const;
+  /// The body rectangle of a reference-point pose: centre (cells) and axis.
+  struct Placed {
+    double cx, cy, ux, uy;
+    bool far;  ///< so far outside the map (or not finite) that it cannot be placed on it
+  };
+  Placed place(const Pose& pose) const;
+  /// The EDT shortcut: +1 surely free, -1 surely colliding, 0 undecided.
+  int edt_verdict(const Placed& placed, double a, double b) const;
+  bool exact_hit(const Placed& placed, double extra) const;
 
   const GridView* grid_ = nullptr;
   const SafetyField* field_ = nullptr;
@@ -44,7 +79,9 @@ class FootprintChecker {
   double half_length_cells_ = 0.0;  ///< grown, in cells
   double half_width_cells_ = 0.0;   ///< grown, in cells
   double centre_offset_ = 0.0;      ///< reference point to body centre along the heading (m)
-  std::vector<std::int32_t> row_prefix_;  ///< obstacles in row r, columns < c: [r * (cols+1) + c]
+  double reach_ = 0.0;
+  std::vector<std::int32_t> next_;      ///< per row: first obstacle column >= c, [r * cols + c]
+  std::vector<std::int32_t> previous_;  ///< per row: last obstacle column <= c
   std::vector<double> outline_x_, outline_y_;  ///< outline samples in the vehicle frame (m)
 };
 

@@ -1,7 +1,10 @@
 #pragma once
-// Hybrid A* for a car-like truck: continuous poses binned by grid cell and heading, arcs of the
-// bicycle model as motion primitives, footprint collision checks, the paper's safety cost on
-// the body's clearance, and Dubins / Reeds-Shepp shots to the goal.
+// Hybrid A* for a car-like truck: continuous poses binned by position and heading, arcs of the
+// bicycle model as motion primitives, footprint checks of the continuous motion, the paper's
+// safety cost on the body's clearance, and Dubins / Reeds-Shepp shots that end exactly on the
+// target pose. Two searches run in turns, one from the start and one backwards from the goal
+// (the motion reversed in time), and the first to connect wins: whichever end is tight (a
+// loading pocket, a parking slot) is the easier one to leave.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -9,10 +12,35 @@
 #include "bevplan/config.hpp"
 #include "bevplan/curves.hpp"
 #include "bevplan/footprint.hpp"
+#include "bevplan/goal.hpp"
 #include "bevplan/obstacle_heuristic.hpp"
 #include "bevplan/search.hpp"
 
 namespace bevplan {
+
+/// The values one kinematic search runs with: the configuration with every unset setting
+/// derived from the vehicle and the map's resolution.
+struct KinematicSettings {
+  double radius = 0.0;          ///< tightest turn the search drives: R / steer_fraction (m)
+  double step = 0.0;            ///< primitive arc length (m)
+  double bin_size = 0.0;        ///< side of a state bin (m)
+  double min_segment = 0.0;     ///< metres between changes of gear
+  double gear_penalty = 0.0;    ///< cost of a change of gear
+  double shot_max_length = 0.0; ///< longest analytic shot (m)
+  bool reverse = false;         ///< reverse allowed
+  int heading_bins = 0;
+  double margin = 0.0;          ///< footprint margin (m)
+  std::string describe() const;  ///< the limits in words, for messages
+};
+
+KinematicSettings derive_settings(const PlannerConfig& config, double resolution);
+
+/// A goal with its tolerances resolved from the configuration.
+struct ResolvedGoal {
+  Goal goal;
+  double position_tolerance = 0.0;
+  double heading_tolerance = 0.0;  ///< radians
+};
 
 struct KinematicOutcome {
   Status status = Status::NoPath;
@@ -20,20 +48,27 @@ struct KinematicOutcome {
   std::vector<PathSample> samples;  ///< the raw path, at most collision_step apart
   double cost = 0.0;
   std::int64_t expansions = 0;
-  bool analytic = false;  ///< the last stretch is a Dubins / Reeds-Shepp shot
+  bool analytic = false;  ///< the path reaches its target by a Dubins / Reeds-Shepp shot
 };
 
-/// Plans from `start` to `goal`. `footprint` and `heuristic` belong to the same grid; the
-/// heuristic's goal is set here (and kept for the next query to the same goal).
+/// The obstacle-aware heuristics of the two searches: cost-to-go to the goal and to the start.
+struct KinematicHeuristics {
+  ObstacleHeuristic to_goal;
+  ObstacleHeuristic to_start;
+};
+
+/// Plans from `start` to `goal`. `footprint` and `heuristics` belong to the same grid; their
+/// targets are set here (and kept for the next query to the same ends).
 KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& footprint,
-                                  ObstacleHeuristic& heuristic, const PlannerConfig& config,
-                                  const Pose& start, const Pose& goal, const SearchLimits& limits);
+                                  KinematicHeuristics& heuristics, const PlannerConfig& config,
+                                  const Pose& start, const ResolvedGoal& goal,
+                                  const SearchLimits& limits);
 
 /// Tightest radius the search drives: R / steer_fraction.
 double planning_radius(const PlannerConfig& config);
 
-/// Primitive arc length used for `config`: one heading bin at the tightest planning turn, and at least 1.5 cell
-/// diagonals so that every primitive leaves its cell.
+/// Primitive arc length used for `config`: one heading bin at the tightest planning turn, and
+/// at least 1.5 cell diagonals so that every primitive leaves its cell.
 double primitive_length(const PlannerConfig& config, double resolution);
 
 }  // namespace bevplan

@@ -2,6 +2,7 @@
 // The obstacle-aware half of the kinematic heuristic: a Dijkstra from the goal over a coarse
 // copy of the grid, whose per-metre cost is a lower bound of the search's (length plus the
 // smallest safety cost any pose in the block could pay). Computed once per goal and reused.
+#include <chrono>
 #include <vector>
 
 #include "bevplan/grid_view.hpp"
@@ -23,7 +24,9 @@ class ObstacleHeuristic {
                     double body_inradius);
 
   /// Cost-to-go from every coarse cell to the goal at (x, y) metres; cached per goal block.
-  void set_goal(double x, double y);
+  /// False when `deadline` passed first (the goal is then unset).
+  bool set_goal(double x, double y,
+                std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
   /// Lower bound on the cost from (x, y) to the goal; +inf where the goal cannot be reached.
   double operator()(double x, double y) const;
   bool has_goal() const noexcept { return goal_block_ >= 0; }

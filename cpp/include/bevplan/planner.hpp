@@ -7,6 +7,8 @@
 
 #include "bevplan/config.hpp"
 #include "bevplan/footprint.hpp"
+#include "bevplan/goal.hpp"
+#include "bevplan/kinematic_search.hpp"
 #include "bevplan/grid_view.hpp"
 #include "bevplan/obstacle_heuristic.hpp"
 #include "bevplan/plan_result.hpp"
@@ -25,10 +27,13 @@ class Planner {
   /// planner take turns on its buffers, separate planners run in parallel.
   PlanResult plan(Cell start, Cell goal) const;  // astar and paper
   /// Plans between poses in the grid frame (metres, x = col * r, y = row * r). The kinematic
-  /// profile needs poses; the grid profiles use the cells containing them. Throws OutOfBounds
-  /// for a pose outside the map, Occupied for a cell on an obstacle or (kinematic) a footprint
-  /// that collides.
-  PlanResult plan_poses(const Pose& start, const Pose& goal) const;
+  /// profile needs poses and honours the goal's tolerances and approach; the grid profiles use
+  /// the cells containing the positions (and refuse an approach). Throws OutOfBounds for a pose
+  /// outside the map, Occupied for a cell on an obstacle or (kinematic) a footprint that
+  /// collides, InvalidConfig for a bad goal setting.
+  PlanResult plan_pose(const Pose& start, const Goal& goal) const;
+  /// The same to a goal pose with the configured tolerances.
+  PlanResult plan_pose(const Pose& start, const Pose& goal) const { return plan_pose(start, Goal(goal)); }
 
   const GridView& grid() const noexcept { return grid_; }
   const PlannerConfig& config() const noexcept { return config_; }
@@ -42,6 +47,8 @@ class Planner {
   Cell cell_of(const Pose& pose, const char* name) const;
   SearchLimits limits_from_now() const;
   PlanResult finish(SearchOutcome&& outcome, std::chrono::steady_clock::time_point t0) const;
+  PlanResult finish(KinematicOutcome&& outcome, std::chrono::steady_clock::time_point t0) const;
+  void check_pose(const Pose& pose, const char* name) const;
 
   GridView grid_;
   PlannerConfig config_;
@@ -53,7 +60,7 @@ class Planner {
   mutable JumpPointWorkspace jump_workspace_;
   mutable std::once_flag footprint_once_;
   mutable std::unique_ptr<FootprintChecker> footprint_;  // points into grid_ and field_
-  mutable ObstacleHeuristic obstacle_heuristic_;  // cached per goal, guarded by the mutex
+  mutable KinematicHeuristics heuristics_;  // cached per goal and start, guarded by the mutex
 };
 
 }  // namespace bevplan

@@ -6,6 +6,8 @@ from .loader import load
 from .movingai import ScenarioEntry, read_map as read_movingai, read_scenarios
 from .numpy_map import read_npy
 from .ros import read_ros_map
+from .tpcap import TPCAP_VEHICLE, TpcapCase, load_tpcap
 
-__all__ = ["GridMap", "MapFormatError", "ScenarioEntry", "load", "read_movingai", "read_npy",
-           "read_plain_image", "read_ros_map", "read_scenarios"]
+__all__ = ["TPCAP_VEHICLE", "GridMap", "MapFormatError", "ScenarioEntry", "TpcapCase", "load",
+           "load_tpcap", "read_movingai", "read_npy", "read_plain_image", "read_ros_map",
+           "read_scenarios"]
