@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -11,13 +13,42 @@ from typing import Sequence
 from . import report, scenarios
 from ._core import InvalidInputError
 from .config import PROFILES, PlannerConfig
+from .goal import Goal
 
 EXIT_OK, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
+
+
+def _pocket_demo(out: Path) -> int:
+    from .plotting import manoeuvre_figure
+    from .planner import Planner
+
+    area = scenarios.pocket(0)
+    planner = Planner(area.grid, area.config())
+    plans = {"loading pocket": planner.plan_pose(area.start, area.goal),
+             "dump edge": planner.plan_pose(area.start, area.dump_goal)}
+    print(f"Loading area {area.name}: {area.grid.shape[1]} x {area.grid.shape[0]} cells at "
+          f"{area.resolution} m; reverse into the pocket ({area.goal.approach_length:.1f} m "
+          f"straight) and to the dump edge ({area.dump_goal.approach_length:.1f} m straight)\n")
+    print("| spot | status | trajectory | length (m) | cusps | end error (m) | time (ms) |")
+    print("|---|---|---|---|---|---|---|")
+    for (name, plan), goal in zip(plans.items(), (area.goal, area.dump_goal)):
+        traj = plan.trajectory
+        error = (math.hypot(traj.x[-1] - goal.pose[0], traj.y[-1] - goal.pose[1])
+                 if traj is not None else math.nan)
+        print(f"| {name} | {plan.status.name} | {plan.trajectory_source} | "
+              f"{traj.length if traj else math.nan:.2f} | {traj.cusps if traj else '-'} | "
+              f"{error:.4f} | {1e3 * plan.timings['total']:.1f} |")
+    figure = manoeuvre_figure(area.grid, area.resolution, plans, area.vehicle,
+                              out / "demo_pocket.png", f"Spotting in loading area {area.name}")
+    print(f"\nFigure: {figure}")
+    return EXIT_OK if all(p.ok for p in plans.values()) else EXIT_NO_PLAN
 
 
 def _demo(args: argparse.Namespace) -> int:
     from .plotting import Panel, comparison_figure
 
+    if args.scenario == "pocket":
+        return _pocket_demo(Path(args.out))
     scenario = report.scenario_by_name(args.scenario)
     plans = report.run_profiles(scenario)
     rows = [report.row(name, plan) for name, plan in plans.items()]
@@ -32,15 +63,38 @@ def _demo(args: argparse.Namespace) -> int:
     return EXIT_OK if all(r.ok for r in rows if r.profile != "kinematic") else EXIT_NO_PLAN
 
 
+def _goal(args: argparse.Namespace, pose: Sequence[float]) -> Goal | Sequence[float]:
+    """The goal pose, as a Goal when the command line sets its tolerances or approach."""
+    if (args.approach_length is None and args.position_tolerance is None
+            and args.heading_tolerance is None and not args.approach_reverse):
+        return pose
+    if len(pose) != 3:
+        raise InvalidInputError("a goal with tolerances or an approach needs X Y YAW")
+    return Goal(pose=(pose[0], pose[1], pose[2]), position_tolerance=args.position_tolerance,
+                heading_tolerance_deg=args.heading_tolerance,
+                approach_length=args.approach_length or 0.0,
+                approach_direction=-1 if args.approach_reverse else 1)
+
+
 def _plan(args: argparse.Namespace) -> int:
     from . import maps
     from .export import summary, write_trajectory
 
     config = PlannerConfig.from_toml(args.config) if args.config else PlannerConfig()
+    start, goal = args.start, args.goal
+    if Path(args.map).suffix.lower() == ".csv":
+        # A TPCAP parking case brings its poses and its vehicle; it is planned with reverse.
+        case = maps.load_tpcap(args.map, resolution=args.resolution or 0.1)
+        grid_map, start, goal = case.grid_map, start or case.start, goal or case.goal
+        config = config.replace(profile="kinematic", vehicle=case.vehicle,
+                                kinematic=dataclasses.replace(config.kinematic, allow_reverse=True))
+    else:
+        if start is None or goal is None:
+            raise InvalidInputError("--start and --goal are needed (only a TPCAP case brings its own)")
+        grid_map = maps.load(args.map, resolution=args.resolution, unknown_is_free=args.unknown_free)
     if args.profile:
         config = config.replace(profile=args.profile)
-    grid_map = maps.load(args.map, resolution=args.resolution, unknown_is_free=args.unknown_free)
-    plan = grid_map.plan(args.start, args.goal, config)
+    plan = grid_map.plan(start, _goal(args, goal), config)
     if args.json:
         print(json.dumps(summary(plan)))
     if not plan.ok:
@@ -83,16 +137,26 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     demo = sub.add_parser("demo", help="compare every profile on a built-in scenario")
-    demo.add_argument("--scenario", choices=[*sorted(scenarios.TYPICAL), "haul"], default="a",
+    demo.add_argument("--scenario", choices=[*sorted(scenarios.TYPICAL), "haul", "pocket"],
+                      default="a",
                       help="a, b, c: the paper's scenarios (40 m); haul: a 100 m road sized to "
-                           "the truck")
+                           "the truck; pocket: reversing into a loading pocket and to a dump edge")
     demo.add_argument("--out", default="out", help="folder for the figure (default: out)")
     demo.set_defaults(run=_demo)
 
     plan = sub.add_parser("plan", help="plan on a map file between map-frame poses")
-    plan.add_argument("map", help="ROS .yaml, image (with --resolution), .npy or MovingAI .map")
-    plan.add_argument("--start", nargs="+", type=_pose, required=True, metavar="X Y [YAW]")
-    plan.add_argument("--goal", nargs="+", type=_pose, required=True, metavar="X Y [YAW]")
+    plan.add_argument("map", help="ROS .yaml, image (with --resolution), .npy, MovingAI .map or a "
+                                  "TPCAP case .csv (which brings start, goal and vehicle)")
+    plan.add_argument("--start", nargs="+", type=_pose, metavar="X Y [YAW]")
+    plan.add_argument("--goal", nargs="+", type=_pose, metavar="X Y [YAW]")
+    plan.add_argument("--approach-length", type=float, metavar="M",
+                      help="the last M metres straight onto the goal (kinematic)")
+    plan.add_argument("--approach-reverse", action="store_true",
+                      help="drive the approach in reverse (default: forward)")
+    plan.add_argument("--position-tolerance", type=float, metavar="M",
+                      help="goal position tolerance (default: kinematic.goal_position_tolerance)")
+    plan.add_argument("--heading-tolerance", type=float, metavar="DEG",
+                      help="goal heading tolerance (default: kinematic.goal_heading_tolerance_deg)")
     plan.add_argument("--profile", choices=PROFILES)
     plan.add_argument("--config", help="TOML file with PlannerConfig values")
     plan.add_argument("--resolution", type=float, help="m per cell, for images and .npy")

@@ -69,22 +69,28 @@ def segments(direction: NDArray[np.int8]) -> list[slice]:
     return [slice(max(a - 1, 0) if i else a, b) for i, (a, b) in enumerate(zip(bounds[:-1], bounds[1:]))]
 
 
+def approach_start_index(traj: Trajectory, length: float) -> int:
+    """Index of the sample where the last ``length`` metres begin."""
+    return int(min(np.searchsorted(traj.s, traj.s[-1] - length - APPROACH_SLACK), len(traj) - 1))
+
+
 def approach_problem(traj: Trajectory, goal: Endpoints) -> str | None:
     """None when the trajectory ends with the straight approach the goal asks for."""
     if goal.approach_length <= 0:
         return None
-    tail = traj.s >= traj.s[-1] - goal.approach_length - APPROACH_SLACK
-    first = int(np.argmax(tail))
+    first = approach_start_index(traj, goal.approach_length)
     if traj.s[-1] - traj.s[first] < goal.approach_length - 1e-3:
         return "the trajectory is shorter than the approach"
     # The samples from the approach start on: one direction, on the line through the last one.
-    part = slice(max(first, 0), len(traj))
+    part = slice(first, len(traj))
     if np.any(traj.direction[part][1:] != goal.approach_direction):
         return "the approach is not driven in the asked direction"
     heading = traj.yaw[-1] + (np.pi if goal.approach_direction < 0 else 0.0)
     offsets = (-(traj.x[part] - traj.x[-1]) * math.sin(heading)
                + (traj.y[part] - traj.y[-1]) * math.cos(heading))
-    if np.abs(offsets).max() > APPROACH_SLACK or np.abs(wrap(traj.yaw[part] - traj.yaw[-1])).max() > 1e-6:
+    # The first sample joins the approach to what comes before: its heading is that curve's.
+    turns = np.abs(wrap(traj.yaw[first + 1:] - traj.yaw[-1]))
+    if np.abs(offsets).max() > APPROACH_SLACK or (len(turns) and turns.max() > 1e-6):
         return f"the approach bends ({np.abs(offsets).max():.2e} m off its line)"
     return None
 
@@ -173,8 +179,7 @@ def smooth(raw: Trajectory, smoothing: float, approach_length: float = 0.0) -> T
     """Each segment smoothed (raw where too short), joined at the cusps; the last
     ``approach_length`` metres are kept as they are."""
     if approach_length > 0:
-        cut = int(np.searchsorted(raw.s, raw.s[-1] - approach_length + APPROACH_SLACK))
-        cut = min(max(cut, 0), len(raw) - 1)
+        cut = approach_start_index(raw, approach_length)
         if cut == 0:
             return raw
         return _join([smooth(_slice(raw, slice(0, cut + 1)), smoothing), _slice(raw, slice(cut, None))])

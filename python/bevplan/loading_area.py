@@ -108,16 +108,17 @@ def _try_loading_area(rng: np.random.Generator, seed: int, resolution: float,
     side = 1 if rng.random() < 0.5 else -1  # which way the lane runs past the pocket
     face_y = 12.0
     pocket = (0.0, face_y + face_gap + rear + margin, math.pi / 2)
-    witness, start = _witness(pocket, approach, turn, rng.uniform(10.0, 20.0), side)
+    witness, start = _witness(pocket, approach, turn, rng.uniform(20.0, 35.0), side)
     # The dump spot: across the lane, the truck facing up (-y), its rear towards the windrow.
     lane_y = start[1]
     dump_x = -side * rng.uniform(1.0, 1.6) * length
     dump_approach = rng.uniform(0.6, 1.0) * length
     dump_spot = (dump_x, lane_y + turn + dump_approach, -math.pi / 2)
-    dump_witness, dump_start = _witness(dump_spot, dump_approach, turn, 0.0, side)
+    # Facing the other way, the same turn onto the lane bends the other way.
+    dump_witness, dump_start = _witness(dump_spot, dump_approach, turn, 0.0, -side)
     # Both manoeuvres start on the lane: join the dump one onto the pocket's start.
     if abs(dump_start[1] - lane_y) > 1e-6 or abs(math.remainder(dump_start[2] - start[2], 2 * math.pi)) > 1e-6:
-        return None
+        raise AssertionError("the two manoeuvres do not meet on the lane")  # pragma: no cover
     run = (dump_start[0] - start[0]) * math.cos(start[2])
     if run < 0:
         return None
@@ -125,11 +126,11 @@ def _try_loading_area(rng: np.random.Generator, seed: int, resolution: float,
     dump_witness = np.vstack([lead, dump_witness[1:]])
     windrow_y = dump_spot[1] + rear + margin + rng.uniform(1.0, 2.0)
 
-    # The map: everything the manoeuvres reach, 12 m round, shifted to positive coordinates.
+    # The map: everything the manoeuvres reach, 6 m round, shifted to positive coordinates.
     everything = np.vstack([witness[:, :2], dump_witness[:, :2]])
     reach = math.hypot(length, width)
-    lo = everything.min(axis=0) - reach - 12.0
-    hi = everything.max(axis=0) + reach + 12.0
+    lo = everything.min(axis=0) - reach - 6.0
+    hi = everything.max(axis=0) + reach + 6.0
     lo[1], hi[1] = face_y - 6.0, max(hi[1], windrow_y + 6.0)
     shift = -lo
     cols, rows = (int(math.ceil(v / resolution)) for v in hi - lo)
@@ -147,7 +148,7 @@ def _try_loading_area(rng: np.random.Generator, seed: int, resolution: float,
     draw.rectangle([cols - 1 - berm * to_px, 0, cols - 1, rows - 1], fill=1)
     # The shovel on one side of the pocket, the muck pile on the other, both from the face down.
     half = width / 2 + margin
-    depth = rng.uniform(0.8, 1.1) * length
+    depth = rng.uniform(0.9, 1.1) * length + rng.uniform(0.3, 0.6) * approach
     shovel_side = 1 if rng.random() < 0.5 else -1
     shovel_w = rng.uniform(6.0, 8.0)
     shovel_x = shovel_side * (half + shovel_gap + shovel_w / 2)
@@ -202,7 +203,7 @@ def _scatter_boulders(rng: np.random.Generator, grid: NDArray[np.bool_], resolut
     rows, cols = grid.shape
     image = Image.fromarray(grid.astype(np.uint8))
     draw = ImageDraw.Draw(image)
-    for _ in range(int(rng.integers(4, 10))):
+    for _ in range(int(rng.integers(10, 25))):
         centre = (rng.uniform(0, cols * resolution), rng.uniform(0, rows * resolution))
         radius = rng.uniform(0.6, 1.8)
         # The raster marks cells whose centres lie inside the outline: within half a cell more.

@@ -196,3 +196,37 @@ def map_figure(grid_map: "GridMap", plan: Plan, path: str | Path) -> Path:
     ax.set_title(f"{grid_map.source.name if grid_map.source else 'map'}: obstacles black, "
                  "unknown grey")
     return _save(fig, path)
+
+
+def manoeuvre_figure(grid: NDArray[np.bool_], resolution: float, plans: Mapping[str, Plan],
+                     vehicle: "VehicleConfig", path: str | Path, title: str) -> Path:
+    """Spotting manoeuvres: each plan with the truck's outline every 3 m (forward blue, reverse
+    orange), its cusps marked, and the goal's outline in bold."""
+    fig, ax = plt.subplots(figsize=(9, 8))
+    ax.imshow(~grid, cmap="gray", extent=_extent(grid.shape, resolution), interpolation="nearest")
+    for name, plan in plans.items():
+        traj = plan.trajectory
+        if traj is None or len(traj) == 0:
+            continue
+        ax.plot(traj.x, traj.y, lw=2, label=f"{name} ({plan.trajectory_source}, "
+                                             f"{traj.cusps} cusp{'s' if traj.cusps != 1 else ''})")
+        for i in np.searchsorted(traj.s, np.arange(0.0, traj.s[-1], 3.0)):
+            outline = body_outline((traj.x[i], traj.y[i], traj.yaw[i]), vehicle)
+            ax.plot(outline[:, 0], outline[:, 1], lw=0.6, alpha=0.7,
+                    color="tab:blue" if traj.direction[i] > 0 else "tab:orange")
+        cusps = np.flatnonzero(np.diff(traj.direction) != 0) + 1
+        ax.plot(traj.x[cusps], traj.y[cusps], "X", color="red", ms=11, mec="black")
+        end = body_outline((traj.x[-1], traj.y[-1], traj.yaw[-1]), vehicle)
+        ax.plot(end[:, 0], end[:, 1], color="black", lw=2)
+        ax.plot(traj.x[0], traj.y[0], "o", color="white", mec="black", ms=9)
+    ax.plot([], [], "X", color="red", mec="black", label="cusp (change of gear)")
+    ax.plot([], [], color="tab:blue", lw=0.8, label="body, forward")
+    ax.plot([], [], color="tab:orange", lw=0.8, label="body, reverse")
+    ax.set_xlim(-resolution / 2, grid.shape[1] * resolution)
+    ax.set_ylim(grid.shape[0] * resolution, -resolution / 2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    ax.legend(loc="lower left", fontsize=8, framealpha=0.9)
+    return _save(fig, path)

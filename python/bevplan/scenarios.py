@@ -17,6 +17,7 @@ from ._core import InvalidInputError
 
 if TYPE_CHECKING:
     from .config import VehicleConfig
+    from .loading_area import LoadingArea
 
 MIN_SIZE, MAX_SIZE = 200, 4000
 MIN_WIDTH_M, MAX_WIDTH_M = 6.0, 12.0
@@ -284,6 +285,15 @@ def _try_drivable(rng: np.random.Generator, seed: int, size: int, resolution: fl
                     start=_cell(start_xy, resolution, size), goal=_cell(goal_xy, resolution, size),
                     centreline=centre, road_width=width, start_yaw=float(poses[0, 2]),
                     goal_yaw=float(poses[-1, 2]))
+
+
+def pocket(seed: int, resolution: float = 0.1, vehicle: "VehicleConfig | None" = None,
+           margin: float = 0.1) -> "LoadingArea":
+    """A certified loading area: the truck must reverse into the pocket beside the shovel (and
+    to the dump edge) along a straight approach. See :mod:`bevplan.loading_area`."""
+    from .loading_area import loading_area
+
+    return loading_area(seed, resolution=resolution, vehicle=vehicle, margin=margin)
 
 
 def _cell(xy: NDArray[np.float64], resolution: float, size: int) -> tuple[int, int]:

@@ -128,3 +128,119 @@ TEST(KinematicSearch, ExpansionBudgetGivesTimeout) {
   EXPECT_EQ(r.status, Status::Timeout);
   EXPECT_EQ(r.expansions, 5);
 }
+
+namespace {
+
+/// A 60 m x 40 m yard at 0.2 m with a walled bay at its top (x 25-32.4 m, y 0-14 m).
+Map yard() {
+  Map map(200, 300, 0.2);
+  map.block(0, 0, 60, 1.5);
+  map.block(20, 0, 24.9, 14);
+  map.block(32.5, 0, 37.4, 14);
+  return map;
+}
+
+PlannerConfig truck_with_reverse() {
+  PlannerConfig c = kinematic();
+  c.kinematic.allow_reverse = true;
+  return c;
+}
+
+}  // namespace
+
+TEST(KinematicSearch, ReverseApproachEndsStraightAndExactlyOnTheSpot) {
+  const Map map = yard();
+  const Planner planner(map.view(), truck_with_reverse());
+  Goal goal(Pose{28.7, 7.0, M_PI / 2});  // facing out of the bay, rear towards its wall
+  goal.position_tolerance = 0.01;
+  goal.heading_tolerance_deg = 0.1;
+  goal.approach_length = 9.0;
+  goal.approach_direction = -1;
+  const PlanResult r = planner.plan_pose({10, 30, 0}, goal);
+  expect_drivable(planner, r, goal.pose);
+  const Eigen::Index last = r.poses.rows() - 1;
+  EXPECT_LE(std::hypot(r.poses(last, 0) - 28.7, r.poses(last, 1) - 7.0), 0.01);
+  EXPECT_LE(std::abs(wrap(r.poses(last, 2) - M_PI / 2)), 0.1 * M_PI / 180);
+  // The last 9 m: reverse, straight, on the goal's axis.
+  double driven = 0.0;
+  for (Eigen::Index i = last; i > 0 && driven < 9.0 - 1e-9; --i) {
+    driven += std::hypot(r.poses(i, 0) - r.poses(i - 1, 0), r.poses(i, 1) - r.poses(i - 1, 1));
+    EXPECT_EQ(r.directions(i), -1);
+    EXPECT_EQ(r.curvatures(i), 0.0);
+    EXPECT_NEAR(r.poses(i - 1, 0), 28.7, 1e-6);
+  }
+  EXPECT_NEAR(driven, 9.0, 1e-6);
+  EXPECT_TRUE((r.directions.array() == 1).any());  // it came in forward first
+}
+
+TEST(KinematicSearch, BlockedApproachIsNoPathSayingSo) {
+  Map map = yard();
+  map.block(28, 17.5, 29, 18);  // a boulder in the bay's mouth, on the approach only
+  const Planner planner(map.view(), truck_with_reverse());
+  Goal goal(Pose{28.7, 7.0, M_PI / 2});
+  goal.approach_length = 9.0;
+  goal.approach_direction = -1;
+  const PlanResult r = planner.plan_pose({10, 30, 0}, goal);
+  EXPECT_EQ(r.status, Status::NoPath);
+  EXPECT_NE(r.message.find("approach"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("blocked"), std::string::npos) << r.message;
+}
+
+TEST(KinematicSearch, BadGoalSettingsThrowNamingTheField) {
+  const Map map = yard();
+  const Planner planner(map.view(), truck_with_reverse());
+  Goal goal(Pose{28.7, 7.0, M_PI / 2});
+  goal.approach_direction = 0;
+  EXPECT_THROW(planner.plan_pose({10, 30, 0}, goal), InvalidConfig);
+  goal.approach_direction = 1;
+  goal.position_tolerance = -0.1;
+  try {
+    planner.plan_pose({10, 30, 0}, goal);
+    FAIL() << "no error";
+  } catch (const InvalidConfig& e) {
+    EXPECT_NE(std::string(e.what()).find("goal.position_tolerance"), std::string::npos);
+  }
+}
+
+TEST(KinematicSearch, BothSearchesConnectFromATightStartToo) {
+  // The truck starts deep in the bay facing into it and must come out in reverse: the search
+  // back from the open goal and the one from the start meet either way.
+  const Map map = yard();
+  const Planner planner(map.view(), truck_with_reverse());
+  const Pose start{28.7, 10.5, -M_PI / 2};
+  const PlanResult r = planner.plan_pose(start, Pose{45, 30, 0});
+  expect_drivable(planner, r, Pose{45, 30, 0});
+  EXPECT_EQ(r.directions(1), -1);  // it leaves in reverse
+}
+
+TEST(KinematicSearch, NoPathNamesTheLimitsItSearchedUnder) {
+  Map map = yard();
+  map.block(30, 0, 30.4, 40);  // a wall across the whole yard
+  const Planner planner(map.view(), truck_with_reverse());
+  const PlanResult r = planner.plan_pose({10, 30, 0}, Pose{50, 30, 0});
+  EXPECT_EQ(r.status, Status::NoPath);
+  EXPECT_EQ(r.message.find("exhaust"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("passage"), std::string::npos) << r.message;
+}
+
+TEST(KinematicSearch, SettingsFollowTheVehicle) {
+  PlannerConfig c = truck_with_reverse();
+  const KinematicSettings truck = derive_settings(c, 0.1);
+  EXPECT_NEAR(truck.radius, c.vehicle.min_turning_radius() / 0.85, 1e-12);
+  EXPECT_NEAR(truck.min_segment, truck.step, 1e-12);
+  EXPECT_NEAR(truck.gear_penalty, c.vehicle.wheelbase, 1e-12);
+  EXPECT_NEAR(truck.bin_size, 0.5 * truck.step, 1e-12);
+  c.vehicle.wheelbase = 2.8;
+  c.vehicle.length = 4.689;
+  c.vehicle.width = 1.942;
+  c.vehicle.rear_overhang = 0.929;
+  c.vehicle.max_steer_deg = 0.7 * 180 / M_PI;
+  const KinematicSettings car = derive_settings(c, 0.1);
+  EXPECT_LT(car.radius, truck.radius / 2);
+  EXPECT_LT(car.step, truck.step / 2);
+  c.kinematic.min_segment_length = 2.5;
+  c.kinematic.bin_size = 0.3;
+  EXPECT_EQ(derive_settings(c, 0.1).min_segment, 2.5);
+  EXPECT_EQ(derive_settings(c, 0.1).bin_size, 0.3);
+  EXPECT_NE(car.describe().find("turning radius"), std::string::npos);
+}

@@ -132,3 +132,36 @@ def test_kinematic_from_the_shell_in_the_map_frame(tmp_path: Path) -> None:
     missing_yaw = run(["plan", str(tmp_path / "road.npy"), "--resolution", "0.1", "--profile",
                        "kinematic", "--start", str(sx), str(sy), "--goal", str(gx), str(gy)])
     assert missing_yaw.returncode == 2 and "(x, y, yaw)" in missing_yaw.stderr
+
+
+def test_plan_a_tpcap_case_with_its_own_poses_and_vehicle(shared_data: Path, tmp_path: Path) -> None:
+    proc = run(["plan", str(shared_data / "tpcap" / "Case2.csv"), "--json",
+                "--position-tolerance", "0.01", "--heading-tolerance", "0.1"])
+    assert proc.returncode == 0, proc.stderr
+    result = json.loads(proc.stdout)
+    assert result["status"] == "SUCCESS" and result["metrics"]["cusps"] >= 1
+    goal = [float(v) for v in (shared_data / "tpcap" / "Case2.csv").read_text().split(",")[3:6]]
+    assert main(["plan", str(shared_data / "tpcap" / "Case2.csv"), "--position-tolerance", "0.01",
+                 "--out", str(tmp_path / "t.csv")]) == 0
+    rows = [line.split(",") for line in (tmp_path / "t.csv").read_text().splitlines()
+            if line and line[0] not in "#x"]
+    assert abs(float(rows[-1][0]) - goal[0]) < 0.01 and abs(float(rows[-1][1]) - goal[1]) < 0.01
+
+
+def test_plan_with_a_reverse_approach_from_the_shell(tmp_path: Path) -> None:
+    grid = np.zeros((200, 300), dtype=bool)  # 60 m x 40 m at 0.2 m, a bay at the top
+    grid[:8, :] = True
+    grid[:70, 100:125] = True
+    grid[:70, 162:187] = True
+    np.save(tmp_path / "yard.npy", grid)
+    config = tmp_path / "truck.toml"
+    config.write_text('[planner]\nprofile = "kinematic"\n[kinematic]\nallow_reverse = true\n')
+    # The map frame has y up: the bay's spot in map coordinates (row 0 is the top).
+    args = ["plan", str(tmp_path / "yard.npy"), "--resolution", "0.2", "--config", str(config),
+            "--start", "10.1", "10.1", "0.0", "--goal", "28.8", "32.1", "-1.5707963",
+            "--approach-length", "9", "--approach-reverse", "--json"]
+    proc = run(args)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["metrics"]["cusps"] >= 1
+    proc = run([*args[:-1], "--approach-length", "-1"])
+    assert proc.returncode == 2 and "approach_length" in proc.stderr

@@ -14,8 +14,10 @@ from footprint_reference import ReferenceFootprint
 N_SCENARIOS = 100
 
 
-def drivability_problems(planner: bevplan.Planner, plan: bevplan.Plan, start, goal) -> list[str]:
-    """The checks of the issue, written here from scratch on the returned samples only."""
+def drivability_problems(planner: bevplan.Planner, plan: bevplan.Plan, start, goal,
+                         tolerance: tuple[float, float] | None = None) -> list[str]:
+    """The checks of the issue, written here from scratch on the returned samples only;
+    ``tolerance`` (metres, degrees) defaults to the planner's configured goal tolerances."""
     traj = plan.trajectory
     config = planner.config
     problems = []
@@ -37,10 +39,11 @@ def drivability_problems(planner: bevplan.Planner, plan: bevplan.Plan, start, go
     if np.any(turn > step * limit * (1 + 1e-3) + 1e-6):
         problems.append("heading jumps")
     k = config.kinematic
-    for (x, y, yaw), i, tol in ((start, 0, 1e-2), (goal, -1, k.goal_position_tolerance)):
+    position, heading = tolerance or (k.goal_position_tolerance, k.goal_heading_tolerance_deg)
+    for (x, y, yaw), i, tol, deg in ((start, 0, 1e-3, math.degrees(1e-3)), (goal, -1, position, heading)):
         if math.hypot(traj.x[i] - x, traj.y[i] - y) > tol + 1e-9:
             problems.append(f"end {i} position off by {math.hypot(traj.x[i] - x, traj.y[i] - y):.3f} m")
-        if abs(np.angle(np.exp(1j * (traj.yaw[i] - yaw)))) > math.radians(k.goal_heading_tolerance_deg) + 1e-9:
+        if abs(np.angle(np.exp(1j * (traj.yaw[i] - yaw)))) > math.radians(deg) + 1e-9:
             problems.append(f"end {i} heading off")
     return problems
 

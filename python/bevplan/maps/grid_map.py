@@ -15,6 +15,7 @@ from .._core import InvalidInputError, OccupiedError, OutOfBoundsError
 
 if TYPE_CHECKING:
     from ..config import PlannerConfig
+    from ..goal import Goal
     from ..planner import Plan
 
 
@@ -81,19 +82,26 @@ class GridMap:
         return local @ self._rotation().T + np.array(self.origin[:2])
 
     # --- planning -------------------------------------------------------------------------
-    def plan(self, start: Sequence[float], goal: Sequence[float],
+    def plan(self, start: Sequence[float], goal: "Goal | Sequence[float]",
              config: "PlannerConfig | None" = None) -> "Plan":
-        """Plan between map-frame poses (x, y) or (x, y, yaw); the returned plan's ``points``
-        and ``trajectory`` are in the map frame. (The grid profiles do not use the yaws.)"""
+        """Plan between map-frame poses (x, y) or (x, y, yaw), or to a :class:`bevplan.Goal`
+        whose pose is in the map frame; the returned plan's ``points`` and ``trajectory`` are in
+        the map frame. (The grid profiles do not use the yaws.)"""
         from ..config import PlannerConfig
+        from ..goal import Goal
         from ..planner import Planner
         from .world_plan import to_map_frame
 
         config = (config or PlannerConfig()).replace(resolution=self.resolution)
         if config.profile == "kinematic":
             planner = Planner(self.occupancy, config)
-            return to_map_frame(planner.plan_pose(self.to_grid_pose(start, "start"),
-                                                  self.to_grid_pose(goal, "goal")), self)
+            target = (dataclasses.replace(goal, pose=self.to_grid_pose(goal.pose, "goal"))
+                      if isinstance(goal, Goal) else self.to_grid_pose(goal, "goal"))
+            return to_map_frame(planner.plan_pose(self.to_grid_pose(start, "start"), target), self)
+        if isinstance(goal, Goal):
+            if goal.approach_length > 0:
+                raise InvalidInputError("goal.approach_length needs the kinematic profile")
+            goal = goal.pose
         start_cell = self._free_cell(start, "start")
         goal_cell = self._free_cell(goal, "goal")
         plan = Planner(self.occupancy, config).plan(start_cell, goal_cell)

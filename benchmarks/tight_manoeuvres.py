@@ -1,0 +1,243 @@
+"""Tight manoeuvres, side by side: bevplan's kinematic profile and OMPL (RRTConnect over
+Reeds-Shepp curves, the same footprint rule as its validity checker) on the shared TPCAP parking
+cases and on bevplan's loading areas. Every path either planner returns is checked by bevplan's
+verifier between its samples. Writes a dated markdown report.
+
+    python benchmarks/tight_manoeuvres.py --out docs/benchmarks/tight-manoeuvres.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import datetime
+import math
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import bevplan
+from bevplan import Goal, KinematicConfig, PlannerConfig, scenarios
+from bevplan.maps import load_tpcap
+
+DATA = Path(os.environ.get("BEVPLAN_SHARED_DATA",
+                           Path(__file__).resolve().parents[2] / "shared" / "data"))
+#: Every query's budget, for both planners: a replanning cycle's worth.
+BUDGET = 1.0
+
+
+@dataclasses.dataclass
+class Outcome:
+    ok: bool = False
+    verified: bool = False
+    seconds: list[float] = dataclasses.field(default_factory=list)
+    length: float = math.nan
+    cusps: int | None = None
+    note: str = ""
+
+    @property
+    def time(self) -> float:
+        return statistics.median(self.seconds) if self.seconds else math.nan
+
+    @property
+    def spread(self) -> str:
+        if len(self.seconds) < 2:
+            return ""
+        return f"{1e3 * min(self.seconds):.0f}-{1e3 * max(self.seconds):.0f}"
+
+
+@dataclasses.dataclass
+class Query:
+    name: str
+    grid: np.ndarray
+    resolution: float
+    start: tuple[float, float, float]  # grid frame
+    goal: Goal                         # grid frame
+    config: PlannerConfig
+
+
+def cusps_of(poses: np.ndarray) -> int:
+    """Changes of direction along a pose sequence (motion against the heading is reverse)."""
+    step = np.diff(poses[:, :2], axis=0)
+    along = step[:, 0] * np.cos(poses[1:, 2]) + step[:, 1] * np.sin(poses[1:, 2])
+    sign = np.sign(along[np.abs(along) > 1e-9])
+    return int(np.count_nonzero(np.diff(sign) != 0))
+
+
+def run_bevplan(q: Query, repeats: int, reuse: bool) -> Outcome:
+    """One-shot (a planner per query, as ``GridMap.plan`` does) or a reused planner."""
+    out = Outcome()
+    planner = bevplan.Planner(q.grid, q.config) if reuse else None
+    for _ in range(repeats):
+        t = time.perf_counter()
+        p = (planner or bevplan.Planner(q.grid, q.config)).plan_pose(q.start, q.goal)
+        out.seconds.append(time.perf_counter() - t)
+    checker = planner or bevplan.Planner(q.grid, q.config)
+    out.ok = p.ok
+    if p.ok and p.trajectory is not None:
+        traj = p.trajectory
+        out.verified = not checker.trajectory_collides(traj.poses).any()
+        out.length, out.cusps = traj.length, traj.cusps
+    else:
+        out.note = p.status.name
+    return out
+
+
+def run_ompl(q: Query, repeats: int) -> Outcome:
+    from ompl import base as ob, geometric as og, util as ou
+
+    ou.setLogLevel(ou.LOG_NONE)
+    checker = bevplan.Planner(q.grid, q.config)
+    out = Outcome()
+    v = q.config.vehicle
+    rows, cols = q.grid.shape
+    for _ in range(repeats):
+        t = time.perf_counter()
+        space = ob.ReedsSheppStateSpace(v.min_turning_radius)
+        bounds = ob.RealVectorBounds(2)
+        bounds.setLow(0, 0.0)
+        bounds.setHigh(0, cols * q.resolution)
+        bounds.setLow(1, 0.0)
+        bounds.setHigh(1, rows * q.resolution)
+        space.setBounds(bounds)
+        setup = og.SimpleSetup(space)
+        setup.setStateValidityChecker(
+            lambda s: not checker.footprint_collides([(s.getX(), s.getY(), s.getYaw())])[0])
+        info = setup.getSpaceInformation()
+        info.setStateValidityCheckingResolution(q.config.kinematic.collision_step / space.getMaximumExtent())
+        start, goal = space.allocState(), space.allocState()
+        for state, (x, y, yaw) in ((start, q.start), (goal, q.goal.pose)):
+            state.setX(x)
+            state.setY(y)
+            state.setYaw(yaw)
+        setup.setStartAndGoalStates(start, goal)
+        setup.setPlanner(og.RRTConnect(info))
+        solved = setup.solve(BUDGET)
+        exact = bool(solved) and setup.haveExactSolutionPath()
+        if exact:
+            path = setup.getSolutionPath()
+            path.interpolate(max(2, int(math.ceil(path.length() / 0.05)) + 1))
+            poses = np.array([(s.getX(), s.getY(), s.getYaw()) for s in path.getStates()])
+        out.seconds.append(time.perf_counter() - t)
+    out.ok = exact
+    if exact:
+        out.verified = not checker.trajectory_collides(poses).any()
+        out.length = float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum())
+        out.cusps = cusps_of(poses)
+    else:
+        out.note = "no exact solution"
+    return out
+
+
+def tpcap_queries(resolution: float) -> list[Query]:
+    out = []
+    for path in sorted((DATA / "tpcap").glob("Case*.csv"), key=lambda p: int(p.stem[4:])):
+        case = load_tpcap(path, resolution=resolution)
+        gm = case.grid_map
+        start, goal = gm.to_grid_pose(case.start), gm.to_grid_pose(case.goal)
+        # The issue's rule: margin 0.1 m, or 0.05 m where start or goal is closer than that.
+        probe = bevplan.Planner(gm.occupancy, PlannerConfig(
+            profile="kinematic", resolution=gm.resolution, vehicle=case.vehicle,
+            kinematic=KinematicConfig(footprint_margin=0.0)))
+        margin = 0.1 if probe.footprint_clearance([start, goal]).min() >= 0.1 else 0.05
+        config = PlannerConfig(profile="kinematic", resolution=gm.resolution, vehicle=case.vehicle,
+                               max_planning_time=BUDGET,
+                               kinematic=KinematicConfig(allow_reverse=True, footprint_margin=margin))
+        out.append(Query(path.stem, gm.occupancy, gm.resolution, start, Goal(goal), config))
+    return out
+
+
+def pocket_queries(count: int) -> list[Query]:
+    out = []
+    for seed in range(count):
+        area = scenarios.pocket(seed)
+        config = area.config().replace(max_planning_time=BUDGET)
+        out.append(Query(f"pocket {seed}", area.grid, area.resolution, area.start, area.goal, config))
+        out.append(Query(f"dump {seed}", area.grid, area.resolution, area.start, area.dump_goal, config))
+    return out
+
+
+def percentile(values: list[float], q: float) -> float:
+    return float(np.percentile(values, q)) if values else math.nan
+
+
+def summary_rows(name: str, results: list[Outcome]) -> str:
+    times = [r.time for r in results]
+    ok = sum(r.ok for r in results)
+    verified = sum(r.ok and r.verified for r in results)
+    lengths = [r.length for r in results if r.ok]
+    cusps = [r.cusps for r in results if r.ok and r.cusps is not None]
+    return (f"| {name} | {ok}/{len(results)} | {verified}/{len(results)} | "
+            f"{1e3 * statistics.median(times):.1f} | {1e3 * percentile(times, 95):.1f} | "
+            f"{statistics.median(lengths) if lengths else math.nan:.1f} | "
+            f"{statistics.median(cusps) if cusps else math.nan:.1f} |")
+
+
+def section(title: str, queries: list[Query], repeats: int, with_ompl: bool) -> str:
+    print(f"{title}: {len(queries)} queries", file=sys.stderr)
+    one_shot = [run_bevplan(q, repeats, reuse=False) for q in queries]
+    reused = [run_bevplan(q, repeats, reuse=True) for q in queries]
+    ompl = [run_ompl(q, repeats) for q in queries] if with_ompl else []
+    lines = [f"### {title}", "",
+             "| planner | success | verified | median (ms) | 95th percentile (ms) | "
+             "median length (m) | median cusps |", "|---|---|---|---|---|---|---|",
+             summary_rows("bevplan, one-shot (Planner + plan_pose)", one_shot),
+             summary_rows("bevplan, reused planner (plan_pose)", reused)]
+    if ompl:
+        lines.append(summary_rows("OMPL RRTConnect, Reeds-Shepp", ompl))
+    lines += ["", "| query | bevplan (ms, spread) | verified | length (m) | cusps | OMPL (ms, spread) | "
+              "verified | length (m) | cusps | OMPL / bevplan |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for i, q in enumerate(queries):
+        b = one_shot[i]
+        o = ompl[i] if ompl else Outcome()
+        ratio = o.time / b.time if ompl and b.ok and o.ok else math.nan
+        lines.append(
+            f"| {q.name} | {1e3 * b.time:.1f} ({b.spread}) {'' if b.ok else b.note} | "
+            f"{'yes' if b.verified else 'no'} | {b.length:.1f} | {b.cusps if b.cusps is not None else '-'} | "
+            + (f"{1e3 * o.time:.1f} ({o.spread}) {'' if o.ok else o.note} | {'yes' if o.verified else 'no'} | "
+               f"{o.length:.1f} | {o.cusps if o.cusps is not None else '-'} | {ratio:.2f} |"
+               if ompl else "- | - | - | - | - |"))
+    return "\n".join(lines) + "\n"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", default="docs/benchmarks/tight-manoeuvres.md")
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--pockets", type=int, default=10, help="seeded loading areas")
+    parser.add_argument("--resolution", type=float, default=0.1, help="TPCAP raster (m)")
+    args = parser.parse_args()
+    try:
+        import ompl  # noqa: F401
+        with_ompl = True
+    except ImportError:
+        with_ompl = False
+    text = [f"# Tight manoeuvres: bevplan against OMPL ({datetime.date.today().isoformat()})", "",
+            "Written by `benchmarks/tight_manoeuvres.py` (`make bench`) on this machine. Every "
+            f"query has a budget of {BUDGET:.0f} s and counts, failures included, in the "
+            "percentiles; each time is the median of "
+            f"{args.repeats} runs (spread: fastest-slowest). \"Verified\": bevplan's verifier finds "
+            "the grown footprint off every obstacle cell centre along the whole motion, between "
+            "samples too. OMPL plans RRTConnect over Reeds-Shepp curves with the same footprint "
+            "rule as its (pointwise) validity checker and the vehicle's full-lock radius; it "
+            "cannot express a straight approach, so on the loading areas it plans to the goal "
+            "pose alone.", ""]
+    text.append(section(f"TPCAP cases 1-10 ({args.resolution} m raster, the competition's car)",
+                        tpcap_queries(args.resolution), args.repeats, with_ompl))
+    text.append(section(f"Loading areas (seeds 0-{args.pockets - 1}, the default truck; pocket "
+                        "and dump edge, straight reverse approach)",
+                        pocket_queries(args.pockets), args.repeats, with_ompl))
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(text))
+    print("\n".join(text))
+    print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
