@@ -37,6 +37,7 @@ install: system-deps tools
 demo: install
 	$(VENV)/bin/bevplan demo --scenario a --out out/demo
 	$(VENV)/bin/bevplan demo --scenario haul --out out/demo
+	$(VENV)/bin/bevplan demo --scenario pocket --out out/demo
 
 ## C++ library, gtest suites and the find_package consumer, through ctest.
 test-cpp: system-deps tools
@@ -49,13 +50,15 @@ test-python: install
 
 test: test-cpp test-python
 
-## Benchmarks against peers (installs the bench extra: pyastar2d, tcod, scikit-image, OpenCV).
+## Benchmarks against peers (installs the bench extra: pyastar2d, tcod, scikit-image, OpenCV,
+## OMPL); each script writes its dated tables into docs/benchmarks/.
 bench: install
 	$(PY) -m pip install -q --no-build-isolation ".[test,bench]"
 	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_BUILD_BENCHMARKS=ON >/dev/null
 	$(CMAKE) --build $(CPP_BUILD) -j $(JOBS) --target field_bench
-	$(PY) benchmarks/stage_timing.py --repeats 9
-	$(PY) benchmarks/peers.py --repeats 9 --out out/bench/peers.md
+	$(PY) benchmarks/stage_timing.py --repeats 9 --out docs/benchmarks/stages.md
+	$(PY) benchmarks/peers.py --repeats 9 --out docs/benchmarks/peers.md
+	$(PY) benchmarks/tight_manoeuvres.py --repeats 3 --out docs/benchmarks/tight-manoeuvres.md
 
 ## The C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer, then the threaded ones under
 ## ThreadSanitizer, then valgrind memcheck.

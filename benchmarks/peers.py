@@ -342,11 +342,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--per-map", type=int, default=20, help="MovingAI queries per map")
-    parser.add_argument("--out", default="out/bench/peers.md")
+    parser.add_argument("--out", default="docs/benchmarks/peers.md")
     parser.add_argument("--only", choices=sorted(SECTIONS), nargs="+",
                         help="run only these sections (default: all)")
     args = parser.parse_args()
-    header = [f"## Benchmarks, {time.strftime('%Y-%m-%d')}, `make bench` "
+    header = [f"# Benchmarks against peers, {time.strftime('%Y-%m-%d')}, `make bench` "
               f"(`benchmarks/peers.py --repeats {args.repeats} --per-map {args.per_map}`), "
               f"{os.cpu_count()} cores", ""]
     lines = list(header)

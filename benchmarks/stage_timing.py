@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from pathlib import Path
 
 import bevplan
 from bevplan import PlannerConfig, scenarios
@@ -38,17 +39,26 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--sizes", type=int, nargs="+", default=[400, 1000, 2000])
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--out", default="docs/benchmarks/stages.md")
     args = parser.parse_args()
-    print(f"bevplan {bevplan.__version__}, {time.strftime('%Y-%m-%d')}, medians of "
-          f"{args.repeats} runs (ms)\n")
-    print("| map | profile | field | search | smoothing | total | expansions |")
-    print("|---|---|---|---|---|---|---|")
+    lines = [f"# Stages of the grid profiles ({time.strftime('%Y-%m-%d')})", "",
+             f"Written by `benchmarks/stage_timing.py --repeats {args.repeats}` (`make bench`): "
+             "bevplan " f"{bevplan.__version__}, haul-road scenario seed 0, medians of "
+             f"{args.repeats} runs in ms, a new planner per run in one process; the search "
+             "includes the binding, smoothing is the Python B-spline.", "",
+             "| map | profile | field | search | smoothing | total | expansions |",
+             "|---|---|---|---|---|---|---|"]
     for size in args.sizes:
         for profile in ("astar", "paper"):
             t = time_stages(size, profile, args.repeats)
             total = t["field"] + t["search"] + t["smoothing"]
-            print(f"| {size}² | {profile} | {t['field']:.1f} | {t['search']:.1f} | "
-                  f"{t['smoothing']:.1f} | {total:.1f} | {t['expansions']} |", flush=True)
+            lines.append(f"| {size}² | {profile} | {t['field']:.1f} | {t['search']:.1f} | "
+                         f"{t['smoothing']:.1f} | {total:.1f} | {t['expansions']} |")
+            print(lines[-1], flush=True)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(lines) + "\n")
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -38,11 +38,12 @@ class KinematicConfig:
     heading_bins: int
     steering_samples: int
     steer_fraction: float
-    step_length: float
+    step_length: float | None
+    bin_size: float | None
     allow_reverse: bool
     reverse_penalty: float
-    gear_switch_penalty: float
-    min_segment_length: float
+    gear_switch_penalty: float | None
+    min_segment_length: float | None
     steer_penalty: float
     steer_change_penalty: float
     safety_weight: float
@@ -50,10 +51,31 @@ class KinematicConfig:
     goal_position_tolerance: float
     goal_heading_tolerance_deg: float
     heuristic_weight: float
-    analytic_max_length: float
+    analytic_max_length: float | None
     collision_step: float
     def __init__(self) -> None: ...
     def validate(self) -> None: ...
+
+class Goal:
+    pose: tuple[float, float, float]
+    position_tolerance: float | None
+    heading_tolerance_deg: float | None
+    longitudinal_tolerance: float | None
+    lateral_tolerance: float | None
+    approach_length: float
+    approach_direction: int
+    def __init__(self) -> None: ...
+    def validate(self) -> None: ...
+    def approach_start(self) -> tuple[float, float, float]: ...
+
+class KinematicSettings:
+    radius: float
+    step: float
+    bin_size: float
+    min_segment: float
+    gear_penalty: float
+    shot_max_length: float
+    def describe(self) -> str: ...
 
 class PlannerConfig:
     profile: Profile
@@ -100,13 +122,17 @@ class Planner:
     def __init__(self, grid: NDArray[np.bool_] | NDArray[np.uint8], resolution: float,
                  config: PlannerConfig) -> None: ...
     def plan(self, start: tuple[int, int], goal: tuple[int, int]) -> PlanResult: ...
-    def plan_poses(self, start: tuple[float, float, float],
-                   goal: tuple[float, float, float]) -> PlanResult: ...
+    def plan_pose(self, start: tuple[float, float, float], goal: Goal) -> PlanResult: ...
     def footprint_collides(self, poses: NDArray[np.float64]) -> NDArray[np.bool_]: ...
     def footprint_clearance(self, poses: NDArray[np.float64]) -> NDArray[np.float64]: ...
+    def footprint_motion_collides(self, poses: NDArray[np.float64]) -> NDArray[np.bool_]: ...
+    @property
+    def footprint_reach(self) -> float: ...
     @property
     def distance(self) -> NDArray[np.float32]: ...
     @property
     def potential(self) -> NDArray[np.float32]: ...
     @property
     def field_time(self) -> float: ...
+
+def derive_settings(config: PlannerConfig, resolution: float) -> KinematicSettings: ...

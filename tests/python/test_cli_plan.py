@@ -17,7 +17,7 @@ from conftest import REPO
 
 
 def readme_plan_lines() -> list[str]:
-    text = (REPO / "README.md").read_text()
+    text = (REPO / "docs" / "maps.md").read_text()
     return re.findall(r"^bevplan plan \.\./shared/data/ros_maps/.*$", text, flags=re.M)
 
 
