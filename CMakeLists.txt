@@ -19,8 +19,8 @@ option(BEVPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(BEVPLAN_SANITIZE_THREAD "Build with ThreadSanitizer (the paper search's helper thread)" OFF)
 
 if(BEVPLAN_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 if(BEVPLAN_SANITIZE_THREAD)
   add_compile_options(-fsanitize=thread)

@@ -35,16 +35,21 @@ py::array checked_grid(const py::array& grid) {
   return grid;
 }
 
-/// A planner that keeps the numpy array it views alive.
+/// The numpy array as a grid view: its extent in bytes and its row stride, as numpy has them.
+bevplan::GridView view_of(const py::array& grid, double resolution) {
+  const py::array& g = checked_grid(grid);
+  const auto rows = static_cast<std::int64_t>(g.shape(0)), cols = static_cast<std::int64_t>(g.shape(1));
+  const auto stride = static_cast<std::int64_t>(g.strides(0));
+  const auto extent = static_cast<std::size_t>((rows - 1) * stride + cols);
+  return bevplan::GridView(static_cast<const std::uint8_t*>(g.data()), extent, rows, cols,
+                           resolution, stride);
+}
+
+/// A planner over a copy of the numpy array (taken by the C++ planner at construction).
 class PyPlanner {
  public:
   PyPlanner(const py::array& grid, double resolution, const bevplan::PlannerConfig& config)
-      : array_(checked_grid(grid)),
-        planner_(bevplan::GridView(static_cast<const std::uint8_t*>(array_.data()),
-                                   static_cast<int>(array_.shape(0)),
-                                   static_cast<int>(array_.shape(1)), resolution,
-                                   array_.strides(0)),
-                 config) {}
+      : planner_(view_of(grid, resolution), config) {}
 
   bevplan::PlanResult plan(std::array<int, 2> start, std::array<int, 2> goal) const {
     return planner_.plan({start[0], start[1]}, {goal[0], goal[1]});
@@ -95,7 +100,6 @@ class PyPlanner {
   const bevplan::Planner& planner() const { return planner_; }
 
  private:
-  py::array array_;
   bevplan::Planner planner_;
 };
 
@@ -114,6 +118,8 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "bevplan C++ core: safety field and grid searches (private; use the bevplan package)";
   m.attr("__version__") = BEVPLAN_VERSION;
   m.attr("MAX_CELLS") = bevplan::kMaxCells;
+  m.attr("MIN_RESOLUTION") = bevplan::kMinResolution;
+  m.attr("MAX_RESOLUTION") = bevplan::kMaxResolution;
 
   // Exceptions: the base is registered first so that the more specific ones win.
   auto& invalid_input =
@@ -130,6 +136,7 @@ PYBIND11_MODULE(_core, m) {
              "Every reachable state was expanded without reaching the goal.")
       .value("TIMEOUT", bevplan::Status::Timeout,
              "max_expansions or max_planning_time ran out first.")
+      .value("CANCELLED", bevplan::Status::Cancelled, "Planner.cancel() stopped the query.")
       .finalize();
 
   py::native_enum<bevplan::Profile>(m, "Profile", "enum.Enum", "Which search runs.")
@@ -269,6 +276,8 @@ Raises
 ------
 OutOfBoundsError, OccupiedError
 )doc")
+      .def("cancel", [](const PyPlanner& p) { p.planner().cancel(); },
+           "Stop every query of this planner running now; they return CANCELLED.")
       .def("footprint_collides",
            [](const PyPlanner& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) {
              const auto& fp = p.planner().footprint();
@@ -286,6 +295,17 @@ OutOfBoundsError, OccupiedError
            "For each motion between consecutive (x, y, yaw) rows: does the grown footprint collide?")
       .def_property_readonly("footprint_reach",
                              [](const PyPlanner& p) { return p.planner().footprint().reach(); })
+      .def_property_readonly(
+          "grid",
+          [](const py::object& self) {
+            const bevplan::GridView& g = self.cast<const PyPlanner&>().planner().grid();
+            py::array_t<std::uint8_t> view({g.rows(), g.cols()},
+                                           {static_cast<py::ssize_t>(g.row_stride()), py::ssize_t{1}},
+                                           g.data(), self);
+            py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+            return view;
+          },
+          "The planner's copy of the occupancy grid (uint8, read-only), taken at construction.")
       .def_property_readonly(
           "distance",
           [](const py::object& self) {

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
       for (int r = std::max(0, r0 - rad); r < std::min(n, r0 + rad); ++r)
         for (int c = std::max(0, c0 - rad); c < std::min(n, c0 + rad); ++c) cells[static_cast<std::size_t>(r) * n + c] = 1;
     }
-    const bevplan::GridView grid(cells.data(), n, n, 0.1);
+    const bevplan::GridView grid(cells, n, n, 0.1);
     const cv::Mat view(n, n, CV_8U, cells.data());
     cv::Mat free_space;
     cv::compare(view, 0, free_space, cv::CMP_EQ);

@@ -24,18 +24,21 @@ Profile profile_from_string(const std::string& name) {
 
 namespace {
 
+/// The largest weight, penalty or length a setting may take.
+constexpr double kMaxWeight = 1e6;
+
 void require(bool ok, const char* name, double value, const char* rule) {
-  if (!ok)
-    throw InvalidConfig(std::string(name) + " must be " + rule + ", got " + std::to_string(value));
+  if (!ok) throw InvalidConfig(std::string(name) + " must be " + rule + ", got " + shown(value));
 }
 
 }  // namespace
 
 void PlannerConfig::validate() const {
-  require(std::isfinite(alpha) && alpha >= 0.0, "alpha", alpha, "finite and >= 0");
-  require(std::isfinite(eps) && eps > 0.0, "eps", eps, "finite and > 0");
-  require(std::isfinite(steer_weight) && steer_weight >= 0.0, "steer_weight", steer_weight,
-          "finite and >= 0");
+  // Costs are bounded so that no sum of them along a path can overflow the searches' types.
+  require(alpha >= 0.0 && alpha <= kMaxWeight, "alpha", alpha, "in [0, 1e6]");
+  require(eps >= 1e-6 && eps <= kMaxWeight, "eps", eps, "in [1e-6, 1e6]");
+  require(steer_weight >= 0.0 && steer_weight <= kMaxWeight, "steer_weight", steer_weight,
+          "in [0, 1e6]");
   require(std::isfinite(max_steer_diff_deg) && max_steer_diff_deg >= 0.0 &&
               max_steer_diff_deg <= 180.0,
           "max_steer_diff_deg", max_steer_diff_deg, "in [0, 180]");
@@ -76,14 +79,14 @@ void KinematicConfig::validate() const {
                                     {"kinematic.footprint_margin", footprint_margin},
                                     {"kinematic.goal_position_tolerance", goal_position_tolerance},
                                     {"kinematic.goal_heading_tolerance_deg", goal_heading_tolerance_deg}})
-    require(std::isfinite(value) && value >= 0.0, name, value, "finite and >= 0");
+    require(value >= 0.0 && value <= kMaxWeight, name, value, "in [0, 1e6]");
   for (const auto& [name, value] : {std::pair{"kinematic.gear_switch_penalty", gear_switch_penalty},
                                     {"kinematic.min_segment_length", min_segment_length}})
-    if (value) require(std::isfinite(*value) && *value >= 0.0, name, *value, "finite and >= 0 (or unset)");
+    if (value) require(*value >= 0.0 && *value <= kMaxWeight, name, *value, "in [0, 1e6] (or unset)");
   for (const auto& [name, value] : {std::pair{"kinematic.step_length", step_length},
                                     {"kinematic.bin_size", bin_size},
                                     {"kinematic.analytic_max_length", analytic_max_length}})
-    if (value) require(std::isfinite(*value) && *value > 0.0, name, *value, "finite and > 0 m (or unset)");
+    if (value) require(*value > 0.0 && *value <= kMaxWeight, name, *value, "in (0, 1e6] m (or unset)");
   require(reverse_penalty >= 1.0, "kinematic.reverse_penalty", reverse_penalty, ">= 1");
   require(goal_heading_tolerance_deg <= 180.0, "kinematic.goal_heading_tolerance_deg",
           goal_heading_tolerance_deg, "at most 180");

@@ -1,5 +1,7 @@
 #include "bevplan/errors.hpp"
 
+#include <cstdio>
+
 namespace bevplan {
 
 const char* to_string(ErrorCode code) noexcept {
@@ -10,6 +12,12 @@ const char* to_string(ErrorCode code) noexcept {
     case ErrorCode::Occupied: return "Occupied";
   }
   return "Unknown";
+}
+
+std::string shown(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
 }
 
 }  // namespace bevplan

@@ -12,7 +12,7 @@ namespace {
 void require_optional(const std::optional<double>& value, const char* name) {
   if (value && !(std::isfinite(*value) && *value >= 0.0))
     throw InvalidConfig(std::string("goal.") + name + " must be finite and >= 0, got " +
-                        std::to_string(*value));
+                        shown(*value));
 }
 
 }  // namespace
@@ -24,10 +24,10 @@ void Goal::validate() const {
   require_optional(lateral_tolerance, "lateral_tolerance");
   if (heading_tolerance_deg && *heading_tolerance_deg > 180.0)
     throw InvalidConfig("goal.heading_tolerance_deg must be at most 180, got " +
-                        std::to_string(*heading_tolerance_deg));
+                        shown(*heading_tolerance_deg));
   if (!(std::isfinite(approach_length) && approach_length >= 0.0))
     throw InvalidConfig("goal.approach_length must be finite and >= 0 m, got " +
-                        std::to_string(approach_length));
+                        shown(approach_length));
   if (approach_direction != 1 && approach_direction != -1)
     throw InvalidConfig("goal.approach_direction must be +1 (forward) or -1 (reverse), got " +
                         std::to_string(approach_direction));

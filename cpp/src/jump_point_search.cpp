@@ -89,7 +89,7 @@ class JumpScanner {
       if (at_goal_(row, col) || straight(row, col, along_a) || straight(row, col, along_b)) return k;
       if (scanned_ >= next_clock_) {
         next_clock_ = scanned_ + kCellsBetweenClockReads;
-        if (std::chrono::steady_clock::now() >= limits_.deadline) {
+        if (limits_.expired()) {
           timed_out_ = true;
           return 0;
         }

@@ -456,8 +456,8 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
                   " onto the goal is blocked: the footprint collides along it";
     return out;
   }
-  if (!heuristics.to_goal.set_goal(ctx.target.x, ctx.target.y, limits.deadline) ||
-      !heuristics.to_start.set_goal(start.x, start.y, limits.deadline)) {
+  if (!heuristics.to_goal.set_goal(ctx.target.x, ctx.target.y, limits) ||
+      !heuristics.to_start.set_goal(start.x, start.y, limits)) {
     out.status = Status::Timeout;
     out.message = "max_planning_time ran out while building the obstacle heuristic";
     return out;

@@ -43,7 +43,7 @@ ObstacleHeuristic::ObstacleHeuristic(const GridView& grid, const SafetyField& fi
                                 (std::max(0.0, best_clearance[b] + 0.5 * M_SQRT2 * r_ - body_inradius) + eps);
 }
 
-bool ObstacleHeuristic::set_goal(double x, double y, std::chrono::steady_clock::time_point deadline) {
+bool ObstacleHeuristic::set_goal(double x, double y, const SearchLimits& limits) {
   const int gr = std::clamp(static_cast<int>(std::lround(y / r_)) / block_, 0, rows_ - 1);
   const int gc = std::clamp(static_cast<int>(std::lround(x / r_)) / block_, 0, cols_ - 1);
   const int goal = gr * cols_ + gc;
@@ -56,7 +56,7 @@ bool ObstacleHeuristic::set_goal(double x, double y, std::chrono::steady_clock::
   open.push({0.0, goal});
   std::int64_t popped = 0;
   while (!open.empty()) {
-    if ((++popped & 1023) == 0 && std::chrono::steady_clock::now() >= deadline) return false;
+    if ((++popped & 1023) == 0 && limits.expired()) return false;
     const auto [c, b] = open.top();
     open.pop();
     if (c > cost_[b]) continue;

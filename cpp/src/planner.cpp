@@ -20,12 +20,30 @@ std::string describe(const Cell& c) {
   return "(" + std::to_string(c.row) + ", " + std::to_string(c.col) + ")";
 }
 
+std::vector<std::uint8_t> copy_rows(const GridView& grid) {
+  if (grid.data() == nullptr || grid.rows() <= 0 || grid.cols() <= 0)
+    throw InvalidMap("planner needs a non-empty grid view");
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(grid.cell_count()));
+  for (int row = 0; row < grid.rows(); ++row)
+    std::copy_n(grid.data() + static_cast<std::ptrdiff_t>(row) * grid.row_stride(), grid.cols(),
+                cells.begin() + static_cast<std::ptrdiff_t>(row) * grid.cols());
+  return cells;
+}
+
+/// A query stopped by Planner::cancel() stops as if out of time; it is reported as cancelled.
+PlanResult cancelled_or(PlanResult result, const SearchLimits& limits) {
+  if (result.status == Status::Timeout && limits.cancelled()) {
+    result.status = Status::Cancelled;
+    result.message = "cancelled by Planner::cancel()";
+  }
+  return result;
+}
+
 }  // namespace
 
 Planner::Planner(const GridView& grid, const PlannerConfig& config)
-    : grid_(grid), config_(config) {
-  if (grid.data() == nullptr || grid.rows() <= 0 || grid.cols() <= 0)
-    throw InvalidMap("planner needs a non-empty grid view");
+    : cells_(copy_rows(grid)), grid_(cells_, grid.rows(), grid.cols(), grid.resolution()),
+      config_(config) {
   config_.validate();
   const auto t0 = std::chrono::steady_clock::now();
   // Built for every profile: the paper search pays it, and clearance metrics read it.
@@ -59,11 +77,19 @@ const FootprintChecker& Planner::footprint() const {
 SearchLimits Planner::limits_from_now() const {
   SearchLimits limits;
   limits.max_expansions = config_.max_expansions;
-  limits.deadline = std::chrono::steady_clock::now() +
-                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>(config_.max_planning_time));
+  // A budget beyond kUnlimitedTime is no limit: the clock's nanoseconds would overflow.
+  if (config_.max_planning_time < kUnlimitedTime)
+    limits.deadline = std::chrono::steady_clock::now() +
+                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(config_.max_planning_time));
+  limits.cancel = &cancel_epoch_;
+  limits.cancel_epoch = cancel_epoch_.load();
   return limits;
 }
+
+void Planner::cancel() const noexcept { cancel_epoch_.fetch_add(1); }
+
+
 
 Cell Planner::cell_of(const Pose& pose, const char* name) const {
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw))
@@ -101,13 +127,13 @@ PlanResult Planner::plan_pose(const Pose& start, const Goal& goal) const {
                               goal.heading_tolerance_deg.value_or(k.goal_heading_tolerance_deg) *
                                   M_PI / 180.0};
   const auto t0 = std::chrono::steady_clock::now();
+  const SearchLimits limits = limits_from_now();  // waiting for a turn counts too
   KinematicOutcome outcome;
   {
     const std::lock_guard<std::mutex> lock(workspace_mutex_);
-    outcome = kinematic_search(grid_, footprint(), heuristics_, config_, start, resolved,
-                               limits_from_now());
+    outcome = kinematic_search(grid_, footprint(), heuristics_, config_, start, resolved, limits);
   }
-  return finish(std::move(outcome), t0);
+  return cancelled_or(finish(std::move(outcome), t0), limits);
 }
 
 PlanResult Planner::finish(KinematicOutcome&& outcome, std::chrono::steady_clock::time_point t0) const {
@@ -165,7 +191,7 @@ PlanResult Planner::plan(Cell start, Cell goal) const {
                                       jump_workspace_)
                   : paper_search(grid_, field_, config_, start, goal, limits, paper_workspace_);
   }
-  return finish(std::move(outcome), t0);
+  return cancelled_or(finish(std::move(outcome), t0), limits);
 }
 
 PlanResult Planner::finish(SearchOutcome&& outcome, std::chrono::steady_clock::time_point t0) const {

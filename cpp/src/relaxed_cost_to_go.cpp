@@ -1,5 +1,9 @@
 #include "relaxed_cost_to_go.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
 namespace bevplan::detail {
 
 RelaxedCostToGo::RelaxedCostToGo(const GridView& grid, const SafetyField& field,
@@ -16,15 +20,23 @@ RelaxedCostToGo::RelaxedCostToGo(const GridView& grid, const SafetyField& field,
   // The least any straight or diagonal move costs, potential included.
   least_straight_ = straight_ + min_pot;
   least_diagonal_ = diagonal_ + min_pot;
-  // Every goal cell (more than one with a tolerance) starts the backward search at cost 0.
-  const int reach = static_cast<int>(std::ceil(goal_tolerance / r));
-  for (int row = goal.row - reach; row <= goal.row + reach; ++row)
-    for (int col = goal.col - reach; col <= goal.col + reach; ++col) {
-      if (!grid.contains(row, col) || grid.occupied(row, col) || !at_goal(row, col)) continue;
+  // Every goal cell (more than one with a tolerance) starts the backward search at cost 0. A
+  // tolerance wider than the map reaches no further than the map; on a large map this loop is
+  // long enough to need the clock too.
+  const double reach = std::ceil(std::min(goal_tolerance / r, static_cast<double>(grid.rows()) + grid.cols()));
+  const int row_lo = std::max(0, goal.row - static_cast<int>(reach));
+  const int row_hi = std::min(grid.rows() - 1, goal.row + static_cast<int>(reach));
+  const int col_lo = std::max(0, goal.col - static_cast<int>(reach));
+  const int col_hi = std::min(grid.cols() - 1, goal.col + static_cast<int>(reach));
+  for (int row = row_lo; row <= row_hi && !out_of_time_; ++row) {
+    if ((row & 63) == 0 && limits_.expired()) out_of_time_ = true;
+    for (int col = col_lo; col <= col_hi; ++col) {
+      if (grid.occupied(row, col) || !at_goal(row, col)) continue;
       const auto cell = static_cast<std::uint32_t>(row * grid.cols() + col);
       ws_.touch_relaxed(cell).relaxed_g = 0;
       open_.push_key(towards_start(row, col), cell);
     }
+  }
 }
 
 void RelaxedCostToGo::close_through(std::uint32_t cell, Rounds& rounds,

@@ -112,7 +112,7 @@ class RelaxedCostToGo {
       for (int dr = -1; dr <= 1; ++dr) __builtin_prefetch(&ws_[next + dr * grid_.cols() - 1]);
       __builtin_prefetch(dist_ + next);
     }
-    if ((++expanded_ & 1023) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
+    if ((++expanded_ & 1023) == 0 && limits_.expired()) {
       // Out of time: stop refining. The forward search sees the deadline too and stops.
       out_of_time_ = true;
     }

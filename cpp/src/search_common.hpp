@@ -189,7 +189,8 @@ class GoalTest {
     lo = 1;
     hi = 0;
     if (room < 0) return;
-    const int half = static_cast<int>(std::floor(std::sqrt(room)));
+    // No map is wider than kMaxCells: a wider span is the whole line.
+    const int half = static_cast<int>(std::floor(std::min(std::sqrt(room), double{kMaxCells})));
     const int centre = horizontal ? goal_.col : goal_.row;
     lo = centre - half;
     hi = centre + half;
@@ -254,7 +255,7 @@ class LimitCheck {
       reason = "max_expansions (" + std::to_string(limits_.max_expansions) + ") reached";
       return true;
     }
-    if ((expansions_ & clock_mask_) == 0 && std::chrono::steady_clock::now() >= limits_.deadline) {
+    if ((expansions_ & clock_mask_) == 0 && limits_.expired()) {
       reason = "max_planning_time reached after " + std::to_string(expansions_) + " expansions";
       return true;
     }

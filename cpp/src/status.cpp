@@ -7,6 +7,7 @@ const char* to_string(Status status) noexcept {
     case Status::Success: return "Success";
     case Status::NoPath: return "NoPath";
     case Status::Timeout: return "Timeout";
+    case Status::Cancelled: return "Cancelled";
   }
   return "Unknown";
 }

@@ -18,7 +18,7 @@ int main() {
       const bool rock = x > 35.0 && x < 45.0 && y < 26.0;
       cells[row * cols + col] = (off_road || rock) ? 1 : 0;
     }
-  const bevplan::GridView grid(cells.data(), rows, cols, r);  // borrows the buffer
+  const bevplan::GridView grid(cells, rows, cols, r);  // borrows the buffer
 
   bevplan::PlannerConfig config;
   config.profile = bevplan::Profile::Kinematic;  // the default truck: 10.5 m x 6.5 m, R ~ 10.3 m

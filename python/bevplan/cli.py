@@ -6,9 +6,10 @@ import argparse
 import dataclasses
 import json
 import math
+import os
 import sys
 from pathlib import Path
-from typing import Sequence
+from typing import NoReturn, Sequence
 
 from . import report, scenarios
 from ._core import InvalidInputError
@@ -16,9 +17,56 @@ from .config import PROFILES, PlannerConfig
 from .goal import Goal
 
 EXIT_OK, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
+TRAJECTORY_SUFFIXES = (".csv", ".json")
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+
+
+class OutputError(InvalidInputError):
+    """An output path that cannot be written: the message names it."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, with a usage error said in one line (and exit status 2)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} -h)\n")
+
+
+def _writable(path: str | None, suffixes: tuple[str, ...], what: str) -> None:
+    """Refuse an output path that is a folder, has an unknown suffix or sits in a folder that
+    cannot be made, before any work is done."""
+    if path is None:
+        return
+    target = Path(path)
+    if target.is_dir():
+        raise OutputError(f"{what} {path} is a folder")
+    if target.suffix.lower() not in suffixes:
+        raise OutputError(f"{what} {path}: the suffix must be one of {', '.join(suffixes)}")
+    _writable_folder(str(target.parent), what)
+
+
+def _writable_folder(folder: str, what: str) -> None:
+    target = Path(folder)
+    try:
+        target.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"{what}: cannot make the folder {folder}: {exc.strerror}") from None
+    if not target.is_dir() or not os.access(target, os.W_OK):
+        raise OutputError(f"{what}: the folder {folder} is not writable")
+
+
+def _nonnegative(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
+    return value
 
 
 def _pocket_demo(out: Path) -> int:
+    _writable_folder(str(out), "--out")
     from .plotting import manoeuvre_figure
     from .planner import Planner
 
@@ -49,6 +97,7 @@ def _demo(args: argparse.Namespace) -> int:
 
     if args.scenario == "pocket":
         return _pocket_demo(Path(args.out))
+    _writable_folder(args.out, "--out")
     scenario = report.scenario_by_name(args.scenario)
     plans = report.run_profiles(scenario)
     rows = [report.row(name, plan) for name, plan in plans.items()]
@@ -80,6 +129,8 @@ def _plan(args: argparse.Namespace) -> int:
     from . import maps
     from .export import summary, write_trajectory
 
+    _writable(args.out, TRAJECTORY_SUFFIXES, "--out")
+    _writable(args.plot, FIGURE_SUFFIXES, "--plot")
     config = PlannerConfig.from_toml(args.config) if args.config else PlannerConfig()
     start, goal = args.start, args.goal
     if Path(args.map).suffix.lower() == ".csv":
@@ -117,6 +168,7 @@ def _plan(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from .experiment import run_experiment
 
+    _writable_folder(args.out, "--out")
     result = run_experiment(n=args.n, size=args.size, seed=args.seed, out=Path(args.out),
                             progress=not args.quiet, drivable=args.drivable)
     print(result.markdown)
@@ -133,8 +185,8 @@ def _pose(text: str) -> float:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="bevplan", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = Parser(prog="bevplan", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     demo = sub.add_parser("demo", help="compare every profile on a built-in scenario")
     demo.add_argument("--scenario", choices=[*sorted(scenarios.TYPICAL), "haul", "pocket"],
@@ -168,10 +220,10 @@ def build_parser() -> argparse.ArgumentParser:
     plan.set_defaults(run=_plan)
 
     bench = sub.add_parser("bench", help="reproduce the paper's experiment (Table 2, Figs. 2-3)")
-    bench.add_argument("--n", type=int, default=20, help="seeded scenarios besides a, b, c")
+    bench.add_argument("--n", type=_nonnegative, default=20, help="seeded scenarios besides a, b, c")
     bench.add_argument("--size", type=int, default=400, help="map size in cells")
     bench.add_argument("--seed", type=int, default=0, help="first seed")
-    bench.add_argument("--drivable", type=int, default=5,
+    bench.add_argument("--drivable", type=_nonnegative, default=5,
                        help="seeded drivable 100 m scenarios besides 'haul'")
     bench.add_argument("--out", default="out/bench", help="folder for tables and figures")
     bench.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -190,6 +242,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.run(args))
     except InvalidInputError as exc:
         print(f"bevplan: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as exc:  # an output that failed half-way (disk full, a folder gone)
+        print(f"bevplan: error: cannot write {exc.filename or 'the output'}: {exc.strerror}",
+              file=sys.stderr)
         return EXIT_BAD_INPUT
 
 

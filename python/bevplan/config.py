@@ -18,6 +18,11 @@ else:  # pragma: no cover - exercised only on Python 3.10
     import tomli as tomllib
 
 PROFILES = ("astar", "paper", "kinematic")
+#: Metres per cell the planner accepts (the C++ GridView's rule).
+MIN_RESOLUTION, MAX_RESOLUTION = _core.MIN_RESOLUTION, _core.MAX_RESOLUTION
+#: Metres between trajectory samples, and the largest smoothing factor (square metres).
+MIN_SAMPLE_SPACING, MAX_SAMPLE_SPACING = 1e-3, 10.0
+MAX_SMOOTHING = 1e6
 _CORE_PROFILE = {"astar": _core.Profile.ASTAR, "paper": _core.Profile.PAPER,
                  "kinematic": _core.Profile.KINEMATIC}
 
@@ -31,12 +36,12 @@ def _check_numbers(obj: Any, prefix: str = "") -> None:
             continue
         if field.type == "int":
             if isinstance(value, bool) or not isinstance(value, Integral):
-                raise InvalidConfigError(f"{name} must be an integer, got {value!r}")
+                raise InvalidConfigError(f"{name} must be an integer, got {_shown(value)}")
         elif field.type in ("float", "float | None"):
             if isinstance(value, bool) or not isinstance(value, Real):
-                raise InvalidConfigError(f"{name} must be a number, got {value!r}")
+                raise InvalidConfigError(f"{name} must be a number, got {_shown(value)}")
         elif field.type == "bool" and not isinstance(value, bool):
-            raise InvalidConfigError(f"{name} must be true or false, got {value!r}")
+            raise InvalidConfigError(f"{name} must be true or false, got {_shown(value)}")
 
 
 def _set(core: Any, name: str, value: Any, prefix: str = "") -> None:
@@ -44,8 +49,21 @@ def _set(core: Any, name: str, value: Any, prefix: str = "") -> None:
     would raise a bare TypeError)."""
     try:
         setattr(core, name, value)
-    except TypeError:
-        raise InvalidConfigError(f"{prefix}{name} is out of range, got {value!r}") from None
+    except (TypeError, OverflowError):
+        raise InvalidConfigError(f"{prefix}{name} is out of range, got {_shown(value)}") from None
+
+
+def _shown(value: object, limit: int = 60) -> str:
+    """A value for a message, never longer than ``limit`` characters (a 400-digit integer)."""
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def _float(name: str, value: Any) -> float:
+    try:
+        return float(value)
+    except OverflowError:
+        raise InvalidConfigError(f"{name} is out of range, got {_shown(value)}") from None
 
 
 def _copy_fields(source: Any, core: Any, prefix: str) -> Any:
@@ -184,16 +202,12 @@ class PlannerConfig:
             raise InvalidConfigError(f"vehicle must be a VehicleConfig, got {self.vehicle!r}")
         if not isinstance(self.kinematic, KinematicConfig):
             raise InvalidConfigError(f"kinematic must be a KinematicConfig, got {self.kinematic!r}")
-        if not (math.isfinite(self.resolution) and self.resolution > 0):
-            raise InvalidConfigError(
-                f"resolution must be a positive finite number of metres, got {self.resolution}"
-            )
-        if not (math.isfinite(self.smoothing) and self.smoothing >= 0):
-            raise InvalidConfigError(f"smoothing must be finite and >= 0, got {self.smoothing}")
-        if not (math.isfinite(self.sample_spacing) and self.sample_spacing > 0):
-            raise InvalidConfigError(
-                f"sample_spacing must be a positive finite number of metres, got {self.sample_spacing}"
-            )
+        for name, low, high in (("resolution", MIN_RESOLUTION, MAX_RESOLUTION),
+                                ("smoothing", 0.0, MAX_SMOOTHING),
+                                ("sample_spacing", MIN_SAMPLE_SPACING, MAX_SAMPLE_SPACING)):
+            value = _float(name, getattr(self, name))
+            if not (math.isfinite(value) and low <= value <= high and (name == "smoothing" or value > 0)):
+                raise InvalidConfigError(f"{name} must be in [{low:g}, {high:g}], got {_shown(value)}")
         self.to_core().validate()  # the C++ rules for the search parameters, in one place
 
     def to_core(self) -> _core.PlannerConfig:
@@ -202,7 +216,7 @@ class PlannerConfig:
         core.profile = _CORE_PROFILE[self.profile]
         for name in ("alpha", "eps", "steer_weight", "max_steer_diff_deg", "goal_tolerance",
                      "max_planning_time"):
-            _set(core, name, float(getattr(self, name)))
+            _set(core, name, _float(name, getattr(self, name)))
         for name in ("max_expansions", "search_threads"):
             _set(core, name, int(getattr(self, name)))
         core.vehicle = self.vehicle.to_core()

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from scipy.interpolate import splev
 
 from .smoothing import fit_bspline
-from .trajectory import Trajectory, arc_length
+from .trajectory import Trajectory, arc_length, sample_count
 
 #: Largest gap between checked samples (m), as the footprint definition requires.
 CHECK_SPACING = 0.1
@@ -143,7 +143,7 @@ def _smooth_segment(x: NDArray[np.float64], y: NDArray[np.float64], direction: i
     weights[[0, 1, -2, -1]] = END_WEIGHT
     tck = fit_bspline([x, y], weights, smoothing, 3)
     length = float(arc_length(x, y)[-1])
-    u = np.linspace(0.0, 1.0, max(4, math.ceil(length / SAMPLE_SPACING) + 1))
+    u = np.linspace(0.0, 1.0, sample_count(length, SAMPLE_SPACING, minimum=4))
     px, py = (np.asarray(v) for v in splev(u, tck))
     dx, dy = (np.asarray(v) for v in splev(u, tck, der=1))
     ddx, ddy = (np.asarray(v) for v in splev(u, tck, der=2))

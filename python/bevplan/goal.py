@@ -53,8 +53,8 @@ class Goal:
         for name in ("position_tolerance", "heading_tolerance_deg", "longitudinal_tolerance",
                      "lateral_tolerance"):
             value = getattr(self, name)
-            setattr(core, name, None if value is None else float(value))
-        core.approach_length = float(self.approach_length)
+            setattr(core, name, None if value is None else _float(name, value))
+        core.approach_length = _float("approach_length", self.approach_length)
         core.approach_direction = int(self.approach_direction)
         return core
 
@@ -65,14 +65,21 @@ class Goal:
         return float(x), float(y), float(yaw)
 
 
+def _float(name: str, value: float) -> float:
+    try:
+        return float(value)
+    except OverflowError:
+        raise InvalidConfigError(f"goal.{name} is out of range, got {repr(value)[:40]}") from None
+
+
 def as_pose(value: Sequence[float], name: str) -> tuple[float, float, float]:
     """An (x, y, yaw) triple of finite numbers."""
     try:
         x, y, yaw = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be an (x, y, yaw) pose, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidInputError(f"{name} must be an (x, y, yaw) pose, got {value!r:.60}") from None
     if not all(math.isfinite(v) for v in (x, y, yaw)):
-        raise InvalidInputError(f"{name} pose must be finite, got {value!r}")
+        raise InvalidInputError(f"{name} pose must be finite, got {value!r:.60}")
     return x, y, yaw
 
 

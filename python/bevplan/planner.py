@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import signal
+import threading
 import time
-from typing import Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -57,8 +59,8 @@ class Plan:
 
 
 def as_grid(grid: ArrayLike) -> NDArray[np.uint8]:
-    """The occupancy grid as the core wants it: 2-D, bool or uint8, rows contiguous. A grid
-    already in that layout is used as it is; a strided one is copied once."""
+    """The occupancy grid as the core wants it: 2-D, bool or uint8, each row contiguous (a grid
+    whose columns are strided is made contiguous first)."""
     array = np.asarray(grid)
     if array.ndim != 2:
         raise InvalidMapError(f"grid must be a 2-D array, got {array.ndim} dimensions")
@@ -90,13 +92,26 @@ def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[i
     return cell[0], cell[1]
 
 
+def as_poses(poses: ArrayLike) -> NDArray[np.float64]:
+    """Poses as an N x 3 float array of (x, y, yaw); one pose may be given flat."""
+    try:
+        array = np.asarray(poses, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidInputError("poses must be numbers: an N x 3 array of (x, y, yaw)") from None
+    if array.ndim == 1 and array.size == 3:
+        array = array.reshape(1, 3)
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise InvalidInputError(f"poses must be an N x 3 array of (x, y, yaw), got shape {array.shape}")
+    return np.ascontiguousarray(array)
+
+
 class Planner:
     """A map with its safety field, answering many queries (the field is built once).
 
     Parameters
     ----------
-    grid : 2-D bool or uint8 array, nonzero = obstacle; viewed without copying when rows are
-        contiguous, and kept alive by the planner.
+    grid : 2-D bool or uint8 array, nonzero = obstacle. The planner copies it: later changes to
+        the caller's array do not reach it (make a new planner for a new map).
     config : PlannerConfig, or None for the defaults.
     """
 
@@ -104,9 +119,16 @@ class Planner:
         self.config = config if config is not None else PlannerConfig()
         if not isinstance(self.config, PlannerConfig):
             raise InvalidInputError(f"config must be a PlannerConfig, got {type(config).__name__}")
-        self.grid = as_grid(grid)
-        self._occupancy = self.grid.view(np.uint8)
-        self._core = _core.Planner(self.grid, self.config.resolution, self.config.to_core())
+        self._core = _core.Planner(as_grid(grid), self.config.resolution, self.config.to_core())
+        # The planner's own copy, taken at construction: every part of every query (the search,
+        # the start and goal checks, smoothing, metrics) sees this map, whatever happens to the
+        # caller's array afterwards.
+        self._occupancy = self._core.grid
+
+    @property
+    def grid(self) -> NDArray[np.bool_]:
+        """The occupancy grid as the planner copied it at construction (read-only)."""
+        return self._occupancy.view(np.bool_)
 
     @property
     def distance(self) -> NDArray[np.float32]:
@@ -125,23 +147,22 @@ class Planner:
     def footprint_collides(self, poses: ArrayLike) -> NDArray[np.bool_]:
         """For each grid-frame (x, y, yaw): does the vehicle body, grown by the footprint margin,
         cover an obstacle cell centre or leave the map?"""
-        return self._core.footprint_collides(np.asarray(poses, dtype=np.float64).reshape(-1, 3))
+        return self._core.footprint_collides(as_poses(poses))
 
     def footprint_clearance(self, poses: ArrayLike) -> NDArray[np.float64]:
         """For each grid-frame (x, y, yaw): the exact distance (m) from the body grown by the
         footprint margin to the nearest obstacle cell centre (0 when it collides)."""
-        return self._core.footprint_clearance(np.asarray(poses, dtype=np.float64).reshape(-1, 3))
+        return self._core.footprint_clearance(as_poses(poses))
 
     def footprint_motion_collides(self, poses: ArrayLike) -> NDArray[np.bool_]:
         """For each motion between consecutive grid-frame poses (x, y and yaw interpolated
         linearly, the shorter way round): does the grown body cover an obstacle cell centre or
         leave the map at any pose of it? N poses give N - 1 answers."""
-        return self._core.footprint_motion_collides(
-            np.asarray(poses, dtype=np.float64).reshape(-1, 3))
+        return self._core.footprint_motion_collides(as_poses(poses))
 
     def trajectory_collides(self, poses: ArrayLike) -> NDArray[np.bool_]:
         """For each grid-frame pose: does it, or the motion on to the next pose, collide?"""
-        poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+        poses = as_poses(poses)
         hits = self.footprint_collides(poses)
         if len(poses) > 1:
             hits[:-1] |= self.footprint_motion_collides(poses)
@@ -153,18 +174,61 @@ class Planner:
         setting derived from the vehicle."""
         return _core.derive_settings(self.config.to_core(), self.config.resolution)
 
+    def cancel(self) -> None:
+        """Stop every query of this planner running now (from any thread): each returns
+        ``Status.CANCELLED``."""
+        self._core.cancel()
+
+    def _interruptible(self, call: Callable[..., Any], *args: Any) -> Any:
+        """``call(*args)`` (a planning call, which releases the GIL). On the main thread it runs
+        on a helper thread so that Ctrl-C reaches Python: the query is cancelled and
+        KeyboardInterrupt raised within a few tens of milliseconds."""
+        if (threading.current_thread() is not threading.main_thread()
+                or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+            return call(*args)
+        box: dict[str, Any] = {}
+        done = threading.Event()
+
+        def run() -> None:
+            try:
+                box["result"] = call(*args)
+            except BaseException as exc:  # handed to the caller below
+                box["error"] = exc
+            finally:
+                done.set()
+
+        threading.Thread(target=run, name="bevplan-plan", daemon=True).start()
+        try:
+            while not done.wait(0.05):
+                pass
+        except KeyboardInterrupt:
+            # The query must end before this thread goes on: a planning thread still running
+            # when the interpreter exits would be stopped inside the C++ core. An event, not
+            # Thread.join, is waited on: an interrupted join may return early.
+            while not done.is_set():
+                self._core.cancel()
+                try:
+                    done.wait(0.05)
+                except KeyboardInterrupt:
+                    continue
+            raise
+        if "error" in box:
+            raise box["error"]
+        return box["result"]
+
     def plan(self, start: Sequence[float], goal: Sequence[float]) -> Plan:
         """Plan from ``start`` to ``goal``: (row, col) cells for ``astar`` and ``paper``;
         (row, col, yaw) for ``kinematic`` (the cell centre, yaw in radians in the grid frame)."""
         if self.config.profile != "kinematic":
             t0 = time.perf_counter()
-            raw = self._core.plan(as_cell(start, "start"), as_cell(goal, "goal"))
+            raw = self._interruptible(self._core.plan, as_cell(start, "start"), as_cell(goal, "goal"))
             return self._finish(raw, t0)
         r = self.config.resolution
         poses = []
         for value, name in ((start, "start"), (goal, "goal")):
-            if len(value) != 3:
-                raise InvalidInputError(f"the kinematic profile needs {name} as (row, col, yaw)")
+            if not isinstance(value, Sequence) and not isinstance(value, np.ndarray) or len(value) != 3:
+                raise InvalidInputError(f"the kinematic profile needs {name} as (row, col, yaw), "
+                                        f"got {value!r:.60}")
             row, col, yaw = value
             cell = as_cell((row, col), name)
             poses.append((cell[1] * r, cell[0] * r, as_pose((0, 0, yaw), name)[2]))
@@ -177,71 +241,97 @@ class Planner:
         containing the positions."""
         t0 = time.perf_counter()
         start_pose, goal_spec = as_pose(start, "start"), as_goal(goal)
-        raw = self._core.plan_pose(start_pose, goal_spec.to_core())
+        raw = self._interruptible(self._core.plan_pose, start_pose, goal_spec.to_core())
         return self._finish(raw, t0, start_pose, goal_spec)
 
     def _finish(self, raw: _core.PlanResult, t0: float,
                 start: tuple[float, float, float] | None = None,
                 goal: Goal | None = None) -> Plan:
-        """Smooth (and for ``kinematic`` verify) the raw result, then measure it."""
-        config = self.config
+        """The raw result smoothed (for ``kinematic``: verified too) and measured, all within
+        the query's budget: a stage that starts after it ran out ends the query as TIMEOUT."""
+        deadline = t0 + self.config.max_planning_time
         timings = {"field": raw.field_time, "search": raw.search_time, "smoothing": 0.0}
-        status, message = raw.status, raw.message
-        trajectory: Trajectory | None = None
-        factor: float | None = None
-        source = "none"
-        attempts: tuple[str, ...] = ()
         poses = np.asarray(raw.poses, dtype=np.float64).reshape(-1, 3)
-        if status is Status.SUCCESS:
+        finished = _Finished(raw.status, raw.message)
+        if raw.status is Status.SUCCESS:
             t1 = time.perf_counter()
-            if config.profile == "kinematic":
+            if time.perf_counter() > deadline:
+                finished = _Finished(Status.TIMEOUT, "max_planning_time ran out before smoothing")
+            elif self.config.profile == "kinematic":
                 assert start is not None and goal is not None
-                raw_traj = Trajectory(
-                    x=poses[:, 0].copy(), y=poses[:, 1].copy(), yaw=poses[:, 2].copy(),
-                    curvature=np.asarray(raw.curvatures, dtype=np.float64),
-                    s=arc_length(poses[:, 0], poses[:, 1]),
-                    direction=np.asarray(raw.directions, dtype=np.int8))
-                k = config.kinematic
-                tolerance = (k.goal_position_tolerance if goal.position_tolerance is None
-                             else goal.position_tolerance)
-                heading = (k.goal_heading_tolerance_deg if goal.heading_tolerance_deg is None
-                           else goal.heading_tolerance_deg)
-                result = make_drivable(
-                    raw_traj, config.smoothing, self.trajectory_collides,
-                    config.vehicle.max_curvature,
-                    Endpoints(start, goal.pose, tolerance, math.radians(heading),
-                              goal.approach_length, goal.approach_direction),
-                    deadline=t0 + config.max_planning_time)
-                trajectory, factor, source = result.trajectory, result.smoothing_factor, result.source
-                attempts = tuple(result.attempts)
-                if result.timed_out:
-                    status = Status.TIMEOUT
-                    message = "max_planning_time ran out while verifying the smoothed trajectory"
-                elif trajectory is None:  # pragma: no cover - guarded in make_drivable
-                    status, message = Status.NO_PATH, "; ".join(attempts)
+                finished = self._drivable(raw, poses, start, goal, deadline)
             else:
-                trajectory, factor = smooth_in_free_space(
-                    raw.points, self._occupancy, config.resolution, config.smoothing,
-                    config.sample_spacing)
-                source = "smoothed" if factor is not None else "raw"
+                finished = self._smoothed(raw)
             timings["smoothing"] = time.perf_counter() - t1
         metrics: PathMetrics | None = None
-        if status is Status.SUCCESS and trajectory is not None:
-            kinematic = config.profile == "kinematic"
-            metrics = evaluate(raw.cells, raw.points, trajectory, self.distance,
-                               config.resolution, self.footprint_clearance,
-                               self.trajectory_collides, config.vehicle.max_curvature,
-                               poses=poses if kinematic else None,
-                               curvatures=np.asarray(raw.curvatures) if kinematic else None)
-        else:
-            trajectory = None
+        if finished.status is Status.SUCCESS and time.perf_counter() > deadline:
+            finished = _Finished(Status.TIMEOUT, "max_planning_time ran out while smoothing")
+        if finished.status is Status.SUCCESS and finished.trajectory is not None:
+            metrics = self._measure(raw, poses, finished.trajectory)
         timings["total"] = time.perf_counter() - t0 + raw.field_time
-        return Plan(status=status, message=message, profile=config.profile,
+        ok = finished.status is Status.SUCCESS
+        return Plan(status=finished.status, message=finished.message, profile=self.config.profile,
                     cells=np.asarray(raw.cells, dtype=np.int32).reshape(-1, 2),
                     points=np.asarray(raw.points, dtype=np.float64).reshape(-1, 2),
                     cost=float(raw.cost), expansions=int(raw.expansions), timings=timings,
-                    trajectory=trajectory, smoothing_factor=factor, metrics=metrics,
-                    poses=poses, trajectory_source=source, smoothing_attempts=attempts)
+                    trajectory=finished.trajectory if ok else None,
+                    smoothing_factor=finished.factor, metrics=metrics, poses=poses,
+                    trajectory_source=finished.source if ok else "none",
+                    smoothing_attempts=finished.attempts)
+
+    def _drivable(self, raw: _core.PlanResult, poses: NDArray[np.float64],
+                  start: tuple[float, float, float], goal: Goal, deadline: float) -> "_Finished":
+        """The kinematic path smoothed as far as verification allows (else the raw path)."""
+        config = self.config
+        raw_traj = Trajectory(
+            x=poses[:, 0].copy(), y=poses[:, 1].copy(), yaw=poses[:, 2].copy(),
+            curvature=np.asarray(raw.curvatures, dtype=np.float64),
+            s=arc_length(poses[:, 0], poses[:, 1]),
+            direction=np.asarray(raw.directions, dtype=np.int8))
+        k = config.kinematic
+        tolerance = k.goal_position_tolerance if goal.position_tolerance is None else goal.position_tolerance
+        heading = k.goal_heading_tolerance_deg if goal.heading_tolerance_deg is None else goal.heading_tolerance_deg
+        result = make_drivable(raw_traj, config.smoothing, self.trajectory_collides,
+                               config.vehicle.max_curvature,
+                               Endpoints(start, goal.pose, tolerance, math.radians(heading),
+                                         goal.approach_length, goal.approach_direction),
+                               deadline=deadline)
+        attempts = tuple(result.attempts)
+        if result.timed_out:
+            return _Finished(Status.TIMEOUT, "max_planning_time ran out while verifying the "
+                                             "smoothed trajectory", attempts=attempts)
+        if result.trajectory is None:  # pragma: no cover - the raw path is feasible by construction
+            return _Finished(Status.NO_PATH, "; ".join(attempts), attempts=attempts)
+        return _Finished(Status.SUCCESS, "", result.trajectory, result.smoothing_factor,
+                         result.source, attempts)
+
+    def _smoothed(self, raw: _core.PlanResult) -> "_Finished":
+        """The grid path as a B-spline kept in free space (else the path itself, resampled)."""
+        config = self.config
+        trajectory, factor = smooth_in_free_space(raw.points, self._occupancy, config.resolution,
+                                                  config.smoothing, config.sample_spacing)
+        return _Finished(Status.SUCCESS, "", trajectory, factor,
+                         "smoothed" if factor is not None else "raw")
+
+    def _measure(self, raw: _core.PlanResult, poses: NDArray[np.float64],
+                 trajectory: Trajectory) -> PathMetrics:
+        kinematic = self.config.profile == "kinematic"
+        return evaluate(raw.cells, raw.points, trajectory, self.distance, self.config.resolution,
+                        self.footprint_clearance, self.trajectory_collides,
+                        self.config.vehicle.max_curvature, poses=poses if kinematic else None,
+                        curvatures=np.asarray(raw.curvatures) if kinematic else None)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Finished:
+    """What the stages after the search made of a result."""
+
+    status: Status
+    message: str
+    trajectory: Trajectory | None = None
+    factor: float | None = None
+    source: str = "none"
+    attempts: tuple[str, ...] = ()
 
 
 def plan(grid: ArrayLike, start: Sequence[float], goal: Sequence[float],

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import splev, splprep
 
-from .trajectory import Trajectory, arc_length
+from .trajectory import Trajectory, arc_length, sample_count
 
 #: Each retry divides the smoothing factor by this, before the last try at interpolation (s = 0).
 SHRINK = 4.0
@@ -16,6 +16,9 @@ SHRINK = 4.0
 RETRIES = 5
 #: Weight of the first and last point in the fit, relative to 1 for the others.
 END_WEIGHT = 1000.0
+#: Longer paths are not fitted (splprep's time grows faster than the number of points): they
+#: are returned resampled, as the path itself.
+MAX_SPLINE_POINTS = 50_000
 
 
 def distinct_points(points: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -54,7 +57,7 @@ def bspline(points: NDArray[np.float64], smoothing: float, spacing: float) -> Tr
     weights[[0, -1]] = END_WEIGHT
     tck = fit_bspline([pts[:, 0], pts[:, 1]], weights, smoothing, degree)
     length = float(arc_length(pts[:, 0], pts[:, 1])[-1])
-    u = np.linspace(0.0, 1.0, max(2, math.ceil(length / spacing) + 1))
+    u = np.linspace(0.0, 1.0, sample_count(length, spacing))
     x, y = (np.asarray(v) for v in splev(u, tck))
     dx, dy = (np.asarray(v) for v in splev(u, tck, der=1))
     if degree >= 2:
@@ -68,7 +71,7 @@ def polyline(points: NDArray[np.float64], spacing: float) -> Trajectory:
     """The discrete path itself, resampled: feasible whenever the path is."""
     pts = distinct_points(points)
     s_nodes = arc_length(pts[:, 0], pts[:, 1])
-    n = max(2, math.ceil(s_nodes[-1] / spacing) + 1) if len(pts) > 1 else 1
+    n = sample_count(float(s_nodes[-1]), spacing) if len(pts) > 1 else 1
     s = np.linspace(0.0, s_nodes[-1], n)
     x = np.interp(s, s_nodes, pts[:, 0])
     y = np.interp(s, s_nodes, pts[:, 1])
@@ -103,6 +106,8 @@ def smooth_in_free_space(points: NDArray[np.float64], occupancy: NDArray[np.uint
     discrete path was returned instead.
     """
     factors = [smoothing / SHRINK**i for i in range(RETRIES + 1)] if smoothing > 0 else []
+    if len(distinct_points(points)) > MAX_SPLINE_POINTS:
+        return polyline(points, spacing), None
     for factor in [*factors, 0.0]:
         traj = bspline(points, factor, spacing)
         if samples_free(traj, occupancy, resolution):

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 from numpy.typing import NDArray
+
+from ._core import InvalidConfigError
 
 FloatArray = NDArray[np.float64]
 
@@ -64,6 +67,21 @@ class Trajectory:
         with np.errstate(invalid="ignore", divide="ignore"):
             curvature = np.where(speed_sq > 0, (dx * ddy - dy * ddx) / speed_sq**1.5, 0.0)
         return cls(x=x, y=y, yaw=np.arctan2(dy, dx), curvature=curvature, s=arc_length(x, y))
+
+
+#: Samples a trajectory may have: a bound on the memory a configuration can ask for.
+MAX_SAMPLES = 10_000_000
+
+
+def sample_count(length: float, spacing: float, minimum: int = 2) -> int:
+    """Samples laid every ``spacing`` metres along ``length`` metres, both ends included; a
+    typed error when that is more than MAX_SAMPLES."""
+    count = max(minimum, math.ceil(length / spacing) + 1)
+    if count > MAX_SAMPLES:
+        raise InvalidConfigError(
+            f"sample_spacing {spacing:g} m would give {count} samples along this {length:.0f} m "
+            f"path (at most {MAX_SAMPLES}); use a larger sample_spacing")
+    return count
 
 
 def arc_length(x: FloatArray, y: FloatArray) -> FloatArray:

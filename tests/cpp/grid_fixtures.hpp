@@ -20,7 +20,7 @@ struct TextMap {
     for (const auto& line : lines)
       for (char ch : line) cells.push_back(ch == '#' ? 1 : 0);
   }
-  GridView view(double resolution = 0.1) const { return GridView(cells.data(), rows, cols, resolution); }
+  GridView view(double resolution = 0.1) const { return GridView(cells, rows, cols, resolution); }
 };
 
 /// Every cell free, every step one of the 8 moves, and no diagonal step cutting a corner.

@@ -54,7 +54,7 @@ TEST(Footprint, MatchesBruteForceOnRandomPoses) {
   std::bernoulli_distribution rock(0.0015);
   for (auto& c : cells) c = rock(rng) ? 1 : 0;
   for (int col = 40; col < 70; ++col) cells[60 * cols + col] = 1;  // a wall too
-  const GridView grid(cells.data(), rows, cols, 0.1);
+  const GridView grid(cells, rows, cols, 0.1);
   const SafetyField field(grid, 1.0, 1.0);
   VehicleConfig v;
   v.length = 3.0;
@@ -79,7 +79,7 @@ TEST(Footprint, AxisAlignedEdgesAreInclusive) {
   // One obstacle exactly on the grown boundary collides; a cell further out does not.
   std::vector<std::uint8_t> cells(100 * 100, 0);
   cells[50 * 100 + 80] = 1;  // obstacle centre at x = 8.0, y = 5.0
-  const GridView grid(cells.data(), 100, 100, 0.1);
+  const GridView grid(cells, 100, 100, 0.1);
   const SafetyField field(grid, 1.0, 1.0);
   const VehicleConfig v = small_vehicle();
   const FootprintChecker checker(grid, field, v, 0.1);
@@ -90,7 +90,7 @@ TEST(Footprint, AxisAlignedEdgesAreInclusive) {
 
 TEST(Footprint, LeavingTheMapCollides) {
   std::vector<std::uint8_t> cells(100 * 100, 0);
-  const GridView grid(cells.data(), 100, 100, 0.1);
+  const GridView grid(cells, 100, 100, 0.1);
   const SafetyField field(grid, 1.0, 1.0);
   const VehicleConfig v = small_vehicle();
   const FootprintChecker checker(grid, field, v, 0.1);
@@ -102,7 +102,7 @@ TEST(Footprint, LeavingTheMapCollides) {
 TEST(Footprint, ClearanceIsTheExactDistanceToTheGrownBody) {
   std::vector<std::uint8_t> cells(100 * 100, 0);
   cells[70 * 100 + 60] = 1;  // obstacle at x = 6.0, y = 7.0
-  const GridView grid(cells.data(), 100, 100, 0.1);
+  const GridView grid(cells, 100, 100, 0.1);
   const SafetyField field(grid, 1.0, 1.0);
   const VehicleConfig v = small_vehicle();
   const FootprintChecker checker(grid, field, v, 0.1);
@@ -148,7 +148,7 @@ struct RockField {
     for (auto& cell : cells) cell = rock(rng) ? 1 : 0;
     for (int col = 30; col < 60; ++col) cells[45 * kCols + col] = 1;  // a wall
   }
-  GridView view() const { return GridView(cells.data(), kRows, kCols, 0.1); }
+  GridView view() const { return GridView(cells, kRows, kCols, 0.1); }
 };
 
 VehicleConfig car() {
@@ -222,7 +222,7 @@ TEST(Footprint, MotionChecksCatchWhatDenseSamplingFinds) {
 
 TEST(Footprint, FarAndNonFinitePosesCollideWithoutReadingTheMap) {
   std::vector<std::uint8_t> cells(50 * 50, 0);
-  const GridView grid(cells.data(), 50, 50, 0.1);
+  const GridView grid(cells, 50, 50, 0.1);
   const SafetyField field(grid, 1.0, 1.0);
   const FootprintChecker checker(grid, field, small_vehicle(), 0.1);
   for (const Pose& p : {Pose{1e300, 2.0, 0.0}, Pose{2.0, -1e12, 0.0}, Pose{NAN, 2.0, 0.0},

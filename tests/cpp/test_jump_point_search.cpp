@@ -101,7 +101,7 @@ TEST(JumpPointSearch, DeadlineStopsALongScan) {
   std::vector<std::uint8_t> cells(static_cast<std::size_t>(n) * n, 0);
   for (int i = n - 3; i < n; ++i) cells[static_cast<std::size_t>(n - 3) * n + i] = 1;
   for (int i = n - 3; i < n; ++i) cells[static_cast<std::size_t>(i) * n + n - 3] = 1;
-  const GridView grid(cells.data(), n, n, 0.1);
+  const GridView grid(cells, n, n, 0.1);
   JumpPointWorkspace ws;
   const GridBits bits(grid);
   jump_point_search(grid, bits, {0, 0}, {0, 0}, 0.0, {}, ws);  // allocate the buffers off the clock
@@ -132,7 +132,7 @@ TEST(JumpPointSearch, SameOptimalLengthAsPlainAStarOnRandomMaps) {
     cells[g.row * cols + g.col] = 0;
     const double r = 0.05 + (rng() % 100) / 100.0;
     const double tolerance = (trial % 4 == 0) ? (rng() % 40) / 10.0 * r : 0.0;
-    const GridView grid(cells.data(), rows, cols, r);
+    const GridView grid(cells, rows, cols, r);
     const auto a = grid_astar(grid, s, g, tolerance, {}, astar_ws);
     const auto j = jump_point_search(grid, GridBits(grid), s, g, tolerance, {}, jps_ws);
     ASSERT_EQ(a.status, j.status) << "trial " << trial;

@@ -19,7 +19,7 @@ struct Map {
       for (int col = 0; col < cols; ++col)
         if (col * r >= x0 && col * r <= x1 && row * r >= y0 && row * r <= y1) cells[row * cols + col] = 1;
   }
-  GridView view() const { return GridView(cells.data(), rows, cols, r); }
+  GridView view() const { return GridView(cells, rows, cols, r); }
 };
 
 PlannerConfig kinematic() {

@@ -184,7 +184,7 @@ struct BigRoad {
       for (int row = kSide / 2 - 7; row <= kSide / 2 + 7; ++row)
         for (int col = 0; col < 400; ++col) cells[row * kSide + col] = 0;
   }
-  GridView view() const { return GridView(cells.data(), kSide, kSide, 0.1); }
+  GridView view() const { return GridView(cells, kSide, kSide, 0.1); }
   static Cell at(int col) {
     return {kSide / 2 + static_cast<int>(300.0 * std::sin(col / 130.0)), col};
   }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <thread>
 
 #include "bevplan/bevplan.hpp"
@@ -89,8 +90,61 @@ TEST(Planner, TimeoutWithinBudget) {
   for (int r = 0; r < 400; ++r) open[r * 400 + 300] = 1;  // a wall: the goal side is unreachable
   PlannerConfig config;
   config.max_planning_time = 0.001;
-  const Planner planner(GridView(open.data(), 400, 400, 0.1), config);
+  const Planner planner(GridView(open, 400, 400, 0.1), config);
   const auto result = planner.plan({0, 0}, {399, 399});
   EXPECT_EQ(result.status, Status::Timeout);
   EXPECT_NE(result.message.find("max_planning_time"), std::string::npos);
+}
+
+namespace {
+
+/// A serpentine maze: walls every 6 rows, open at alternate ends. The path from top to bottom
+/// runs the whole maze, which takes the paper search far longer than the tests wait.
+std::vector<std::uint8_t> serpentine(int side) {
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(side) * side, 0);
+  for (int r = 5, k = 0; r < side - 1; r += 6, ++k)
+    for (int c = 0; c < side; ++c)
+      if (k % 2 == 0 ? c < side - 5 : c >= 5) cells[static_cast<std::size_t>(r) * side + c] = 1;
+  return cells;
+}
+
+}  // namespace
+
+TEST(Planner, CancelFromAnotherThreadStopsTheQueryAtOnce) {
+  const int side = 1200;
+  const std::vector<std::uint8_t> cells = serpentine(side);
+  PlannerConfig config;
+  config.max_planning_time = 60.0;
+  const Planner planner(GridView(cells, side, side, 0.1), config);
+  PlanResult result;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::thread worker([&] { result = planner.plan({0, 0}, {side - 1, side - 1}); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto cancelled_at = std::chrono::steady_clock::now();
+  planner.cancel();
+  worker.join();
+  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - cancelled_at).count();
+  EXPECT_EQ(result.status, Status::Cancelled) << result.message;
+  EXPECT_NE(result.message.find("cancel"), std::string::npos);
+  EXPECT_LT(after, 0.1);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  // A later query is not affected.
+  EXPECT_EQ(planner.plan({0, 0}, {2, 7}).status, Status::Success);
+}
+
+TEST(Planner, AHugeBudgetIsNoLimit) {
+  PlannerConfig config;
+  config.max_planning_time = 1e12;  // its nanoseconds overflow the clock: treated as no limit
+  const Planner planner(kRoom.view(), config);
+  EXPECT_EQ(planner.plan({0, 0}, {5, 9}).status, Status::Success);
+}
+
+TEST(Planner, ThePlannerKeepsItsOwnCopyOfTheMap) {
+  std::vector<std::uint8_t> cells(20 * 20, 0);
+  const Planner planner(GridView(cells, 20, 20, 0.1));
+  for (int r = 0; r < 20; ++r) cells[r * 20 + 10] = 1;  // a wall added after construction
+  const PlanResult result = planner.plan({5, 0}, {5, 19});
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result.cells.rows(), 20);  // straight through, as the map was
+  EXPECT_FALSE(planner.grid().occupied(5, 10));
 }

@@ -68,7 +68,7 @@ TEST(RandomSweep, GridProfilesAreValidAndCompleteExactlyWhenReachable) {
     const Cell g{static_cast<int>(rng() % rows), static_cast<int>(rng() % cols)};
     cells[s.row * cols + s.col] = 0;
     cells[g.row * cols + g.col] = 0;
-    const GridView grid(cells.data(), rows, cols, resolution);
+    const GridView grid(cells, rows, cols, resolution);
     for (Profile profile : {Profile::AStar, Profile::Paper}) {
       PlannerConfig config;
       config.profile = profile;

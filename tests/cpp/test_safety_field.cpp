@@ -53,7 +53,7 @@ TEST(SafetyField, MinFreePotentialMatchesAScanOfTheWholeField) {
     std::vector<std::uint8_t> cells(static_cast<std::size_t>(rows) * cols);
     for (auto& c : cells) c = (rng() % 1000) < density * 1000 ? 1 : 0;
     cells[rng() % cells.size()] = 1;  // at least one obstacle
-    const SafetyField field(GridView(cells.data(), rows, cols, 0.1), 1.0, 1.0);
+    const SafetyField field(GridView(cells, rows, cols, 0.1), 1.0, 1.0);
     double largest = 0.0;
     cv::minMaxLoc(field.distance(), nullptr, &largest);
     EXPECT_DOUBLE_EQ(field.min_free_potential(), 1.0 / (largest * 0.1 + 1.0))
@@ -91,7 +91,7 @@ TEST(SafetyField, StridedViewMatchesContiguousMap) {
                                       0, 0, 0, 0, 9, 9, 9,  //
                                       0, 0, 0, 0, 9, 9, 9};
   const TextMap map({"...#", "....", "...."});
-  const SafetyField strided(GridView(padded.data(), 3, 4, 0.1, 7), 1.0, 1.0);
+  const SafetyField strided(GridView(padded.data(), padded.size(), 3, 4, 0.1, 7), 1.0, 1.0);
   const SafetyField plain(map.view(), 1.0, 1.0);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 4; ++c) EXPECT_EQ(strided.distance_at(r, c), plain.distance_at(r, c));
@@ -99,12 +99,28 @@ TEST(SafetyField, StridedViewMatchesContiguousMap) {
 
 TEST(GridView, RejectsBadGeometry) {
   std::vector<std::uint8_t> cells(6, 0);
-  EXPECT_THROW(GridView(cells.data(), 0, 3, 0.1), bevplan::InvalidMap);
-  EXPECT_THROW(GridView(cells.data(), 2, -1, 0.1), bevplan::InvalidMap);
-  EXPECT_THROW(GridView(nullptr, 2, 3, 0.1), bevplan::InvalidMap);
-  EXPECT_THROW(GridView(cells.data(), 2, 3, 0.0), bevplan::InvalidMap);
-  EXPECT_THROW(GridView(cells.data(), 2, 3, -0.1), bevplan::InvalidMap);
-  EXPECT_THROW(GridView(cells.data(), 2, 3, std::nan("")), bevplan::InvalidMap);
-  EXPECT_THROW(GridView(cells.data(), 2, 3, 0.1, 2), bevplan::InvalidMap);
-  EXPECT_THROW(GridView(cells.data(), 1 << 14, 1 << 14, 0.1), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells, 0, 3, 0.1), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells, 2, -1, 0.1), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(nullptr, 6, 2, 3, 0.1), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells, 2, 3, 0.0), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells, 2, 3, -0.1), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells, 2, 3, std::nan("")), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells.data(), cells.size(), 2, 3, 0.1, 2), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells, 1 << 14, 1 << 14, 0.1), bevplan::InvalidMap);
+  // The buffer is measured before anything is read: too short for the rows, a stride past its
+  // end, sizes near 2^32 (once "-1 x -1"), each named.
+  EXPECT_THROW(GridView(cells, 3, 3, 0.1), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells.data(), cells.size(), 2, 3, 0.1, std::int64_t{1} << 40), bevplan::InvalidMap);
+  try {
+    GridView(cells.data(), cells.size(), (std::int64_t{1} << 32) + 3, 3, 0.1);
+    FAIL() << "no error";
+  } catch (const bevplan::InvalidMap& e) {
+    EXPECT_NE(std::string(e.what()).find("4294967299 x 3"), std::string::npos) << e.what();
+  }
+  try {
+    GridView(cells.data(), 5, 2, 3, 0.1);
+    FAIL() << "no error";
+  } catch (const bevplan::InvalidMap& e) {
+    EXPECT_NE(std::string(e.what()).find("too short"), std::string::npos) << e.what();
+  }
 }

@@ -1,4 +1,4 @@
-"""The binding: no copies, GIL released, fields exposed read-only."""
+"""The binding: one snapshot of the map, GIL released, fields exposed read-only."""
 
 import threading
 
@@ -9,12 +9,15 @@ import bevplan
 from bevplan import PlannerConfig, scenarios
 
 
-def test_grid_is_viewed_not_copied() -> None:
+def test_the_grid_is_copied_once_into_the_planner() -> None:
     grid = np.zeros((20, 30), dtype=np.uint8)
+    grid[3, 4] = 7
     planner = bevplan.Planner(grid)
-    assert np.shares_memory(planner.grid, grid)
-    boolean = np.zeros((20, 30), dtype=bool)
-    assert np.shares_memory(bevplan.Planner(boolean).grid, boolean)
+    assert not np.shares_memory(planner.grid, grid)
+    np.testing.assert_array_equal(planner.grid, grid != 0)
+    # The planner's copy is the one its views are made from: no second copy per access.
+    assert np.shares_memory(planner.grid, planner.grid)
+    assert not planner.grid.flags.writeable
 
 
 def test_fields_are_read_only_views() -> None:

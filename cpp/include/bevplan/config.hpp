@@ -19,6 +19,9 @@ const char* to_string(Profile profile) noexcept;
 /// Parses "astar", "paper" or "kinematic"; throws InvalidConfig otherwise.
 Profile profile_from_string(const std::string& name);
 
+/// A max_planning_time of this many seconds or more is no limit at all.
+constexpr double kUnlimitedTime = 1e9;
+
 struct PlannerConfig {
   Profile profile = Profile::Paper;
   double alpha = 1.0;               ///< safety weight of the potential alpha / (d * r + eps)
@@ -27,7 +30,7 @@ struct PlannerConfig {
   double max_steer_diff_deg = 45.0; ///< a step turning by more than this is pruned
   double goal_tolerance = 0.0;      ///< metres; 0 = the goal cell itself
   std::int64_t max_expansions = 0;  ///< 0 = no limit
-  double max_planning_time = 5.0;   ///< seconds, > 0
+  double max_planning_time = 5.0;   ///< seconds, > 0; kUnlimitedTime or more: no limit
   /// Threads one paper plan may use, 1 or 2: with 2, on maps of 2^20 cells or more, the relaxed
   /// cost-to-go starts on a second thread while the search begins. The cost is the same either
   /// way (the path may be another of the same cost); set 1 when every core already runs a

@@ -46,4 +46,7 @@ class Occupied : public InvalidInput {
 /// Human-readable name of an error code ("InvalidMap", ...).
 const char* to_string(ErrorCode code) noexcept;
 
+/// A number for an error message: at most a dozen characters, whatever its size ("1e+300").
+std::string shown(double value);
+
 }  // namespace bevplan

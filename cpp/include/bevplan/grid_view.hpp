@@ -2,6 +2,7 @@
 // A read-only view over the caller's occupancy buffer: nothing is copied to plan.
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace bevplan {
 
@@ -17,16 +18,27 @@ struct Cell {
 /// record of 8 states per cell (faulted in only where it searches), and a refusal up front is
 /// clearer than a failed allocation half-way through a plan.
 constexpr std::int64_t kMaxCells = std::int64_t{1} << 26;
+/// Metres per cell a grid may have: from a tenth of a millimetre to a kilometre (beyond, the
+/// sizes derived from the resolution, such as heuristic blocks and sample counts, lose meaning).
+constexpr double kMinResolution = 1e-4;
+constexpr double kMaxResolution = 1e3;
 
 /// Occupancy grid borrowed from the caller: `data[row * row_stride + col]` is nonzero for an
-/// obstacle. The buffer must outlive every planner built on the view.
+/// obstacle. A Planner copies what it needs at construction; other users (the safety field, the
+/// footprint checker) read the buffer while they live.
 class GridView {
  public:
   GridView() = default;
-  /// Throws InvalidMap for a null buffer, an empty or oversized grid, a row stride shorter than a
-  /// row, or a resolution that is not a positive finite number.
-  GridView(const std::uint8_t* data, int rows, int cols, double resolution,
-           std::ptrdiff_t row_stride = -1);
+  /// `size` is the buffer's length in bytes; `row_stride` < 0 means `cols`. Throws InvalidMap,
+  /// before reading anything, for a null buffer, an empty or oversized grid, a row stride shorter
+  /// than a row (or overflowing), a buffer shorter than the grid it should hold, or a resolution
+  /// that is not a positive finite number.
+  GridView(const std::uint8_t* data, std::size_t size, std::int64_t rows, std::int64_t cols,
+           double resolution, std::int64_t row_stride = -1);
+  /// A contiguous grid in a vector.
+  GridView(const std::vector<std::uint8_t>& cells, std::int64_t rows, std::int64_t cols,
+           double resolution)
+      : GridView(cells.data(), cells.size(), rows, cols, resolution) {}
 
   int rows() const noexcept { return rows_; }
   int cols() const noexcept { return cols_; }

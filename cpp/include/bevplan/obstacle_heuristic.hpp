@@ -7,6 +7,7 @@
 
 #include "bevplan/grid_view.hpp"
 #include "bevplan/safety_field.hpp"
+#include "bevplan/search.hpp"
 
 namespace bevplan {
 
@@ -24,9 +25,8 @@ class ObstacleHeuristic {
                     double body_inradius);
 
   /// Cost-to-go from every coarse cell to the goal at (x, y) metres; cached per goal block.
-  /// False when `deadline` passed first (the goal is then unset).
-  bool set_goal(double x, double y,
-                std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
+  /// False when the limits expired first (the goal is then unset).
+  bool set_goal(double x, double y, const SearchLimits& limits = SearchLimits{});
   /// Lower bound on the cost from (x, y) to the goal; +inf where the goal cannot be reached.
   double operator()(double x, double y) const;
   bool has_goal() const noexcept { return goal_block_ >= 0; }

@@ -11,6 +11,7 @@ enum class Status {
   Success,  ///< a path was found; cells, points and cost are set
   NoPath,   ///< the search exhausted every reachable state without reaching the goal
   Timeout,  ///< max_expansions or max_planning_time ran out first
+  Cancelled,  ///< Planner::cancel() stopped the query
 };
 
 const char* to_string(Status status) noexcept;

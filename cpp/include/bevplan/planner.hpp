@@ -1,9 +1,11 @@
 #pragma once
 // One planner holds a map view and its safety field and answers many queries.
+#include <atomic>
 #include <chrono>
 #include <mutex>
 
 #include <memory>
+#include <vector>
 
 #include "bevplan/config.hpp"
 #include "bevplan/footprint.hpp"
@@ -19,7 +21,8 @@ namespace bevplan {
 
 class Planner {
  public:
-  /// Validates the config and builds the safety field. Throws InvalidConfig or InvalidMap.
+  /// Validates the config, copies the grid (every query then sees the map as it was here, however
+  /// the caller's buffer changes) and builds the safety field. Throws InvalidConfig or InvalidMap.
   explicit Planner(const GridView& grid, const PlannerConfig& config = {});
 
   /// Plans from `start` to `goal` (row, col). Throws OutOfBounds or Occupied for a bad start or
@@ -35,7 +38,12 @@ class Planner {
   /// The same to a goal pose with the configured tolerances.
   PlanResult plan_pose(const Pose& start, const Pose& goal) const { return plan_pose(start, Goal(goal)); }
 
+  /// The planner's own copy of the map, taken at construction.
   const GridView& grid() const noexcept { return grid_; }
+  /// Stops every query of this planner running (or waiting for its turn) now: each returns
+  /// Status::Cancelled within about a millisecond. Queries that start later are not affected.
+  /// Safe to call from any thread, also from a signal handler's thread.
+  void cancel() const noexcept;
   const PlannerConfig& config() const noexcept { return config_; }
   const SafetyField& field() const noexcept { return field_; }
   /// The footprint checker of the vehicle (built on first use for the grid profiles).
@@ -50,11 +58,13 @@ class Planner {
   PlanResult finish(KinematicOutcome&& outcome, std::chrono::steady_clock::time_point t0) const;
   void check_pose(const Pose& pose, const char* name) const;
 
-  GridView grid_;
+  std::vector<std::uint8_t> cells_;  // the snapshot, rows contiguous
+  GridView grid_;                    // views cells_
   PlannerConfig config_;
   SafetyField field_;
   GridBits bits_;  // astar only: the free cells as bit lines for jump point search
   double field_time_s_ = 0.0;
+  mutable std::atomic<std::uint64_t> cancel_epoch_{0};
   mutable std::mutex workspace_mutex_;
   mutable PaperWorkspace paper_workspace_;
   mutable JumpPointWorkspace jump_workspace_;

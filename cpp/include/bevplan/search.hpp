@@ -25,6 +25,15 @@ namespace bevplan {
 struct SearchLimits {
   std::int64_t max_expansions = 0;  ///< 0 = no limit
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Cancellation: the query stops once *cancel no longer holds cancel_epoch.
+  const std::atomic<std::uint64_t>* cancel = nullptr;
+  std::uint64_t cancel_epoch = 0;
+
+  bool cancelled() const noexcept {
+    return cancel != nullptr && cancel->load(std::memory_order_relaxed) != cancel_epoch;
+  }
+  /// The deadline has passed or the query was cancelled: every stage stops on this.
+  bool expired() const { return cancelled() || std::chrono::steady_clock::now() >= deadline; }
 };
 
 /// Raw search outcome: the path as cells, start first.

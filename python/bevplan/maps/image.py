@@ -3,16 +3,19 @@
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 from PIL import Image
 
+from .._core import MAX_CELLS
 from .grid_map import GridMap, MapFormatError
 
-#: Pixels are at most this many: larger images are refused before decoding.
-MAX_PIXELS = 1 << 27
+#: Pixels are at most the planner's own cell limit: larger images are refused from their header,
+#: before anything is decoded.
+MAX_PIXELS = MAX_CELLS
 
 
 def read_image(path: Path, referenced_from: Path | None = None) -> NDArray[np.uint8]:
@@ -22,9 +25,19 @@ def read_image(path: Path, referenced_from: Path | None = None) -> NDArray[np.ui
     if not path.is_file():
         raise MapFormatError(path, f"image file not found{where}")
     try:
-        with Image.open(path) as im:
+        with warnings.catch_warnings():
+            # Pillow warns of a possible decompression bomb on opening; the size is checked here.
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            im = Image.open(path)
+    except Image.DecompressionBombError:
+        raise MapFormatError(path, f"image is too large (more than {MAX_PIXELS} pixels)") from None
+    except Exception as exc:  # decoders raise many kinds on corrupt bytes; all mean "unreadable"
+        raise MapFormatError(path, f"unreadable image{where}: {type(exc).__name__}") from None
+    try:
+        with im:
             if im.width * im.height > MAX_PIXELS:
-                raise MapFormatError(path, f"image of {im.width} x {im.height} pixels is too large")
+                raise MapFormatError(path, f"image of {im.width} x {im.height} pixels exceeds the "
+                                           f"planner's limit of {MAX_PIXELS} cells")
             if im.width == 0 or im.height == 0:
                 raise MapFormatError(path, "image is empty")
             im.load()
