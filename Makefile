@@ -11,7 +11,7 @@ CTEST := $(abspath $(VENV)/bin/ctest)
 JOBS ?= 2
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all demo test test-cpp test-python install tools system-deps bench sanitize stress clean
+.PHONY: all demo test test-cpp test-python install tools system-deps bench sanitize stress lint clean
 
 all: test
 
@@ -76,6 +76,25 @@ sanitize: system-deps tools
 	for t in $$(find $(CPP_BUILD)/tests/cpp -maxdepth 1 -type f -executable -name 'test_*'); do \
 	  echo "valgrind $$t"; \
 	  BEVPLAN_SWEEP_COUNT=20 valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite --show-possibly-lost=no $$t --gtest_brief=1 || exit 1; done
+
+## Linters and formatters: ruff (lint, format check) and mypy (strict) on the Python,
+## clang-format and clang-tidy (.clang-format, .clang-tidy) on the C++.
+LINT_APT := clang-format clang-tidy
+LINT_PIP := "ruff>=0.6" "mypy>=1.10"
+CPP_FILES = $(shell git ls-files 'cpp/*.cpp' 'cpp/*.hpp' 'bindings/*.cpp' 'tests/cpp/*.cpp' \
+              'tests/cpp/*.hpp' 'examples/cpp/*.cpp' 'benchmarks/cpp/*.cpp')
+PY_DIRS := python tests/python benchmarks
+lint: install
+	@dpkg -s $(LINT_APT) >/dev/null 2>&1 || { $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $(LINT_APT); }
+	$(PY) -m pip install -q $(LINT_PIP)
+	$(VENV)/bin/ruff check $(PY_DIRS)
+	$(VENV)/bin/ruff format --check $(PY_DIRS)
+	$(VENV)/bin/mypy
+	clang-format --dry-run --Werror $(CPP_FILES)
+	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
+	ls cpp/src/*.cpp | xargs -P $(JOBS) -n 2 clang-tidy -p $(CPP_BUILD) --quiet --extra-arg=-std=c++17
 
 ## Long runs: the seeded C++ sweep, many property cases, 100,000 plans with memory watched.
 stress: install test-cpp

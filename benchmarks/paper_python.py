@@ -13,9 +13,16 @@ DR = (0, 1, 1, 1, 0, -1, -1, -1)
 DC = (1, 1, 0, -1, -1, -1, 0, 1)
 
 
-def paper_astar(grid: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
-                resolution: float = 0.1, alpha: float = 1.0, eps: float = 1.0,
-                steer_weight: float = 0.5, max_steer_deg: float = 45.0) -> float:
+def paper_astar(
+    grid: np.ndarray,
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    resolution: float = 0.1,
+    alpha: float = 1.0,
+    eps: float = 1.0,
+    steer_weight: float = 0.5,
+    max_steer_deg: float = 45.0,
+) -> float:
     """Total cost of the best path, or inf: states (row, col, dir), the start without heading."""
     free = ~grid.astype(bool)
     d = distance_transform_edt(free) if not free.all() else np.full(grid.shape, np.inf)
@@ -30,7 +37,7 @@ def paper_astar(grid: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
     best = {(start[0], start[1], -1): 0.0}
     heap = [(h(*start), 0.0, start[0], start[1], -1)]
     while heap:
-        f, g, r, c, d0 = heapq.heappop(heap)
+        _, g, r, c, d0 = heapq.heappop(heap)
         if g > best[(r, c, d0)]:
             continue
         if r == gr and c == gc:

@@ -18,8 +18,7 @@ from bevplan import PlannerConfig, scenarios
 
 def time_stages(size: int, profile: str, repeats: int) -> dict[str, float]:
     scenario = scenarios.generate(0, size=size)
-    config = PlannerConfig(profile=profile, resolution=scenario.resolution,
-                           max_planning_time=30.0)
+    config = PlannerConfig(profile=profile, resolution=scenario.resolution, max_planning_time=30.0)
     field, search, smooth, expansions = [], [], [], 0
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -31,8 +30,12 @@ def time_stages(size: int, profile: str, repeats: int) -> dict[str, float]:
         smooth.append(plan.timings["smoothing"])
         expansions = plan.expansions
         del t0
-    return {"field": statistics.median(field) * 1e3, "search": statistics.median(search) * 1e3,
-            "smoothing": statistics.median(smooth) * 1e3, "expansions": expansions}
+    return {
+        "field": statistics.median(field) * 1e3,
+        "search": statistics.median(search) * 1e3,
+        "smoothing": statistics.median(smooth) * 1e3,
+        "expansions": expansions,
+    }
 
 
 def main() -> None:
@@ -41,19 +44,26 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--out", default="docs/benchmarks/stages.md")
     args = parser.parse_args()
-    lines = [f"# Stages of the grid profiles ({time.strftime('%Y-%m-%d')})", "",
-             f"Written by `benchmarks/stage_timing.py --repeats {args.repeats}` (`make bench`): "
-             "bevplan " f"{bevplan.__version__}, haul-road scenario seed 0, medians of "
-             f"{args.repeats} runs in ms, a new planner per run in one process; the search "
-             "includes the binding, smoothing is the Python B-spline.", "",
-             "| map | profile | field | search | smoothing | total | expansions |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        f"# Stages of the grid profiles ({time.strftime('%Y-%m-%d')})",
+        "",
+        f"Written by `benchmarks/stage_timing.py --repeats {args.repeats}` (`make bench`): "
+        "bevplan "
+        f"{bevplan.__version__}, haul-road scenario seed 0, medians of "
+        f"{args.repeats} runs in ms, a new planner per run in one process; the search "
+        "includes the binding, smoothing is the Python B-spline.",
+        "",
+        "| map | profile | field | search | smoothing | total | expansions |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for size in args.sizes:
         for profile in ("astar", "paper"):
             t = time_stages(size, profile, args.repeats)
             total = t["field"] + t["search"] + t["smoothing"]
-            lines.append(f"| {size}² | {profile} | {t['field']:.1f} | {t['search']:.1f} | "
-                         f"{t['smoothing']:.1f} | {total:.1f} | {t['expansions']} |")
+            lines.append(
+                f"| {size}² | {profile} | {t['field']:.1f} | {t['search']:.1f} | "
+                f"{t['smoothing']:.1f} | {total:.1f} | {t['expansions']} |"
+            )
             print(lines[-1], flush=True)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)

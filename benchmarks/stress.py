@@ -35,8 +35,9 @@ def main() -> None:
         rows, cols = (int(v) for v in rng.integers(1, 200, size=2))
         grid = rng.random((rows, cols)) < rng.uniform(0.0, 0.6)
         profile = ("astar", "paper")[i % 2]
-        planners.append((grid, bevplan.Planner(grid, PlannerConfig(profile=profile,
-                                                                   max_planning_time=1.0))))
+        planners.append(
+            (grid, bevplan.Planner(grid, PlannerConfig(profile=profile, max_planning_time=1.0)))
+        )
     drive = scenarios.drivable(1)
     truck = bevplan.Planner(drive.grid, PlannerConfig(profile="kinematic"))
     counts = {s: 0 for s in Status}
@@ -63,10 +64,14 @@ def main() -> None:
     elapsed = time.perf_counter() - t0
     final = rss_mb()
     growth = final - (warm if warm is not None else final)
-    print(f"{args.queries} plans in {elapsed:.0f} s ({args.queries / elapsed:.0f} per second); "
-          + ", ".join(f"{s.name} {n}" for s, n in counts.items()))
-    print(f"resident memory: {warm:.1f} MB after warm-up, {final:.1f} MB at the end "
-          f"(growth {growth:+.1f} MB); samples {', '.join(f'{m:.0f}' for m in samples)}")
+    print(
+        f"{args.queries} plans in {elapsed:.0f} s ({args.queries / elapsed:.0f} per second); "
+        + ", ".join(f"{s.name} {n}" for s, n in counts.items())
+    )
+    print(
+        f"resident memory: {warm:.1f} MB after warm-up, {final:.1f} MB at the end "
+        f"(growth {growth:+.1f} MB); samples {', '.join(f'{m:.0f}' for m in samples)}"
+    )
     if growth > args.max_growth_mb:
         raise SystemExit(f"memory grew by {growth:.1f} MB (limit {args.max_growth_mb})")
 

@@ -24,8 +24,9 @@ import bevplan
 from bevplan import Goal, KinematicConfig, PlannerConfig, scenarios
 from bevplan.maps import load_tpcap
 
-DATA = Path(os.environ.get("BEVPLAN_SHARED_DATA",
-                           Path(__file__).resolve().parents[2] / "shared" / "data"))
+DATA = Path(
+    os.environ.get("BEVPLAN_SHARED_DATA", Path(__file__).resolve().parents[2] / "shared" / "data")
+)
 #: Every query's budget, for both planners: a replanning cycle's worth.
 BUDGET = 1.0
 
@@ -56,7 +57,7 @@ class Query:
     grid: np.ndarray
     resolution: float
     start: tuple[float, float, float]  # grid frame
-    goal: Goal                         # grid frame
+    goal: Goal  # grid frame
     config: PlannerConfig
 
 
@@ -88,7 +89,9 @@ def run_bevplan(q: Query, repeats: int, reuse: bool) -> Outcome:
 
 
 def run_ompl(q: Query, repeats: int) -> Outcome:
-    from ompl import base as ob, geometric as og, util as ou
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
 
     ou.setLogLevel(ou.LOG_NONE)
     checker = bevplan.Planner(q.grid, q.config)
@@ -106,9 +109,12 @@ def run_ompl(q: Query, repeats: int) -> Outcome:
         space.setBounds(bounds)
         setup = og.SimpleSetup(space)
         setup.setStateValidityChecker(
-            lambda s: not checker.footprint_collides([(s.getX(), s.getY(), s.getYaw())])[0])
+            lambda s: not checker.footprint_collides([(s.getX(), s.getY(), s.getYaw())])[0]
+        )
         info = setup.getSpaceInformation()
-        info.setStateValidityCheckingResolution(q.config.kinematic.collision_step / space.getMaximumExtent())
+        info.setStateValidityCheckingResolution(
+            q.config.kinematic.collision_step / space.getMaximumExtent()
+        )
         start, goal = space.allocState(), space.allocState()
         for state, (x, y, yaw) in ((start, q.start), (goal, q.goal.pose)):
             state.setX(x)
@@ -140,13 +146,23 @@ def tpcap_queries(resolution: float) -> list[Query]:
         gm = case.grid_map
         start, goal = gm.to_grid_pose(case.start), gm.to_grid_pose(case.goal)
         # The issue's rule: margin 0.1 m, or 0.05 m where start or goal is closer than that.
-        probe = bevplan.Planner(gm.occupancy, PlannerConfig(
-            profile="kinematic", resolution=gm.resolution, vehicle=case.vehicle,
-            kinematic=KinematicConfig(footprint_margin=0.0)))
+        probe = bevplan.Planner(
+            gm.occupancy,
+            PlannerConfig(
+                profile="kinematic",
+                resolution=gm.resolution,
+                vehicle=case.vehicle,
+                kinematic=KinematicConfig(footprint_margin=0.0),
+            ),
+        )
         margin = 0.1 if probe.footprint_clearance([start, goal]).min() >= 0.1 else 0.05
-        config = PlannerConfig(profile="kinematic", resolution=gm.resolution, vehicle=case.vehicle,
-                               max_planning_time=BUDGET,
-                               kinematic=KinematicConfig(allow_reverse=True, footprint_margin=margin))
+        config = PlannerConfig(
+            profile="kinematic",
+            resolution=gm.resolution,
+            vehicle=case.vehicle,
+            max_planning_time=BUDGET,
+            kinematic=KinematicConfig(allow_reverse=True, footprint_margin=margin),
+        )
         out.append(Query(path.stem, gm.occupancy, gm.resolution, start, Goal(goal), config))
     return out
 
@@ -156,8 +172,12 @@ def pocket_queries(count: int) -> list[Query]:
     for seed in range(count):
         area = scenarios.pocket(seed)
         config = area.config().replace(max_planning_time=BUDGET)
-        out.append(Query(f"pocket {seed}", area.grid, area.resolution, area.start, area.goal, config))
-        out.append(Query(f"dump {seed}", area.grid, area.resolution, area.start, area.dump_goal, config))
+        out.append(
+            Query(f"pocket {seed}", area.grid, area.resolution, area.start, area.goal, config)
+        )
+        out.append(
+            Query(f"dump {seed}", area.grid, area.resolution, area.start, area.dump_goal, config)
+        )
     return out
 
 
@@ -171,10 +191,21 @@ def summary_rows(name: str, results: list[Outcome]) -> str:
     verified = sum(r.ok and r.verified for r in results)
     lengths = [r.length for r in results if r.ok]
     cusps = [r.cusps for r in results if r.ok and r.cusps is not None]
-    return (f"| {name} | {ok}/{len(results)} | {verified}/{len(results)} | "
-            f"{1e3 * statistics.median(times):.1f} | {1e3 * percentile(times, 95):.1f} | "
-            f"{statistics.median(lengths) if lengths else math.nan:.1f} | "
-            f"{statistics.median(cusps) if cusps else math.nan:.1f} |")
+    return (
+        f"| {name} | {ok}/{len(results)} | {verified}/{len(results)} | "
+        f"{1e3 * statistics.median(times):.1f} | {1e3 * percentile(times, 95):.1f} | "
+        f"{statistics.median(lengths) if lengths else math.nan:.1f} | "
+        f"{statistics.median(cusps) if cusps else math.nan:.1f} |"
+    )
+
+
+def cell(o: Outcome) -> str:
+    """One planner's columns of a query row: time (spread), verified, length, cusps."""
+    cusps = o.cusps if o.cusps is not None else "-"
+    return (
+        f"{1e3 * o.time:.1f} ({o.spread}) {'' if o.ok else o.note} | "
+        f"{'yes' if o.verified else 'no'} | {o.length:.1f} | {cusps}"
+    )
 
 
 def section(title: str, queries: list[Query], repeats: int, with_ompl: bool) -> str:
@@ -182,25 +213,31 @@ def section(title: str, queries: list[Query], repeats: int, with_ompl: bool) -> 
     one_shot = [run_bevplan(q, repeats, reuse=False) for q in queries]
     reused = [run_bevplan(q, repeats, reuse=True) for q in queries]
     ompl = [run_ompl(q, repeats) for q in queries] if with_ompl else []
-    lines = [f"### {title}", "",
-             "| planner | success | verified | median (ms) | 95th percentile (ms) | "
-             "median length (m) | median cusps |", "|---|---|---|---|---|---|---|",
-             summary_rows("bevplan, one-shot (Planner + plan_pose)", one_shot),
-             summary_rows("bevplan, reused planner (plan_pose)", reused)]
+    lines = [
+        f"### {title}",
+        "",
+        "| planner | success | verified | median (ms) | 95th percentile (ms) | "
+        "median length (m) | median cusps |",
+        "|---|---|---|---|---|---|---|",
+        summary_rows("bevplan, one-shot (Planner + plan_pose)", one_shot),
+        summary_rows("bevplan, reused planner (plan_pose)", reused),
+    ]
     if ompl:
         lines.append(summary_rows("OMPL RRTConnect, Reeds-Shepp", ompl))
-    lines += ["", "| query | bevplan (ms, spread) | verified | length (m) | cusps | OMPL (ms, spread) | "
-              "verified | length (m) | cusps | OMPL / bevplan |", "|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        "| query | bevplan (ms, spread) | verified | length (m) | cusps | OMPL (ms, spread) | "
+        "verified | length (m) | cusps | OMPL / bevplan |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for i, q in enumerate(queries):
         b = one_shot[i]
         o = ompl[i] if ompl else Outcome()
         ratio = o.time / b.time if ompl and b.ok and o.ok else math.nan
         lines.append(
-            f"| {q.name} | {1e3 * b.time:.1f} ({b.spread}) {'' if b.ok else b.note} | "
-            f"{'yes' if b.verified else 'no'} | {b.length:.1f} | {b.cusps if b.cusps is not None else '-'} | "
-            + (f"{1e3 * o.time:.1f} ({o.spread}) {'' if o.ok else o.note} | {'yes' if o.verified else 'no'} | "
-               f"{o.length:.1f} | {o.cusps if o.cusps is not None else '-'} | {ratio:.2f} |"
-               if ompl else "- | - | - | - | - |"))
+            f"| {q.name} | {cell(b)} | "
+            + (f"{cell(o)} | {ratio:.2f} |" if ompl else "- | - | - | - | - |")
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -213,24 +250,41 @@ def main() -> int:
     args = parser.parse_args()
     try:
         import ompl  # noqa: F401
+
         with_ompl = True
     except ImportError:
         with_ompl = False
-    text = [f"# Tight manoeuvres: bevplan against OMPL ({datetime.date.today().isoformat()})", "",
-            "Written by `benchmarks/tight_manoeuvres.py` (`make bench`) on this machine. Every "
-            f"query has a budget of {BUDGET:.0f} s and counts, failures included, in the "
-            "percentiles; each time is the median of "
-            f"{args.repeats} runs (spread: fastest-slowest). \"Verified\": bevplan's verifier finds "
-            "the grown footprint off every obstacle cell centre along the whole motion, between "
-            "samples too. OMPL plans RRTConnect over Reeds-Shepp curves with the same footprint "
-            "rule as its (pointwise) validity checker and the vehicle's full-lock radius; it "
-            "cannot express a straight approach, so on the loading areas it plans to the goal "
-            "pose alone.", ""]
-    text.append(section(f"TPCAP cases 1-10 ({args.resolution} m raster, the competition's car)",
-                        tpcap_queries(args.resolution), args.repeats, with_ompl))
-    text.append(section(f"Loading areas (seeds 0-{args.pockets - 1}, the default truck; pocket "
-                        "and dump edge, straight reverse approach)",
-                        pocket_queries(args.pockets), args.repeats, with_ompl))
+    text = [
+        f"# Tight manoeuvres: bevplan against OMPL ({datetime.date.today().isoformat()})",
+        "",
+        "Written by `benchmarks/tight_manoeuvres.py` (`make bench`) on this machine. Every "
+        f"query has a budget of {BUDGET:.0f} s and counts, failures included, in the "
+        "percentiles; each time is the median of "
+        f'{args.repeats} runs (spread: fastest-slowest). "Verified": bevplan\'s verifier finds '
+        "the grown footprint off every obstacle cell centre along the whole motion, between "
+        "samples too. OMPL plans RRTConnect over Reeds-Shepp curves with the same footprint "
+        "rule as its (pointwise) validity checker and the vehicle's full-lock radius; it "
+        "cannot express a straight approach, so on the loading areas it plans to the goal "
+        "pose alone.",
+        "",
+    ]
+    text.append(
+        section(
+            f"TPCAP cases 1-10 ({args.resolution} m raster, the competition's car)",
+            tpcap_queries(args.resolution),
+            args.repeats,
+            with_ompl,
+        )
+    )
+    text.append(
+        section(
+            f"Loading areas (seeds 0-{args.pockets - 1}, the default truck; pocket "
+            "and dump edge, straight reverse approach)",
+            pocket_queries(args.pockets),
+            args.repeats,
+            with_ompl,
+        )
+    )
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(text))

@@ -38,7 +38,8 @@ py::array checked_grid(const py::array& grid) {
 /// The numpy array as a grid view: its extent in bytes and its row stride, as numpy has them.
 bevplan::GridView view_of(const py::array& grid, double resolution) {
   const py::array& g = checked_grid(grid);
-  const auto rows = static_cast<std::int64_t>(g.shape(0)), cols = static_cast<std::int64_t>(g.shape(1));
+  const auto rows = static_cast<std::int64_t>(g.shape(0)),
+             cols = static_cast<std::int64_t>(g.shape(1));
   const auto stride = static_cast<std::int64_t>(g.strides(0));
   const auto extent = static_cast<std::size_t>((rows - 1) * stride + cols);
   return bevplan::GridView(static_cast<const std::uint8_t*>(g.data()), extent, rows, cols,
@@ -74,15 +75,17 @@ class PyPlanner {
     {
       py::gil_scoped_release release;
       for (py::ssize_t i = 0; i < n; ++i)
-        o(i) = fp.motion_collides({in(i, 0), in(i, 1), in(i, 2)}, {in(i + 1, 0), in(i + 1, 1), in(i + 1, 2)});
+        o(i) = fp.motion_collides({in(i, 0), in(i, 1), in(i, 2)},
+                                  {in(i + 1, 0), in(i + 1, 1), in(i + 1, 2)});
     }
     return out;
   }
 
   /// Applies `check` to every row (x, y, yaw) of an N x 3 array.
   template <typename T, typename Check>
-  py::array_t<T> per_pose(const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
-                          Check check) const {
+  py::array_t<T> per_pose(
+      const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
+      Check check) const {
     if (poses.ndim() != 2 || poses.shape(1) != 3)
       throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidMap,
                                   "poses must be an N x 3 array of (x, y, yaw)");
@@ -129,8 +132,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<bevplan::OutOfBounds>(m, "OutOfBoundsError", invalid_input);
   py::register_exception<bevplan::Occupied>(m, "OccupiedError", invalid_input);
 
-  py::native_enum<bevplan::Status>(m, "Status", "enum.Enum",
-                                   "Outcome of a planning query.")
+  py::native_enum<bevplan::Status>(m, "Status", "enum.Enum", "Outcome of a planning query.")
       .value("SUCCESS", bevplan::Status::Success, "A path was found.")
       .value("NO_PATH", bevplan::Status::NoPath,
              "Every reachable state was expanded without reaching the goal.")
@@ -174,18 +176,25 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("safety_weight", &bevplan::KinematicConfig::safety_weight)
       .def_readwrite("footprint_margin", &bevplan::KinematicConfig::footprint_margin)
       .def_readwrite("goal_position_tolerance", &bevplan::KinematicConfig::goal_position_tolerance)
-      .def_readwrite("goal_heading_tolerance_deg", &bevplan::KinematicConfig::goal_heading_tolerance_deg)
+      .def_readwrite("goal_heading_tolerance_deg",
+                     &bevplan::KinematicConfig::goal_heading_tolerance_deg)
       .def_readwrite("heuristic_weight", &bevplan::KinematicConfig::heuristic_weight)
       .def_readwrite("analytic_max_length", &bevplan::KinematicConfig::analytic_max_length)
       .def_readwrite("collision_step", &bevplan::KinematicConfig::collision_step)
       .def_readwrite("bin_size", &bevplan::KinematicConfig::bin_size)
       .def("validate", &bevplan::KinematicConfig::validate);
 
-  py::class_<bevplan::Goal>(m, "Goal", "A goal pose with tolerances and an optional straight approach.")
+  py::class_<bevplan::Goal>(m, "Goal",
+                            "A goal pose with tolerances and an optional straight approach.")
       .def(py::init<>())
       .def_property(
-          "pose", [](const bevplan::Goal& g) { return std::array<double, 3>{g.pose.x, g.pose.y, g.pose.yaw}; },
-          [](bevplan::Goal& g, std::array<double, 3> p) { g.pose = {p[0], p[1], p[2]}; })
+          "pose",
+          [](const bevplan::Goal& g) {
+            return std::array<double, 3>{g.pose.x, g.pose.y, g.pose.yaw};
+          },
+          [](bevplan::Goal& g, std::array<double, 3> p) {
+            g.pose = {p[0], p[1], p[2]};
+          })
       .def_readwrite("position_tolerance", &bevplan::Goal::position_tolerance)
       .def_readwrite("heading_tolerance_deg", &bevplan::Goal::heading_tolerance_deg)
       .def_readwrite("longitudinal_tolerance", &bevplan::Goal::longitudinal_tolerance)
@@ -276,33 +285,42 @@ Raises
 ------
 OutOfBoundsError, OccupiedError
 )doc")
-      .def("cancel", [](const PyPlanner& p) { p.planner().cancel(); },
-           "Stop every query of this planner running now; they return CANCELLED.")
-      .def("footprint_collides",
-           [](const PyPlanner& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) {
-             const auto& fp = p.planner().footprint();
-             return p.per_pose<bool>(poses, [&](const bevplan::Pose& q) { return fp.collides(q); });
-           },
-           py::arg("poses"), "For each (x, y, yaw) row: does the grown footprint collide?")
-      .def("footprint_clearance",
-           [](const PyPlanner& p, const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) {
-             const auto& fp = p.planner().footprint();
-             return p.per_pose<double>(poses, [&](const bevplan::Pose& q) { return fp.clearance(q); });
-           },
-           py::arg("poses"),
-           "For each (x, y, yaw) row: metres from the grown body to the nearest obstacle cell centre.")
-      .def("footprint_motion_collides", &PyPlanner::motion_collides, py::arg("poses"),
-           "For each motion between consecutive (x, y, yaw) rows: does the grown footprint collide?")
+      .def(
+          "cancel", [](const PyPlanner& p) { p.planner().cancel(); },
+          "Stop every query of this planner running now; they return CANCELLED.")
+      .def(
+          "footprint_collides",
+          [](const PyPlanner& p,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) {
+            const auto& fp = p.planner().footprint();
+            return p.per_pose<bool>(poses, [&](const bevplan::Pose& q) { return fp.collides(q); });
+          },
+          py::arg("poses"), "For each (x, y, yaw) row: does the grown footprint collide?")
+      .def(
+          "footprint_clearance",
+          [](const PyPlanner& p,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) {
+            const auto& fp = p.planner().footprint();
+            return p.per_pose<double>(poses,
+                                      [&](const bevplan::Pose& q) { return fp.clearance(q); });
+          },
+          py::arg("poses"),
+          "For each (x, y, yaw) row: metres from the grown body to the nearest obstacle cell "
+          "centre.")
+      .def(
+          "footprint_motion_collides", &PyPlanner::motion_collides, py::arg("poses"),
+          "For each motion between consecutive (x, y, yaw) rows: does the grown footprint collide?")
       .def_property_readonly("footprint_reach",
                              [](const PyPlanner& p) { return p.planner().footprint().reach(); })
       .def_property_readonly(
           "grid",
           [](const py::object& self) {
             const bevplan::GridView& g = self.cast<const PyPlanner&>().planner().grid();
-            py::array_t<std::uint8_t> view({g.rows(), g.cols()},
-                                           {static_cast<py::ssize_t>(g.row_stride()), py::ssize_t{1}},
-                                           g.data(), self);
-            py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+            py::array_t<std::uint8_t> view(
+                {g.rows(), g.cols()}, {static_cast<py::ssize_t>(g.row_stride()), py::ssize_t{1}},
+                g.data(), self);
+            py::detail::array_proxy(view.ptr())->flags &=
+                ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
             return view;
           },
           "The planner's copy of the occupancy grid (uint8, read-only), taken at construction.")
@@ -318,7 +336,7 @@ OutOfBoundsError, OccupiedError
             return field_view(self.cast<const PyPlanner&>().planner().field().potential(), self);
           },
           "Potential alpha / (d * r + eps) per cell, float32, read-only.")
-      .def_property_readonly("field_time",
-                             [](const PyPlanner& p) { return p.planner().field_time_s(); },
-                             "Seconds spent building the safety field.");
+      .def_property_readonly(
+          "field_time", [](const PyPlanner& p) { return p.planner().field_time_s(); },
+          "Seconds spent building the safety field.");
 }

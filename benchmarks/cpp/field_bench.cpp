@@ -33,15 +33,18 @@ int main(int argc, char** argv) {
     sizes.clear();
     for (int i = 1; i < argc; ++i) sizes.push_back(std::atoi(argv[i]));
   }
-  std::printf("| map | bevplan field (ms) | cv::distanceTransform (ms) | ratio |\n|---|---|---|---|\n");
+  std::printf(
+      "| map | bevplan field (ms) | cv::distanceTransform (ms) | ratio |\n|---|---|---|---|\n");
   for (int n : sizes) {
     // Rock blobs on a free background, like a haul-road map.
     std::vector<std::uint8_t> cells(static_cast<std::size_t>(n) * n, 0);
     std::mt19937 rng(1);
     for (int k = 0; k < n / 4; ++k) {
-      const int r0 = static_cast<int>(rng() % n), c0 = static_cast<int>(rng() % n), rad = 5 + static_cast<int>(rng() % 30);
+      const int r0 = static_cast<int>(rng() % n), c0 = static_cast<int>(rng() % n),
+                rad = 5 + static_cast<int>(rng() % 30);
       for (int r = std::max(0, r0 - rad); r < std::min(n, r0 + rad); ++r)
-        for (int c = std::max(0, c0 - rad); c < std::min(n, c0 + rad); ++c) cells[static_cast<std::size_t>(r) * n + c] = 1;
+        for (int c = std::max(0, c0 - rad); c < std::min(n, c0 + rad); ++c)
+          cells[static_cast<std::size_t>(r) * n + c] = 1;
     }
     const bevplan::GridView grid(cells, n, n, 0.1);
     const cv::Mat view(n, n, CV_8U, cells.data());

@@ -8,9 +8,12 @@ namespace bevplan {
 
 const char* to_string(Profile profile) noexcept {
   switch (profile) {
-    case Profile::AStar: return "astar";
-    case Profile::Paper: return "paper";
-    case Profile::Kinematic: return "kinematic";
+    case Profile::AStar:
+      return "astar";
+    case Profile::Paper:
+      return "paper";
+    case Profile::Kinematic:
+      return "kinematic";
   }
   return "unknown";
 }
@@ -39,11 +42,11 @@ void PlannerConfig::validate() const {
   require(eps >= 1e-6 && eps <= kMaxWeight, "eps", eps, "in [1e-6, 1e6]");
   require(steer_weight >= 0.0 && steer_weight <= kMaxWeight, "steer_weight", steer_weight,
           "in [0, 1e6]");
-  require(std::isfinite(max_steer_diff_deg) && max_steer_diff_deg >= 0.0 &&
-              max_steer_diff_deg <= 180.0,
-          "max_steer_diff_deg", max_steer_diff_deg, "in [0, 180]");
-  require(std::isfinite(goal_tolerance) && goal_tolerance >= 0.0, "goal_tolerance",
-          goal_tolerance, "finite and >= 0");
+  require(
+      std::isfinite(max_steer_diff_deg) && max_steer_diff_deg >= 0.0 && max_steer_diff_deg <= 180.0,
+      "max_steer_diff_deg", max_steer_diff_deg, "in [0, 180]");
+  require(std::isfinite(goal_tolerance) && goal_tolerance >= 0.0, "goal_tolerance", goal_tolerance,
+          "finite and >= 0");
   require(max_expansions >= 0, "max_expansions", static_cast<double>(max_expansions),
           ">= 0 (0 = no limit)");
   require(std::isfinite(max_planning_time) && max_planning_time > 0.0, "max_planning_time",
@@ -59,8 +62,9 @@ void VehicleConfig::validate() const {
   require(std::isfinite(width) && width > 0.0, "vehicle.width", width, "finite and > 0 m");
   require(std::isfinite(wheelbase) && wheelbase > 0.0 && wheelbase <= length, "vehicle.wheelbase",
           wheelbase, "finite, > 0 and at most the length");
-  require(std::isfinite(rear_overhang) && rear_overhang >= 0.0 && rear_overhang + wheelbase <= length,
-          "vehicle.rear_overhang", rear_overhang, ">= 0 with rear_overhang + wheelbase <= length");
+  require(
+      std::isfinite(rear_overhang) && rear_overhang >= 0.0 && rear_overhang + wheelbase <= length,
+      "vehicle.rear_overhang", rear_overhang, ">= 0 with rear_overhang + wheelbase <= length");
   require(std::isfinite(max_steer_deg) && max_steer_deg > 0.0 && max_steer_deg < 80.0,
           "vehicle.max_steer_deg", max_steer_deg, "in (0, 80) degrees");
 }
@@ -72,21 +76,24 @@ void KinematicConfig::validate() const {
           steering_samples, "an integer in [0, 10]");
   require(std::isfinite(steer_fraction) && steer_fraction > 0.0 && steer_fraction <= 1.0,
           "kinematic.steer_fraction", steer_fraction, "in (0, 1]");
-  for (const auto& [name, value] : {std::pair{"kinematic.reverse_penalty", reverse_penalty},
-                                    {"kinematic.steer_penalty", steer_penalty},
-                                    {"kinematic.steer_change_penalty", steer_change_penalty},
-                                    {"kinematic.safety_weight", safety_weight},
-                                    {"kinematic.footprint_margin", footprint_margin},
-                                    {"kinematic.goal_position_tolerance", goal_position_tolerance},
-                                    {"kinematic.goal_heading_tolerance_deg", goal_heading_tolerance_deg}})
+  for (const auto& [name, value] :
+       {std::pair{"kinematic.reverse_penalty", reverse_penalty},
+        {"kinematic.steer_penalty", steer_penalty},
+        {"kinematic.steer_change_penalty", steer_change_penalty},
+        {"kinematic.safety_weight", safety_weight},
+        {"kinematic.footprint_margin", footprint_margin},
+        {"kinematic.goal_position_tolerance", goal_position_tolerance},
+        {"kinematic.goal_heading_tolerance_deg", goal_heading_tolerance_deg}})
     require(value >= 0.0 && value <= kMaxWeight, name, value, "in [0, 1e6]");
   for (const auto& [name, value] : {std::pair{"kinematic.gear_switch_penalty", gear_switch_penalty},
                                     {"kinematic.min_segment_length", min_segment_length}})
-    if (value) require(*value >= 0.0 && *value <= kMaxWeight, name, *value, "in [0, 1e6] (or unset)");
+    if (value)
+      require(*value >= 0.0 && *value <= kMaxWeight, name, *value, "in [0, 1e6] (or unset)");
   for (const auto& [name, value] : {std::pair{"kinematic.step_length", step_length},
                                     {"kinematic.bin_size", bin_size},
                                     {"kinematic.analytic_max_length", analytic_max_length}})
-    if (value) require(*value > 0.0 && *value <= kMaxWeight, name, *value, "in (0, 1e6] m (or unset)");
+    if (value)
+      require(*value > 0.0 && *value <= kMaxWeight, name, *value, "in (0, 1e6] m (or unset)");
   require(reverse_penalty >= 1.0, "kinematic.reverse_penalty", reverse_penalty, ">= 1");
   require(goal_heading_tolerance_deg <= 180.0, "kinematic.goal_heading_tolerance_deg",
           goal_heading_tolerance_deg, "at most 180");

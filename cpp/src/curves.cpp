@@ -83,7 +83,8 @@ class Best {
   }
   double lowest_cost(double radius, const CurveCosts& costs) const {
     double best = kInf;
-    for (std::size_t i = 0; i < count_; ++i) best = std::min(best, word_cost(words_[i], radius, costs));
+    for (std::size_t i = 0; i < count_; ++i)
+      best = std::min(best, word_cost(words_[i], radius, costs));
     return best;
   }
   /// The candidates that, integrated, really reach the goal, cheapest first.
@@ -296,8 +297,9 @@ void dubins_candidates(double d, double alpha, double beta, Best& best) {
     const double tmp = std::atan2(cb - ca, d + sa - sb);
     best.offer({L, S, L}, {wrap_positive(tmp - alpha), std::sqrt(p2), wrap_positive(beta - tmp)});
   }
-  if (std::abs(p2) < 1e-12) best.offer({L}, {wrap_positive(beta - alpha)});  // one circle: atan2(0, 0)
-  p2 = 2 + d * d - 2 * cab + 2 * d * (sb - sa);  // RSR
+  if (std::abs(p2) < 1e-12)
+    best.offer({L}, {wrap_positive(beta - alpha)});  // one circle: atan2(0, 0)
+  p2 = 2 + d * d - 2 * cab + 2 * d * (sb - sa);      // RSR
   if (p2 >= 0) {
     const double tmp = std::atan2(ca - cb, d - sa + sb);
     best.offer({R, S, R}, {wrap_positive(alpha - tmp), std::sqrt(p2), wrap_positive(tmp - beta)});
@@ -384,7 +386,8 @@ double dubins_cost(const Pose& start, const Pose& goal, double radius, const Cur
   return best.lowest_cost(radius, costs);
 }
 
-double reeds_shepp_cost(const Pose& start, const Pose& goal, double radius, const CurveCosts& costs) {
+double reeds_shepp_cost(const Pose& start, const Pose& goal, double radius,
+                        const CurveCosts& costs) {
   Best best;
   reeds_shepp_words(start, goal, radius, best);
   return best.lowest_cost(radius, costs);

@@ -55,7 +55,8 @@ bool motion_hits(const FootprintChecker& fp, const PoseAt& pose_at, double rate,
   };
   const int pieces = std::max(1, ceil_int(rate / (2 * kFirstPieceReach)));
   for (int i = 0; i < pieces; ++i)
-    if (piece_hits(piece_hits, static_cast<double>(i) / pieces, static_cast<double>(i + 1) / pieces))
+    if (piece_hits(piece_hits, static_cast<double>(i) / pieces,
+                   static_cast<double>(i + 1) / pieces))
       return true;
   return false;
 }
@@ -81,9 +82,11 @@ FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& fiel
     std::int32_t* next = &next_[static_cast<std::size_t>(row) * cols];
     std::int32_t* previous = &previous_[static_cast<std::size_t>(row) * cols];
     std::int32_t last = -1;
-    for (int col = 0; col < cols; ++col) previous[col] = last = grid.occupied(row, col) ? col : last;
+    for (int col = 0; col < cols; ++col)
+      previous[col] = last = grid.occupied(row, col) ? col : last;
     last = cols;
-    for (int col = cols - 1; col >= 0; --col) next[col] = last = grid.occupied(row, col) ? col : last;
+    for (int col = cols - 1; col >= 0; --col)
+      next[col] = last = grid.occupied(row, col) ? col : last;
   }
 
   // Outline of the body (not grown), in the vehicle frame, about kOutlineSpacing apart.
@@ -93,7 +96,8 @@ FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& fiel
   for (int side = 0; side < 4; ++side) {
     const double dx = corners[side + 1][0] - corners[side][0];
     const double dy = corners[side + 1][1] - corners[side][1];
-    const int pieces = std::max(1, static_cast<int>(std::ceil(std::hypot(dx, dy) / kOutlineSpacing)));
+    const int pieces =
+        std::max(1, static_cast<int>(std::ceil(std::hypot(dx, dy) / kOutlineSpacing)));
     for (int i = 0; i < pieces; ++i) {
       outline_x_.push_back(corners[side][0] + dx * i / pieces);
       outline_y_.push_back(corners[side][1] + dy * i / pieces);
@@ -133,7 +137,8 @@ int FootprintChecker::edt_verdict(const Placed& placed, double a, double b) cons
     const double d = distance[static_cast<std::size_t>(nr) * stride + static_cast<std::size_t>(nc)];
     const double inner = std::min(b, a - std::abs(along));  // largest disc inside the rectangle
     if (d + kHalfDiagonal < inner) return -1;
-    const bool inside_map = px - disc > -1.0 && py - disc > -1.0 && px + disc < cols && py + disc < rows;
+    const bool inside_map =
+        px - disc > -1.0 && py - disc > -1.0 && px + disc < cols && py + disc < rows;
     if (!inside_map || d - kHalfDiagonal <= disc) return 0;
   }
   return 1;
@@ -141,13 +146,15 @@ int FootprintChecker::edt_verdict(const Placed& placed, double a, double b) cons
 
 bool FootprintChecker::surely_free(const Pose& pose, double extra) const {
   const double r = grid_->resolution();
-  return edt_verdict(place(pose), half_length_cells_ + extra / r, half_width_cells_ + extra / r) > 0;
+  return edt_verdict(place(pose), half_length_cells_ + extra / r, half_width_cells_ + extra / r) >
+         0;
 }
 
 bool FootprintChecker::collides(const Pose& pose, double extra) const {
   const double r = grid_->resolution();
   const Placed placed = place(pose);
-  const int verdict = edt_verdict(placed, half_length_cells_ + extra / r, half_width_cells_ + extra / r);
+  const int verdict =
+      edt_verdict(placed, half_length_cells_ + extra / r, half_width_cells_ + extra / r);
   return verdict == 0 ? exact_hit(placed, extra) : verdict < 0;
 }
 
@@ -188,7 +195,8 @@ bool FootprintChecker::exact_hit(const Placed& placed, double extra) const {
     const int col_lo = ceil_int(cx + lo - kBoundaryEps), col_hi = floor_int(cx + hi + kBoundaryEps);
     if (col_lo > col_hi) continue;
     if (row < 0 || row >= rows || col_lo < 0 || col_hi >= cols) return true;  // leaves the map
-    if (next_[static_cast<std::size_t>(row) * cols + static_cast<std::size_t>(col_lo)] <= col_hi) return true;
+    if (next_[static_cast<std::size_t>(row) * cols + static_cast<std::size_t>(col_lo)] <= col_hi)
+      return true;
   }
   return false;
 }

@@ -40,7 +40,7 @@ SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goa
       // The cost is summed again in double along the path: g is kept in float.
       for (Cell c{row, col};;) {
         out.path.push_back(c);
-        const int dir = ws[static_cast<std::size_t>(c.row * cols + c.col)].came_from & ~kClosed;
+        const int dir = ws[static_cast<std::size_t>(c.row) * cols + c.col].came_from & ~kClosed;
         if (dir == kNoParent) break;
         out.cost += moves::length_cells(dir) * r;
         c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]};

@@ -3,7 +3,9 @@
 namespace bevplan {
 
 GridLines::GridLines(int count, int length)
-    : count_(count), length_(length), stride_(static_cast<std::size_t>((length + 63) / 64 + 3)),
+    : count_(count),
+      length_(length),
+      stride_(static_cast<std::size_t>((length + 63) / 64 + 3)),
       words_(static_cast<std::size_t>(count) * stride_, 0) {}
 
 GridBits::GridBits(const GridView& grid)

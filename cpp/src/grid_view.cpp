@@ -7,8 +7,8 @@
 
 namespace bevplan {
 
-GridView::GridView(const std::uint8_t* data, std::size_t size, std::int64_t rows,
-                   std::int64_t cols, double resolution, std::int64_t row_stride) {
+GridView::GridView(const std::uint8_t* data, std::size_t size, std::int64_t rows, std::int64_t cols,
+                   double resolution, std::int64_t row_stride) {
   const auto cells = [](std::int64_t r, std::int64_t c) {
     return std::to_string(r) + " x " + std::to_string(c) + " cells";
   };
@@ -27,7 +27,8 @@ GridView::GridView(const std::uint8_t* data, std::size_t size, std::int64_t rows
   // unsigned 64 bits after checking the stride against the buffer.
   if (static_cast<std::uint64_t>(stride) > size ||
       static_cast<std::uint64_t>(rows - 1) * static_cast<std::uint64_t>(stride) +
-              static_cast<std::uint64_t>(cols) > size)
+              static_cast<std::uint64_t>(cols) >
+          size)
     throw InvalidMap("a buffer of " + std::to_string(size) + " bytes is too short for " +
                      cells(rows, cols) + " with a row stride of " + std::to_string(stride));
   if (!(resolution >= kMinResolution && resolution <= kMaxResolution))

@@ -29,7 +29,9 @@ class JumpScanner {
  public:
   JumpScanner(const GridView& grid, const GridBits& bits, Cell goal, double goal_tolerance,
               const SearchLimits& limits)
-      : grid_(grid), bits_(bits), at_goal_(goal, goal_tolerance, grid.resolution()),
+      : grid_(grid),
+        bits_(bits),
+        at_goal_(goal, goal_tolerance, grid.resolution()),
         limits_(limits) {}
 
   bool at_goal(int row, int col) const { return at_goal_(row, col); }
@@ -50,8 +52,8 @@ class JumpScanner {
       for (int start = from + 1; start < lines.length(); start += 64) {
         scanned_ += 64;
         const std::uint64_t free = lines.window(line, start);
-        const std::uint64_t events = forced(lines, line, start, start - 1) |
-                                     span_bits(goal_lo - start, goal_hi - start);
+        const std::uint64_t events =
+            forced(lines, line, start, start - 1) | span_bits(goal_lo - start, goal_hi - start);
         const std::uint64_t blocked = ~free;
         const std::uint64_t reachable = blocked ? (blocked & -blocked) - 1 : ~std::uint64_t{0};
         if (events & reachable) return start + __builtin_ctzll(events & reachable) - from;
@@ -62,8 +64,8 @@ class JumpScanner {
     for (int start = from - 64; start + 63 >= 0; start -= 64) {  // bit 63 first
       scanned_ += 64;
       const std::uint64_t free = lines.window(line, start);
-      const std::uint64_t events = forced(lines, line, start, start + 1) |
-                                   span_bits(goal_lo - start, goal_hi - start);
+      const std::uint64_t events =
+          forced(lines, line, start, start + 1) | span_bits(goal_lo - start, goal_hi - start);
       const std::uint64_t blocked = ~free;
       const std::uint64_t reachable =
           blocked ? ~std::uint64_t{0} << 1 << (63 - __builtin_clzll(blocked)) : ~std::uint64_t{0};
@@ -86,7 +88,8 @@ class JumpScanner {
         return 0;
       row = nr;
       col = nc;
-      if (at_goal_(row, col) || straight(row, col, along_a) || straight(row, col, along_b)) return k;
+      if (at_goal_(row, col) || straight(row, col, along_a) || straight(row, col, along_b))
+        return k;
       if (scanned_ >= next_clock_) {
         next_clock_ = scanned_ + kCellsBetweenClockReads;
         if (limits_.expired()) {
@@ -104,7 +107,8 @@ class JumpScanner {
   /// back (`behind_start` = the window start shifted against the direction) is blocked.
   static std::uint64_t forced(const GridLines& lines, int line, int start, int behind_start) {
     const std::uint64_t a = lines.window(line - 1, start), b = lines.window(line + 1, start);
-    return (a & ~lines.window(line - 1, behind_start)) | (b & ~lines.window(line + 1, behind_start));
+    return (a & ~lines.window(line - 1, behind_start)) |
+           (b & ~lines.window(line + 1, behind_start));
   }
 
   /// Bits lo .. hi of a window (clipped to 0 .. 63); 0 when the span misses it.
@@ -165,7 +169,7 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
 
   while (!open.empty()) {
     const std::uint32_t s = open.pop();
-    JumpNode& node = ws[s];  // touched when it was pushed
+    JumpNode& node = ws[s];                  // touched when it was pushed
     if (node.came_from & kClosed) continue;  // a stale duplicate
     if (scan.timed_out()) break;  // a scan was cut short: what is open may not be optimal
     const int row = static_cast<int>(s / cols);
@@ -183,7 +187,7 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
         const std::uint32_t parent = ws[at].parent;
         for (std::uint32_t i = at; i != parent;
              c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]},
-             i = static_cast<std::uint32_t>(c.row * cols + c.col)) {
+                           i = static_cast<std::uint32_t>(c.row * cols + c.col)) {
           out.path.push_back(c);
           out.cost += step_m[dir & 1];
         }
@@ -200,8 +204,8 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
     const unsigned legal = moves::free_moves(grid, row, col);
     for (unsigned m = pruned_directions(grid, row, col, arrived, legal); m != 0; m &= m - 1) {
       const int dir = __builtin_ctz(m);
-      const int steps = moves::is_diagonal(dir) ? scan.diagonal(row, col, dir)
-                                                : scan.straight(row, col, dir);
+      const int steps =
+          moves::is_diagonal(dir) ? scan.diagonal(row, col, dir) : scan.straight(row, col, dir);
       if (steps == 0) continue;
       const int nr = row + steps * moves::kRow[dir];
       const int nc = col + steps * moves::kCol[dir];
@@ -218,10 +222,10 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
     }
   }
   out.status = scan.timed_out() ? Status::Timeout : Status::NoPath;
-  out.message = scan.timed_out()
-                    ? "max_planning_time reached after " + std::to_string(limit.expansions()) +
-                          " expansions"
-                    : "goal is not reachable from start: every reachable cell was scanned";
+  out.message =
+      scan.timed_out()
+          ? "max_planning_time reached after " + std::to_string(limit.expansions()) + " expansions"
+          : "goal is not reachable from start: every reachable cell was scanned";
   out.expansions = limit.expansions();
   return out;
 }

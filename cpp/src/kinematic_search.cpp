@@ -49,16 +49,23 @@ struct Context {
   KinematicSettings s;
   Pose start;
   ResolvedGoal goal;
-  Pose target;  ///< where the approach begins (the goal pose without one)
+  Pose target;   ///< where the approach begins (the goal pose without one)
   Run approach;  ///< the straight approach as a run of the real trajectory
   std::vector<double> curvatures;
   CurveCosts costs;
 
   Context(const GridView& g, const FootprintChecker& f, const PlannerConfig& c, const Pose& from,
           const ResolvedGoal& to)
-      : grid(g), fp(f), config(c), k(c.kinematic), s(derive_settings(c, g.resolution())),
-        start(from), goal(to), target(to.goal.approach_start()) {
-    if (goal.goal.approach_length > 0) approach = {goal.goal.approach_direction, goal.goal.approach_length};
+      : grid(g),
+        fp(f),
+        config(c),
+        k(c.kinematic),
+        s(derive_settings(c, g.resolution())),
+        start(from),
+        goal(to),
+        target(to.goal.approach_start()) {
+    if (goal.goal.approach_length > 0)
+      approach = {goal.goal.approach_direction, goal.goal.approach_length};
     const double kmax = 1.0 / s.radius;
     const int n = std::max(0, k.steering_samples);
     curvatures.push_back(0.0);
@@ -120,9 +127,11 @@ struct Context {
     if (std::abs(wrap(p.yaw - g.yaw)) > goal.heading_tolerance + 1e-12) return false;
     const double along = dx * std::cos(g.yaw) + dy * std::sin(g.yaw);
     const double across = -dx * std::sin(g.yaw) + dy * std::cos(g.yaw);
-    if (goal.goal.longitudinal_tolerance && std::abs(along) > *goal.goal.longitudinal_tolerance + 1e-12)
+    if (goal.goal.longitudinal_tolerance &&
+        std::abs(along) > *goal.goal.longitudinal_tolerance + 1e-12)
       return false;
-    return !(goal.goal.lateral_tolerance && std::abs(across) > *goal.goal.lateral_tolerance + 1e-12);
+    return !(goal.goal.lateral_tolerance &&
+             std::abs(across) > *goal.goal.lateral_tolerance + 1e-12);
   }
 };
 
@@ -130,12 +139,12 @@ struct Node {
   Pose pose;
   double g = 0.0;
   int parent = -1;
-  int direction = 0;      ///< search-time direction of the motion that reached it; 0 at the root
-  double curvature = 0;   ///< of that motion
-  double run = 0.0;       ///< metres in the current direction
+  int direction = 0;        ///< search-time direction of the motion that reached it; 0 at the root
+  double curvature = 0;     ///< of that motion
+  double run = 0.0;         ///< metres in the current direction
   bool after_cusp = false;  ///< the current run began at a change of gear
   bool closed = false;
-  bool keyed = false;       ///< its open-list key holds the full heuristic, not only the obstacle part
+  bool keyed = false;  ///< its open-list key holds the full heuristic, not only the obstacle part
 };
 
 struct Open {
@@ -225,7 +234,8 @@ class Tree {
 bool Tree::arrives(int index) {
   const Node& n = nodes_[index];
   const Run& approach = ctx_.approach;
-  const Pose end = approach.direction ? drive(n.pose, 0.0, approach.direction * approach.metres) : n.pose;
+  const Pose end =
+      approach.direction ? drive(n.pose, 0.0, approach.direction * approach.metres) : n.pose;
   if (!ctx_.within_tolerance(end)) return false;
   if (n.after_cusp && n.run < ctx_.s.min_segment - 1e-9) return false;
   if (approach.direction == 0) return true;
@@ -304,8 +314,14 @@ void Tree::expand(int index) {
         if (other.closed || other.g <= g) continue;
         other.closed = true;  // superseded: its open-list entry is skipped
       }
-      Node child{end, g, index, direction, curvature, gear_change ? step : node.run + step,
-                 gear_change || node.after_cusp, false};
+      Node child{end,
+                 g,
+                 index,
+                 direction,
+                 curvature,
+                 gear_change ? step : node.run + step,
+                 gear_change || node.after_cusp,
+                 false};
       nodes_.push_back(child);
       const int c = static_cast<int>(nodes_.size()) - 1;
       best_[bin] = c;
@@ -337,7 +353,8 @@ Tree::Step Tree::expand_one() {
     const Pose& p = nodes_[index].pose;
     const Pose& aim = backward_ ? ctx_.start : ctx_.target;
     const double distance = std::hypot(p.x - aim.x, p.y - aim.y);
-    const auto every = std::max<std::int64_t>(1, static_cast<std::int64_t>(distance / (2 * ctx_.s.radius)));
+    const auto every =
+        std::max<std::int64_t>(1, static_cast<std::int64_t>(distance / (2 * ctx_.s.radius)));
     if (distance <= ctx_.s.shot_max_length && expanded_++ % every == 0 && try_shot(index)) {
       found_ = index;
       return Step::Found;
@@ -373,8 +390,9 @@ std::vector<Motion> Tree::motions() const {
     }
   }
   if (ctx_.approach.direction != 0) {
-    const Pose from = out.empty() ? (backward_ ? ctx_.target : nodes_[found_].pose)
-                                  : drive(out.back().from, out.back().curvature, out.back().distance);
+    const Pose from = out.empty()
+                          ? (backward_ ? ctx_.target : nodes_[found_].pose)
+                          : drive(out.back().from, out.back().curvature, out.back().distance);
     out.push_back({from, 0.0, ctx_.approach.direction * ctx_.approach.metres});
   }
   return out;
@@ -390,7 +408,8 @@ std::vector<PathSample> sample(const Pose& start, const std::vector<Motion>& mot
   for (const Motion& m : motions) {
     const int n = std::max(1, static_cast<int>(std::ceil(std::abs(m.distance) / step - 1e-9)));
     for (int i = 1; i <= n; ++i)
-      out.push_back({drive(m.from, m.curvature, m.distance * i / n), sign(m.distance), m.curvature});
+      out.push_back(
+          {drive(m.from, m.curvature, m.distance * i / n), sign(m.distance), m.curvature});
   }
   return out;
 }
@@ -463,8 +482,9 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
     return out;
   }
   if (!std::isfinite(heuristics.to_goal(start.x, start.y))) {
-    out.message = "no passage wide enough for the vehicle (its inscribed circle grown by the "
-                  "footprint margin) connects the start to the goal";
+    out.message =
+        "no passage wide enough for the vehicle (its inscribed circle grown by the "
+        "footprint margin) connects the start to the goal";
     return out;
   }
   Tree forward(ctx, false, heuristics.to_goal), backward(ctx, true, heuristics.to_start);
@@ -488,11 +508,14 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
     }
   }
   out.status = Status::NoPath;
-  out.message = "no drivable path found: the searches from the start and back from the goal "
-                "expanded every reachable bin under these limits: " + ctx.s.describe() +
-                ". The binning and the limits prune motions; a finer bin_size, a shorter "
-                "min_segment_length" + std::string(config.kinematic.allow_reverse ? "" : ", allow_reverse") +
-                " or a smaller footprint_margin may find one";
+  out.message =
+      "no drivable path found: the searches from the start and back from the goal "
+      "expanded every reachable bin under these limits: " +
+      ctx.s.describe() +
+      ". The binning and the limits prune motions; a finer bin_size, a shorter "
+      "min_segment_length" +
+      std::string(config.kinematic.allow_reverse ? "" : ", allow_reverse") +
+      " or a smaller footprint_margin may find one";
   out.expansions = limit.expansions();
   return out;
 }

@@ -1,8 +1,8 @@
 #include "bevplan/obstacle_heuristic.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -39,8 +39,9 @@ ObstacleHeuristic::ObstacleHeuristic(const GridView& grid, const SafetyField& fi
     }
   for (std::size_t b = 0; b < free_.size(); ++b)
     if (free_[b])
-      step_cost_[b] = 1.0 + safety_weight * alpha /
-                                (std::max(0.0, best_clearance[b] + 0.5 * M_SQRT2 * r_ - body_inradius) + eps);
+      step_cost_[b] =
+          1.0 + safety_weight * alpha /
+                    (std::max(0.0, best_clearance[b] + 0.5 * M_SQRT2 * r_ - body_inradius) + eps);
 }
 
 bool ObstacleHeuristic::set_goal(double x, double y, const SearchLimits& limits) {

@@ -33,8 +33,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   const double r = grid.resolution();
   const detail::GoalTest at_goal(goal, config.goal_tolerance, r);
   // Turns allowed by the pruning rule.
-  const int max_delta = std::min(
-      4, static_cast<int>(std::floor(config.max_steer_diff_deg / 45.0 + 1e-9)));
+  const int max_delta =
+      std::min(4, static_cast<int>(std::floor(config.max_steer_diff_deg / 45.0 + 1e-9)));
   unsigned allowed[moves::kCount] = {};  // per heading: the directions within max_delta
   for (int d = 0; d < moves::kCount; ++d)
     for (int d2 = 0; d2 < moves::kCount; ++d2)
@@ -57,8 +57,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   ws.begin(static_cast<std::size_t>(grid.cell_count()));
   detail::OpenList open(ws.open);
   const float* dist = field.distance().ptr<float>(0);  // continuous: created by the field
-  detail::RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start,
-                                    ws, limits);
+  detail::RelaxedCostToGo heuristic(grid, field, at_goal, goal, config.goal_tolerance, start, ws,
+                                    limits);
   // A cell's record with its potential filled in.
   const auto node_of = [&](std::uint32_t cell) -> PaperNode& {
     PaperNode& n = ws.touch_forward(cell);
@@ -109,7 +109,7 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
   // Relaxes the move from `cell` along dir2, having arrived with heading `from_dir` (kNoParent
   // at the start, where the turn is free).
   const auto relax = [&](std::uint32_t from, double g, int from_dir, int dir2)
-                         __attribute__((always_inline)) {
+      __attribute__((always_inline)) {
     const auto cell = static_cast<std::uint32_t>(from + offset[dir2]);
     PaperNode& n = node_of(cell);
     const double ng = g + move_cost[from_dir][dir2] + n.potential;
@@ -165,8 +165,8 @@ SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
       // Cells reached since then carry the stand-in 0, not their cost-to-go: a goal popped now
       // might not be the best, so stop as the deadline says.
       out.status = Status::Timeout;
-      out.message = "max_planning_time reached after " + std::to_string(limit.expansions()) +
-                    " expansions";
+      out.message =
+          "max_planning_time reached after " + std::to_string(limit.expansions()) + " expansions";
       out.expansions = limit.expansions();
       return out;
     }

@@ -42,7 +42,8 @@ PlanResult cancelled_or(PlanResult result, const SearchLimits& limits) {
 }  // namespace
 
 Planner::Planner(const GridView& grid, const PlannerConfig& config)
-    : cells_(copy_rows(grid)), grid_(cells_, grid.rows(), grid.cols(), grid.resolution()),
+    : cells_(copy_rows(grid)),
+      grid_(cells_, grid.rows(), grid.cols(), grid.resolution()),
       config_(config) {
   config_.validate();
   const auto t0 = std::chrono::steady_clock::now();
@@ -57,9 +58,9 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
     // Every point of the body, the rear axle centre included, lies at least this far inside it.
     const VehicleConfig& v = config_.vehicle;
     const double inradius = std::min({v.width / 2, v.rear_overhang, v.length - v.rear_overhang});
-    heuristics_.to_goal = ObstacleHeuristic(grid_, field_, block, config_.alpha, config_.eps,
-                                            config_.kinematic.safety_weight,
-                                            inradius + config_.kinematic.footprint_margin, inradius);
+    heuristics_.to_goal = ObstacleHeuristic(
+        grid_, field_, block, config_.alpha, config_.eps, config_.kinematic.safety_weight,
+        inradius + config_.kinematic.footprint_margin, inradius);
     heuristics_.to_start = heuristics_.to_goal;
   }
   field_time_s_ = seconds_since(t0);
@@ -89,8 +90,6 @@ SearchLimits Planner::limits_from_now() const {
 
 void Planner::cancel() const noexcept { cancel_epoch_.fetch_add(1); }
 
-
-
 Cell Planner::cell_of(const Pose& pose, const char* name) const {
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw))
     throw OutOfBounds(std::string(name) + " pose is not finite");
@@ -107,7 +106,8 @@ Cell Planner::cell_of(const Pose& pose, const char* name) const {
 void Planner::check_pose(const Pose& pose, const char* name) const {
   check_endpoint(cell_of(pose, name), name);
   if (footprint().collides(pose))
-    throw Occupied(std::string(name) + " pose: the vehicle footprint (grown by footprint_margin) "
+    throw Occupied(std::string(name) +
+                   " pose: the vehicle footprint (grown by footprint_margin) "
                    "covers an obstacle or leaves the map");
 }
 
@@ -123,9 +123,9 @@ PlanResult Planner::plan_pose(const Pose& start, const Goal& goal) const {
   check_pose(start, "start");
   check_pose(goal.pose, "goal");
   const KinematicConfig& k = config_.kinematic;
-  const ResolvedGoal resolved{goal, goal.position_tolerance.value_or(k.goal_position_tolerance),
-                              goal.heading_tolerance_deg.value_or(k.goal_heading_tolerance_deg) *
-                                  M_PI / 180.0};
+  const ResolvedGoal resolved{
+      goal, goal.position_tolerance.value_or(k.goal_position_tolerance),
+      goal.heading_tolerance_deg.value_or(k.goal_heading_tolerance_deg) * M_PI / 180.0};
   const auto t0 = std::chrono::steady_clock::now();
   const SearchLimits limits = limits_from_now();  // waiting for a turn counts too
   KinematicOutcome outcome;
@@ -136,7 +136,8 @@ PlanResult Planner::plan_pose(const Pose& start, const Goal& goal) const {
   return cancelled_or(finish(std::move(outcome), t0), limits);
 }
 
-PlanResult Planner::finish(KinematicOutcome&& outcome, std::chrono::steady_clock::time_point t0) const {
+PlanResult Planner::finish(KinematicOutcome&& outcome,
+                           std::chrono::steady_clock::time_point t0) const {
   PlanResult result;
   result.status = outcome.status;
   result.message = std::move(outcome.message);
@@ -156,7 +157,8 @@ PlanResult Planner::finish(KinematicOutcome&& outcome, std::chrono::steady_clock
     result.points.row(i) << s.pose.x, s.pose.y;
     result.directions(i) = s.direction;
     result.curvatures(i) = s.curvature;
-    const Cell c{static_cast<int>(std::lround(s.pose.y / r)), static_cast<int>(std::lround(s.pose.x / r))};
+    const Cell c{static_cast<int>(std::lround(s.pose.y / r)),
+                 static_cast<int>(std::lround(s.pose.x / r))};
     if (cells.empty() || cells.back() != c) cells.push_back(c);
   }
   result.cells.resize(static_cast<Eigen::Index>(cells.size()), 2);
@@ -170,8 +172,7 @@ PlanResult Planner::finish(KinematicOutcome&& outcome, std::chrono::steady_clock
 void Planner::check_endpoint(const Cell& cell, const char* name) const {
   if (!grid_.contains(cell))
     throw OutOfBounds(std::string(name) + " " + describe(cell) + " is outside the " +
-                      std::to_string(grid_.rows()) + " x " + std::to_string(grid_.cols()) +
-                      " map");
+                      std::to_string(grid_.rows()) + " x " + std::to_string(grid_.cols()) + " map");
   if (grid_.occupied(cell))
     throw Occupied(std::string(name) + " " + describe(cell) + " is on an obstacle cell");
 }
@@ -194,8 +195,8 @@ PlanResult Planner::plan(Cell start, Cell goal) const {
   return cancelled_or(finish(std::move(outcome), t0), limits);
 }
 
-PlanResult Planner::finish(SearchOutcome&& outcome, std::chrono::steady_clock::time_point t0) const {
-
+PlanResult Planner::finish(SearchOutcome&& outcome,
+                           std::chrono::steady_clock::time_point t0) const {
   PlanResult result;
   result.status = outcome.status;
   result.message = std::move(outcome.message);

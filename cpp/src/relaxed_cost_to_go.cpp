@@ -9,10 +9,16 @@ namespace bevplan::detail {
 RelaxedCostToGo::RelaxedCostToGo(const GridView& grid, const SafetyField& field,
                                  const GoalTest& at_goal, Cell goal, double goal_tolerance,
                                  Cell start, PaperWorkspace& ws, const SearchLimits& limits)
-    : grid_(grid), field_(field), dist_(field.distance().ptr<float>(0)),
-      quantum_(grid.resolution() / 1024.0), per_quantum_((1.0 - 1e-12) / quantum_),
-      cells_(static_cast<std::uint32_t>(grid.cell_count())), start_(start), ws_(ws),
-      open_(ws.relaxed_open), limits_(limits) {
+    : grid_(grid),
+      field_(field),
+      dist_(field.distance().ptr<float>(0)),
+      quantum_(grid.resolution() / 1024.0),
+      per_quantum_((1.0 - 1e-12) / quantum_),
+      cells_(static_cast<std::uint32_t>(grid.cell_count())),
+      start_(start),
+      ws_(ws),
+      open_(ws.relaxed_open),
+      limits_(limits) {
   const double r = grid.resolution();
   const std::uint64_t min_pot = quanta(field.min_free_potential());
   straight_ = quanta(r);
@@ -23,7 +29,8 @@ RelaxedCostToGo::RelaxedCostToGo(const GridView& grid, const SafetyField& field,
   // Every goal cell (more than one with a tolerance) starts the backward search at cost 0. A
   // tolerance wider than the map reaches no further than the map; on a large map this loop is
   // long enough to need the clock too.
-  const double reach = std::ceil(std::min(goal_tolerance / r, static_cast<double>(grid.rows()) + grid.cols()));
+  const double reach =
+      std::ceil(std::min(goal_tolerance / r, static_cast<double>(grid.rows()) + grid.cols()));
   const int row_lo = std::max(0, goal.row - static_cast<int>(reach));
   const int row_hi = std::min(grid.rows() - 1, goal.row + static_cast<int>(reach));
   const int col_lo = std::max(0, goal.col - static_cast<int>(reach));

@@ -18,16 +18,19 @@ namespace {
 
 /// Asks the kernel to back the whole 2 MB pages inside `m` with transparent huge pages (Linux,
 /// where THP is enabled for madvise). The field's buffers are written in full, and a fresh
-/// 16 MB field then takes a few faults of 2 MB pages instead of about 4096 of 4 KB: the EDT into fresh memory took 5-9 ms
-/// less here, as fast as into memory the allocator had faulted in before (a new planner from
-/// Python gains about 2 ms, as its allocator often reuses such memory). Memory that is already
-/// backed, or a system without THP, is left as it is.
+/// 16 MB field then takes a few faults of 2 MB pages instead of about 4096 of 4 KB: the EDT into
+/// fresh memory took 5-9 ms less here, as fast as into memory the allocator had faulted in before
+/// (a new planner from Python gains about 2 ms, as its allocator often reuses such memory). Memory
+/// that is already backed, or a system without THP, is left as it is.
 void advise_huge_pages(const cv::Mat& m) {
 #ifdef MADV_HUGEPAGE
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
   const auto begin = (reinterpret_cast<std::uintptr_t>(m.datastart) + kHuge - 1) & ~(kHuge - 1);
   const auto end = reinterpret_cast<std::uintptr_t>(m.dataend) & ~(kHuge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  // The page-aligned start as an offset into the buffer, so that the pointer keeps its origin.
+  auto* const first =
+      const_cast<uchar*>(m.datastart) + (begin - reinterpret_cast<std::uintptr_t>(m.datastart));
+  if (end > begin) madvise(first, end - begin, MADV_HUGEPAGE);
 #else
   (void)m;
 #endif
@@ -65,7 +68,9 @@ double largest_distance(const cv::Mat& distance) {
   };
   // Sampled rows: 0, 4, 8, ... and the last. All are read first, so that the best value is
   // as large as it gets before any row between them is considered.
-  const auto sampled_row = [&](std::size_t i) { return std::min(static_cast<int>(i) * kStride, last); };
+  const auto sampled_row = [&](std::size_t i) {
+    return std::min(static_cast<int>(i) * kStride, last);
+  };
   std::vector<double> sampled_max(static_cast<std::size_t>((last + kStride - 1) / kStride) + 1);
   double best = 0.0;
   for (std::size_t i = 0; i < sampled_max.size(); ++i)

@@ -14,8 +14,8 @@
 
 namespace bevplan::detail {
 
-constexpr std::uint8_t kClosed = 0x80;   ///< came_from flag: the state was expanded
-constexpr std::uint8_t kNoParent = 8;    ///< came_from value: reached from the start / unset
+constexpr std::uint8_t kClosed = 0x80;  ///< came_from flag: the state was expanded
+constexpr std::uint8_t kNoParent = 8;   ///< came_from value: reached from the start / unset
 
 /// Monotone priority queue for the grid searches, on integer keys that never decrease from pop
 /// to pop (the searches' f with a consistent heuristic). Keys within kWindow of the smallest
@@ -226,7 +226,8 @@ class LimitCheck {
   /// `clock_every` (a power of two): expansions between clock reads. Cheap grid expansions read
   /// it every 256; a kinematic expansion checks many footprints, so it reads it every time.
   explicit LimitCheck(const SearchLimits& limits, std::int64_t clock_every = 256)
-      : limits_(limits), clock_mask_(clock_every - 1),
+      : limits_(limits),
+        clock_mask_(clock_every - 1),
         budget_(limits.max_expansions > 0 ? limits.max_expansions
                                           : std::numeric_limits<std::int64_t>::max()) {}
   /// Call before each expansion; true (with a reason) when no more work is allowed.

@@ -8,8 +8,8 @@
 #include <vector>
 
 int main() {
-  const double r = 0.2;                 // metres per cell
-  const int rows = 250, cols = 500;     // 50 m x 100 m
+  const double r = 0.2;              // metres per cell
+  const int rows = 250, cols = 500;  // 50 m x 100 m
   std::vector<std::uint8_t> cells(rows * cols, 0);
   for (int row = 0; row < rows; ++row)
     for (int col = 0; col < cols; ++col) {
@@ -31,14 +31,16 @@ int main() {
   int collisions = 0;
   double sharpest = 0.0;
   for (Eigen::Index i = 0; i < drive.poses.rows(); ++i) {
-    collisions += truck.footprint().collides({drive.poses(i, 0), drive.poses(i, 1), drive.poses(i, 2)});
+    collisions +=
+        truck.footprint().collides({drive.poses(i, 0), drive.poses(i, 1), drive.poses(i, 2)});
     sharpest = std::max(sharpest, std::abs(drive.curvatures(i)));
   }
-  std::printf("kinematic: %s, %lld poses, cost %.2f, %lld expansions, footprint collisions %d, "
-              "max curvature %.4f <= 1/R = %.4f\n",
-              bevplan::to_string(drive.status), static_cast<long long>(drive.poses.rows()),
-              drive.cost, static_cast<long long>(drive.expansions), collisions, sharpest,
-              config.vehicle.max_curvature());
+  std::printf(
+      "kinematic: %s, %lld poses, cost %.2f, %lld expansions, footprint collisions %d, "
+      "max curvature %.4f <= 1/R = %.4f\n",
+      bevplan::to_string(drive.status), static_cast<long long>(drive.poses.rows()), drive.cost,
+      static_cast<long long>(drive.expansions), collisions, sharpest,
+      config.vehicle.max_curvature());
 
   config.profile = bevplan::Profile::Paper;
   const bevplan::Planner grid_planner(grid, config);

@@ -7,6 +7,7 @@
 <Status.SUCCESS: 0>
 """
 
+from . import maps, metrics, scenarios
 from ._core import (
     InvalidConfigError,
     InvalidInputError,
@@ -16,7 +17,6 @@ from ._core import (
     Status,
     __version__,
 )
-from . import maps, metrics, scenarios
 from .config import KinematicConfig, PlannerConfig, VehicleConfig
 from .goal import Goal
 from .metrics import PathMetrics

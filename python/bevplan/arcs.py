@@ -4,7 +4,7 @@ several motions sampled as poses (the same geometry as the C++ ``bevplan::drive`
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -16,12 +16,16 @@ def drive(pose: Sequence[float], curvature: float, distance: float) -> tuple[flo
     end_yaw = yaw + curvature * distance
     if abs(curvature) < 1e-12:
         return x + distance * math.cos(yaw), y + distance * math.sin(yaw), end_yaw
-    return (x + (math.sin(end_yaw) - math.sin(yaw)) / curvature,
-            y - (math.cos(end_yaw) - math.cos(yaw)) / curvature, end_yaw)
+    return (
+        x + (math.sin(end_yaw) - math.sin(yaw)) / curvature,
+        y - (math.cos(end_yaw) - math.cos(yaw)) / curvature,
+        end_yaw,
+    )
 
 
-def drive_segments(start: Sequence[float], segments: Sequence[tuple[float, float]],
-                   step: float = 0.1) -> NDArray[np.float64]:
+def drive_segments(
+    start: Sequence[float], segments: Sequence[tuple[float, float]], step: float = 0.1
+) -> NDArray[np.float64]:
     """Poses (N x 3) along the motions ``(curvature, signed distance)`` from ``start``, at most
     ``step`` metres apart, both ends included."""
     poses = [tuple(float(v) for v in start)]

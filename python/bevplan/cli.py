@@ -8,8 +8,9 @@ import json
 import math
 import os
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn, Sequence
+from typing import NoReturn
 
 from . import report, scenarios
 from ._core import InvalidInputError
@@ -67,27 +68,42 @@ def _nonnegative(text: str) -> int:
 
 def _pocket_demo(out: Path) -> int:
     _writable_folder(str(out), "--out")
-    from .plotting import manoeuvre_figure
     from .planner import Planner
+    from .plotting import manoeuvre_figure
 
     area = scenarios.pocket(0)
     planner = Planner(area.grid, area.config())
-    plans = {"loading pocket": planner.plan_pose(area.start, area.goal),
-             "dump edge": planner.plan_pose(area.start, area.dump_goal)}
-    print(f"Loading area {area.name}: {area.grid.shape[1]} x {area.grid.shape[0]} cells at "
-          f"{area.resolution} m; reverse into the pocket ({area.goal.approach_length:.1f} m "
-          f"straight) and to the dump edge ({area.dump_goal.approach_length:.1f} m straight)\n")
+    plans = {
+        "loading pocket": planner.plan_pose(area.start, area.goal),
+        "dump edge": planner.plan_pose(area.start, area.dump_goal),
+    }
+    print(
+        f"Loading area {area.name}: {area.grid.shape[1]} x {area.grid.shape[0]} cells at "
+        f"{area.resolution} m; reverse into the pocket ({area.goal.approach_length:.1f} m "
+        f"straight) and to the dump edge ({area.dump_goal.approach_length:.1f} m straight)\n"
+    )
     print("| spot | status | trajectory | length (m) | cusps | end error (m) | time (ms) |")
     print("|---|---|---|---|---|---|---|")
     for (name, plan), goal in zip(plans.items(), (area.goal, area.dump_goal)):
         traj = plan.trajectory
-        error = (math.hypot(traj.x[-1] - goal.pose[0], traj.y[-1] - goal.pose[1])
-                 if traj is not None else math.nan)
-        print(f"| {name} | {plan.status.name} | {plan.trajectory_source} | "
-              f"{traj.length if traj else math.nan:.2f} | {traj.cusps if traj else '-'} | "
-              f"{error:.4f} | {1e3 * plan.timings['total']:.1f} |")
-    figure = manoeuvre_figure(area.grid, area.resolution, plans, area.vehicle,
-                              out / "demo_pocket.png", f"Spotting in loading area {area.name}")
+        error = (
+            math.hypot(traj.x[-1] - goal.pose[0], traj.y[-1] - goal.pose[1])
+            if traj is not None
+            else math.nan
+        )
+        print(
+            f"| {name} | {plan.status.name} | {plan.trajectory_source} | "
+            f"{traj.length if traj else math.nan:.2f} | {traj.cusps if traj else '-'} | "
+            f"{error:.4f} | {1e3 * plan.timings['total']:.1f} |"
+        )
+    figure = manoeuvre_figure(
+        area.grid,
+        area.resolution,
+        plans,
+        area.vehicle,
+        out / "demo_pocket.png",
+        f"Spotting in loading area {area.name}",
+    )
     print(f"\nFigure: {figure}")
     return EXIT_OK if all(p.ok for p in plans.values()) else EXIT_NO_PLAN
 
@@ -101,12 +117,16 @@ def _demo(args: argparse.Namespace) -> int:
     scenario = report.scenario_by_name(args.scenario)
     plans = report.run_profiles(scenario)
     rows = [report.row(name, plan) for name, plan in plans.items()]
-    print(f"Scenario {scenario.name}: {scenario.grid.shape[1]} x {scenario.grid.shape[0]} cells at "
-          f"{scenario.resolution} m, start {scenario.start}, goal {scenario.goal}\n")
+    print(
+        f"Scenario {scenario.name}: {scenario.grid.shape[1]} x {scenario.grid.shape[0]} cells at "
+        f"{scenario.resolution} m, start {scenario.start}, goal {scenario.goal}\n"
+    )
     print(report.markdown_table(rows))
     figure = comparison_figure(
         [Panel.of(f"Scenario ({scenario.name})", scenario, plans)],
-        scenario.resolution, Path(args.out) / f"demo_{scenario.name}.png")
+        scenario.resolution,
+        Path(args.out) / f"demo_{scenario.name}.png",
+    )
     print(f"\nFigure: {figure}")
     # The truck does not fit the paper's 40 m scenarios; that is a finding, not a failure.
     return EXIT_OK if all(r.ok for r in rows if r.profile != "kinematic") else EXIT_NO_PLAN
@@ -114,15 +134,22 @@ def _demo(args: argparse.Namespace) -> int:
 
 def _goal(args: argparse.Namespace, pose: Sequence[float]) -> Goal | Sequence[float]:
     """The goal pose, as a Goal when the command line sets its tolerances or approach."""
-    if (args.approach_length is None and args.position_tolerance is None
-            and args.heading_tolerance is None and not args.approach_reverse):
+    if (
+        args.approach_length is None
+        and args.position_tolerance is None
+        and args.heading_tolerance is None
+        and not args.approach_reverse
+    ):
         return pose
     if len(pose) != 3:
         raise InvalidInputError("a goal with tolerances or an approach needs X Y YAW")
-    return Goal(pose=(pose[0], pose[1], pose[2]), position_tolerance=args.position_tolerance,
-                heading_tolerance_deg=args.heading_tolerance,
-                approach_length=args.approach_length or 0.0,
-                approach_direction=-1 if args.approach_reverse else 1)
+    return Goal(
+        pose=(pose[0], pose[1], pose[2]),
+        position_tolerance=args.position_tolerance,
+        heading_tolerance_deg=args.heading_tolerance,
+        approach_length=args.approach_length or 0.0,
+        approach_direction=-1 if args.approach_reverse else 1,
+    )
 
 
 def _plan(args: argparse.Namespace) -> int:
@@ -137,12 +164,19 @@ def _plan(args: argparse.Namespace) -> int:
         # A TPCAP parking case brings its poses and its vehicle; it is planned with reverse.
         case = maps.load_tpcap(args.map, resolution=args.resolution or 0.1)
         grid_map, start, goal = case.grid_map, start or case.start, goal or case.goal
-        config = config.replace(profile="kinematic", vehicle=case.vehicle,
-                                kinematic=dataclasses.replace(config.kinematic, allow_reverse=True))
+        config = config.replace(
+            profile="kinematic",
+            vehicle=case.vehicle,
+            kinematic=dataclasses.replace(config.kinematic, allow_reverse=True),
+        )
     else:
         if start is None or goal is None:
-            raise InvalidInputError("--start and --goal are needed (only a TPCAP case brings its own)")
-        grid_map = maps.load(args.map, resolution=args.resolution, unknown_is_free=args.unknown_free)
+            raise InvalidInputError(
+                "--start and --goal are needed (only a TPCAP case brings its own)"
+            )
+        grid_map = maps.load(
+            args.map, resolution=args.resolution, unknown_is_free=args.unknown_free
+        )
     if args.profile:
         config = config.replace(profile=args.profile)
     plan = grid_map.plan(start, _goal(args, goal), config)
@@ -155,13 +189,16 @@ def _plan(args: argparse.Namespace) -> int:
         write_trajectory(plan, args.out)
     if args.plot:
         from .plotting import map_figure
+
         map_figure(grid_map, plan, args.plot)
     if not args.json:
         m = plan.metrics
         assert m is not None
-        print(f"{plan.status.name}: {len(plan.trajectory or [])} samples, length {m.length:.2f} m, "
-              f"min clearance {m.min_clearance:.2f} m, cost {plan.cost:.3f}, "
-              f"{1e3 * plan.timings['total']:.1f} ms")
+        print(
+            f"{plan.status.name}: {len(plan.trajectory or [])} samples, length {m.length:.2f} m, "
+            f"min clearance {m.min_clearance:.2f} m, cost {plan.cost:.3f}, "
+            f"{1e3 * plan.timings['total']:.1f} ms"
+        )
     return EXIT_OK
 
 
@@ -169,8 +206,14 @@ def _bench(args: argparse.Namespace) -> int:
     from .experiment import run_experiment
 
     _writable_folder(args.out, "--out")
-    result = run_experiment(n=args.n, size=args.size, seed=args.seed, out=Path(args.out),
-                            progress=not args.quiet, drivable=args.drivable)
+    result = run_experiment(
+        n=args.n,
+        size=args.size,
+        seed=args.seed,
+        out=Path(args.out),
+        progress=not args.quiet,
+        drivable=args.drivable,
+    )
     print(result.markdown)
     for path in result.files:
         print(f"wrote {path}")
@@ -189,42 +232,72 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     demo = sub.add_parser("demo", help="compare every profile on a built-in scenario")
-    demo.add_argument("--scenario", choices=[*sorted(scenarios.TYPICAL), "haul", "pocket"],
-                      default="a",
-                      help="a, b, c: the paper's scenarios (40 m); haul: a 100 m road sized to "
-                           "the truck; pocket: reversing into a loading pocket and to a dump edge")
+    demo.add_argument(
+        "--scenario",
+        choices=[*sorted(scenarios.TYPICAL), "haul", "pocket"],
+        default="a",
+        help="a, b, c: the paper's scenarios (40 m); haul: a 100 m road sized to "
+        "the truck; pocket: reversing into a loading pocket and to a dump edge",
+    )
     demo.add_argument("--out", default="out", help="folder for the figure (default: out)")
     demo.set_defaults(run=_demo)
 
     plan = sub.add_parser("plan", help="plan on a map file between map-frame poses")
-    plan.add_argument("map", help="ROS .yaml, image (with --resolution), .npy, MovingAI .map or a "
-                                  "TPCAP case .csv (which brings start, goal and vehicle)")
+    plan.add_argument(
+        "map",
+        help="ROS .yaml, image (with --resolution), .npy, MovingAI .map or a "
+        "TPCAP case .csv (which brings start, goal and vehicle)",
+    )
     plan.add_argument("--start", nargs="+", type=_pose, metavar="X Y [YAW]")
     plan.add_argument("--goal", nargs="+", type=_pose, metavar="X Y [YAW]")
-    plan.add_argument("--approach-length", type=float, metavar="M",
-                      help="the last M metres straight onto the goal (kinematic)")
-    plan.add_argument("--approach-reverse", action="store_true",
-                      help="drive the approach in reverse (default: forward)")
-    plan.add_argument("--position-tolerance", type=float, metavar="M",
-                      help="goal position tolerance (default: kinematic.goal_position_tolerance)")
-    plan.add_argument("--heading-tolerance", type=float, metavar="DEG",
-                      help="goal heading tolerance (default: kinematic.goal_heading_tolerance_deg)")
+    plan.add_argument(
+        "--approach-length",
+        type=float,
+        metavar="M",
+        help="the last M metres straight onto the goal (kinematic)",
+    )
+    plan.add_argument(
+        "--approach-reverse",
+        action="store_true",
+        help="drive the approach in reverse (default: forward)",
+    )
+    plan.add_argument(
+        "--position-tolerance",
+        type=float,
+        metavar="M",
+        help="goal position tolerance (default: kinematic.goal_position_tolerance)",
+    )
+    plan.add_argument(
+        "--heading-tolerance",
+        type=float,
+        metavar="DEG",
+        help="goal heading tolerance (default: kinematic.goal_heading_tolerance_deg)",
+    )
     plan.add_argument("--profile", choices=PROFILES)
     plan.add_argument("--config", help="TOML file with PlannerConfig values")
     plan.add_argument("--resolution", type=float, help="m per cell, for images and .npy")
-    plan.add_argument("--unknown-free", action="store_true",
-                      help="treat unknown cells of a ROS map as free (default: obstacles)")
+    plan.add_argument(
+        "--unknown-free",
+        action="store_true",
+        help="treat unknown cells of a ROS map as free (default: obstacles)",
+    )
     plan.add_argument("--out", help="trajectory file, .csv or .json")
     plan.add_argument("--plot", help="PNG figure of the map and the trajectory")
     plan.add_argument("--json", action="store_true", help="print the result as JSON")
     plan.set_defaults(run=_plan)
 
     bench = sub.add_parser("bench", help="reproduce the paper's experiment (Table 2, Figs. 2-3)")
-    bench.add_argument("--n", type=_nonnegative, default=20, help="seeded scenarios besides a, b, c")
+    bench.add_argument(
+        "--n", type=_nonnegative, default=20, help="seeded scenarios besides a, b, c"
+    )
     bench.add_argument("--size", type=int, default=400, help="map size in cells")
     bench.add_argument("--seed", type=int, default=0, help="first seed")
-    bench.add_argument("--drivable", type=_nonnegative, default=5,
-                       help="seeded drivable 100 m scenarios besides 'haul'")
+    bench.add_argument(
+        "--drivable",
+        type=_nonnegative,
+        default=5,
+        help="seeded drivable 100 m scenarios besides 'haul'",
+    )
     bench.add_argument("--out", default="out/bench", help="folder for tables and figures")
     bench.add_argument("--quiet", action="store_true", help="no progress bar")
     bench.set_defaults(run=_bench)
@@ -244,8 +317,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"bevplan: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except OSError as exc:  # an output that failed half-way (disk full, a folder gone)
-        print(f"bevplan: error: cannot write {exc.filename or 'the output'}: {exc.strerror}",
-              file=sys.stderr)
+        print(
+            f"bevplan: error: cannot write {exc.filename or 'the output'}: {exc.strerror}",
+            file=sys.stderr,
+        )
         return EXIT_BAD_INPUT
 
 

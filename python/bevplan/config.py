@@ -5,9 +5,10 @@ from __future__ import annotations
 import dataclasses
 import math
 import sys
+from collections.abc import Mapping
 from numbers import Integral, Real
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, TypeVar
 
 from . import _core
 from ._core import InvalidConfigError
@@ -17,14 +18,18 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - exercised only on Python 3.10
     import tomli as tomllib
 
+_Core = TypeVar("_Core")
 PROFILES = ("astar", "paper", "kinematic")
 #: Metres per cell the planner accepts (the C++ GridView's rule).
 MIN_RESOLUTION, MAX_RESOLUTION = _core.MIN_RESOLUTION, _core.MAX_RESOLUTION
 #: Metres between trajectory samples, and the largest smoothing factor (square metres).
 MIN_SAMPLE_SPACING, MAX_SAMPLE_SPACING = 1e-3, 10.0
 MAX_SMOOTHING = 1e6
-_CORE_PROFILE = {"astar": _core.Profile.ASTAR, "paper": _core.Profile.PAPER,
-                 "kinematic": _core.Profile.KINEMATIC}
+_CORE_PROFILE = {
+    "astar": _core.Profile.ASTAR,
+    "paper": _core.Profile.PAPER,
+    "kinematic": _core.Profile.KINEMATIC,
+}
 
 
 def _check_numbers(obj: Any, prefix: str = "") -> None:
@@ -56,7 +61,7 @@ def _set(core: Any, name: str, value: Any, prefix: str = "") -> None:
 def _shown(value: object, limit: int = 60) -> str:
     """A value for a message, never longer than ``limit`` characters (a 400-digit integer)."""
     text = repr(value)
-    return text if len(text) <= limit else text[:limit - 3] + "..."
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def _float(name: str, value: Any) -> float:
@@ -66,7 +71,7 @@ def _float(name: str, value: Any) -> float:
         raise InvalidConfigError(f"{name} is out of range, got {_shown(value)}") from None
 
 
-def _copy_fields(source: Any, core: Any, prefix: str) -> Any:
+def _copy_fields(source: Any, core: _Core, prefix: str) -> _Core:
     """Each dataclass field of ``source`` onto the C++ config ``core`` of the same field names."""
     for field in dataclasses.fields(source):
         _set(core, field.name, getattr(source, field.name), prefix)
@@ -81,7 +86,8 @@ def _from_mapping(cls: Any, values: Mapping[str, Any], prefix: str = "") -> Any:
     if unknown:
         raise InvalidConfigError(
             f"unknown config key(s): {', '.join(prefix + u for u in unknown)}; known: "
-            f"{', '.join(sorted(known))}")
+            f"{', '.join(sorted(known))}"
+        )
     return values
 
 
@@ -202,20 +208,32 @@ class PlannerConfig:
             raise InvalidConfigError(f"vehicle must be a VehicleConfig, got {self.vehicle!r}")
         if not isinstance(self.kinematic, KinematicConfig):
             raise InvalidConfigError(f"kinematic must be a KinematicConfig, got {self.kinematic!r}")
-        for name, low, high in (("resolution", MIN_RESOLUTION, MAX_RESOLUTION),
-                                ("smoothing", 0.0, MAX_SMOOTHING),
-                                ("sample_spacing", MIN_SAMPLE_SPACING, MAX_SAMPLE_SPACING)):
+        for name, low, high in (
+            ("resolution", MIN_RESOLUTION, MAX_RESOLUTION),
+            ("smoothing", 0.0, MAX_SMOOTHING),
+            ("sample_spacing", MIN_SAMPLE_SPACING, MAX_SAMPLE_SPACING),
+        ):
             value = _float(name, getattr(self, name))
-            if not (math.isfinite(value) and low <= value <= high and (name == "smoothing" or value > 0)):
-                raise InvalidConfigError(f"{name} must be in [{low:g}, {high:g}], got {_shown(value)}")
+            if not (
+                math.isfinite(value) and low <= value <= high and (name == "smoothing" or value > 0)
+            ):
+                raise InvalidConfigError(
+                    f"{name} must be in [{low:g}, {high:g}], got {_shown(value)}"
+                )
         self.to_core().validate()  # the C++ rules for the search parameters, in one place
 
     def to_core(self) -> _core.PlannerConfig:
         """The C++ configuration for these values."""
         core = _core.PlannerConfig()
         core.profile = _CORE_PROFILE[self.profile]
-        for name in ("alpha", "eps", "steer_weight", "max_steer_diff_deg", "goal_tolerance",
-                     "max_planning_time"):
+        for name in (
+            "alpha",
+            "eps",
+            "steer_weight",
+            "max_steer_diff_deg",
+            "goal_tolerance",
+            "max_planning_time",
+        ):
             _set(core, name, _float(name, getattr(self, name)))
         for name in ("max_expansions", "search_threads"):
             _set(core, name, int(getattr(self, name)))
@@ -223,7 +241,7 @@ class PlannerConfig:
         core.kinematic = self.kinematic.to_core()
         return core
 
-    def replace(self, **changes: Any) -> "PlannerConfig":
+    def replace(self, **changes: Any) -> PlannerConfig:
         """A copy with some values changed (validated again)."""
         return dataclasses.replace(self, **changes)
 
@@ -231,19 +249,22 @@ class PlannerConfig:
         return dataclasses.asdict(self)
 
     @classmethod
-    def from_dict(cls, values: Mapping[str, Any]) -> "PlannerConfig":
+    def from_dict(cls, values: Mapping[str, Any]) -> PlannerConfig:
         """Build from a mapping (``vehicle`` and ``kinematic`` as nested mappings); unknown keys
         are an error, missing ones take defaults."""
         values = dict(_from_mapping(cls, values))
         if "vehicle" in values and not isinstance(values["vehicle"], VehicleConfig):
-            values["vehicle"] = VehicleConfig(**_from_mapping(VehicleConfig, values["vehicle"], "vehicle."))
+            values["vehicle"] = VehicleConfig(
+                **_from_mapping(VehicleConfig, values["vehicle"], "vehicle.")
+            )
         if "kinematic" in values and not isinstance(values["kinematic"], KinematicConfig):
             values["kinematic"] = KinematicConfig(
-                **_from_mapping(KinematicConfig, values["kinematic"], "kinematic."))
+                **_from_mapping(KinematicConfig, values["kinematic"], "kinematic.")
+            )
         return cls(**values)
 
     @classmethod
-    def from_toml(cls, path: str | Path) -> "PlannerConfig":
+    def from_toml(cls, path: str | Path) -> PlannerConfig:
         """Read a TOML file: keys at top level or in a ``[planner]`` table, the truck in a
         ``[vehicle]`` (or ``[planner.vehicle]``) table, Hybrid A* settings in ``[kinematic]``."""
         path = Path(path)

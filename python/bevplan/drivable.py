@@ -8,7 +8,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -41,6 +41,7 @@ class Endpoints:
     approach_length: float = 0.0
     approach_direction: int = 1
 
+
 #: Slack (m) on the straightness and length of the approach: numerical noise of the samples.
 APPROACH_SLACK = 1e-6
 
@@ -57,7 +58,9 @@ def menger_curvature(x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[
     bx, by = x[1:-1], y[1:-1]
     cx, cy = x[2:], y[2:]
     cross = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
-    denominator = np.hypot(bx - ax, by - ay) * np.hypot(cx - bx, cy - by) * np.hypot(cx - ax, cy - ay)
+    denominator = (
+        np.hypot(bx - ax, by - ay) * np.hypot(cx - bx, cy - by) * np.hypot(cx - ax, cy - ay)
+    )
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(denominator > 1e-15, 2.0 * np.abs(cross) / denominator, 0.0)
 
@@ -66,7 +69,9 @@ def segments(direction: NDArray[np.int8]) -> list[slice]:
     """Index ranges of constant direction; neighbouring ranges share the cusp sample."""
     cuts = np.flatnonzero(np.diff(direction) != 0) + 1
     bounds = [0, *cuts.tolist(), len(direction)]
-    return [slice(max(a - 1, 0) if i else a, b) for i, (a, b) in enumerate(zip(bounds[:-1], bounds[1:]))]
+    return [
+        slice(max(a - 1, 0) if i else a, b) for i, (a, b) in enumerate(zip(bounds[:-1], bounds[1:]))
+    ]
 
 
 def approach_start_index(traj: Trajectory, length: float) -> int:
@@ -86,17 +91,19 @@ def approach_problem(traj: Trajectory, goal: Endpoints) -> str | None:
     if np.any(traj.direction[part][1:] != goal.approach_direction):
         return "the approach is not driven in the asked direction"
     heading = traj.yaw[-1] + (np.pi if goal.approach_direction < 0 else 0.0)
-    offsets = (-(traj.x[part] - traj.x[-1]) * math.sin(heading)
-               + (traj.y[part] - traj.y[-1]) * math.cos(heading))
+    offsets = -(traj.x[part] - traj.x[-1]) * math.sin(heading) + (
+        traj.y[part] - traj.y[-1]
+    ) * math.cos(heading)
     # The first sample joins the approach to what comes before: its heading is that curve's.
-    turns = np.abs(wrap(traj.yaw[first + 1:] - traj.yaw[-1]))
+    turns = np.abs(wrap(traj.yaw[first + 1 :] - traj.yaw[-1]))
     if np.abs(offsets).max() > APPROACH_SLACK or (len(turns) and turns.max() > 1e-6):
         return f"the approach bends ({np.abs(offsets).max():.2e} m off its line)"
     return None
 
 
-def check(traj: Trajectory, collides: Collides, max_curvature: float,
-          goal: Endpoints) -> str | None:
+def check(
+    traj: Trajectory, collides: Collides, max_curvature: float, goal: Endpoints
+) -> str | None:
     """None when the trajectory is drivable, else the first reason it is not."""
     if len(traj) == 0:
         return "empty trajectory"
@@ -105,7 +112,9 @@ def check(traj: Trajectory, collides: Collides, max_curvature: float,
     if len(steps) and steps.max() > CHECK_SPACING + 1e-9:
         return f"samples {steps.max():.3f} m apart (more than {CHECK_SPACING} m)"
     if np.abs(traj.curvature).max() > limit:
-        return f"curvature {np.abs(traj.curvature).max():.4f} 1/m above the limit {max_curvature:.4f}"
+        return (
+            f"curvature {np.abs(traj.curvature).max():.4f} 1/m above the limit {max_curvature:.4f}"
+        )
     for part in segments(traj.direction):
         menger = menger_curvature(traj.x[part], traj.y[part])
         if len(menger) and menger.max() > limit + 1e-9:
@@ -119,8 +128,10 @@ def check(traj: Trajectory, collides: Collides, max_curvature: float,
     if math.hypot(traj.x[0] - sx, traj.y[0] - sy) > 1e-3 or abs(wrap(traj.yaw[0] - syaw)) > 1e-3:
         return "the trajectory does not start at the start pose"
     gx, gy, gyaw = goal.goal
-    if (math.hypot(traj.x[-1] - gx, traj.y[-1] - gy) > goal.position_tolerance + 1e-9
-            or abs(wrap(traj.yaw[-1] - gyaw)) > goal.heading_tolerance + 1e-9):
+    if (
+        math.hypot(traj.x[-1] - gx, traj.y[-1] - gy) > goal.position_tolerance + 1e-9
+        or abs(wrap(traj.yaw[-1] - gyaw)) > goal.heading_tolerance + 1e-9
+    ):
         return "the trajectory does not end at the goal pose"
     reason = approach_problem(traj, goal)
     if reason is not None:
@@ -131,8 +142,9 @@ def check(traj: Trajectory, collides: Collides, max_curvature: float,
     return None
 
 
-def _smooth_segment(x: NDArray[np.float64], y: NDArray[np.float64], direction: int,
-                    smoothing: float) -> Trajectory | None:
+def _smooth_segment(
+    x: NDArray[np.float64], y: NDArray[np.float64], direction: int, smoothing: float
+) -> Trajectory | None:
     """One forward or reverse stretch as a pinned cubic B-spline; None when too short."""
     keep = np.concatenate([[True], np.hypot(np.diff(x), np.diff(y)) > 1e-9])
     x, y = x[keep], y[keep]
@@ -152,14 +164,23 @@ def _smooth_segment(x: NDArray[np.float64], y: NDArray[np.float64], direction: i
         return dataclasses.replace(geometric, direction=np.ones(len(px), dtype=np.int8))
     # Reversing: the body faces against the direction of travel, and the steering curvature
     # (yaw change per signed metre) is minus the path's.
-    return dataclasses.replace(geometric, yaw=np.asarray(wrap(geometric.yaw + np.pi)),
-                               curvature=-geometric.curvature,
-                               direction=np.full(len(px), -1, dtype=np.int8))
+    return dataclasses.replace(
+        geometric,
+        yaw=np.asarray(wrap(geometric.yaw + np.pi)),
+        curvature=-geometric.curvature,
+        direction=np.full(len(px), -1, dtype=np.int8),
+    )
 
 
 def _slice(traj: Trajectory, part: slice) -> Trajectory:
-    return Trajectory(x=traj.x[part], y=traj.y[part], yaw=traj.yaw[part],
-                      curvature=traj.curvature[part], s=traj.s[part], direction=traj.direction[part])
+    return Trajectory(
+        x=traj.x[part],
+        y=traj.y[part],
+        yaw=traj.yaw[part],
+        curvature=traj.curvature[part],
+        s=traj.s[part],
+        direction=traj.direction[part],
+    )
 
 
 def _join(parts: list[Trajectory]) -> Trajectory:
@@ -170,9 +191,14 @@ def _join(parts: list[Trajectory]) -> Trajectory:
         for name in columns:
             columns[name].append(getattr(piece, name)[1:])  # the shared sample once
     x, y = np.concatenate(columns["x"]), np.concatenate(columns["y"])
-    return Trajectory(x=x, y=y, yaw=np.concatenate(columns["yaw"]),
-                      curvature=np.concatenate(columns["curvature"]), s=arc_length(x, y),
-                      direction=np.concatenate(columns["direction"]).astype(np.int8))
+    return Trajectory(
+        x=x,
+        y=y,
+        yaw=np.concatenate(columns["yaw"]),
+        curvature=np.concatenate(columns["curvature"]),
+        s=arc_length(x, y),
+        direction=np.concatenate(columns["direction"]).astype(np.int8),
+    )
 
 
 def smooth(raw: Trajectory, smoothing: float, approach_length: float = 0.0) -> Trajectory:
@@ -182,7 +208,9 @@ def smooth(raw: Trajectory, smoothing: float, approach_length: float = 0.0) -> T
         cut = approach_start_index(raw, approach_length)
         if cut == 0:
             return raw
-        return _join([smooth(_slice(raw, slice(0, cut + 1)), smoothing), _slice(raw, slice(cut, None))])
+        return _join(
+            [smooth(_slice(raw, slice(0, cut + 1)), smoothing), _slice(raw, slice(cut, None))]
+        )
     parts: list[Trajectory] = []
     for part in segments(raw.direction):
         d = int(raw.direction[part][-1])
@@ -197,13 +225,19 @@ def smooth(raw: Trajectory, smoothing: float, approach_length: float = 0.0) -> T
 class DrivableResult:
     trajectory: Trajectory | None
     smoothing_factor: float | None  # None: the raw path was returned
-    source: str                     # "smoothed", "raw" or "none"
-    attempts: list[str]             # why each rejected candidate failed
+    source: str  # "smoothed", "raw" or "none"
+    attempts: list[str]  # why each rejected candidate failed
     timed_out: bool = False
 
 
-def make_drivable(raw: Trajectory, smoothing: float, collides: Collides, max_curvature: float,
-                  goal: Endpoints, deadline: float) -> DrivableResult:
+def make_drivable(
+    raw: Trajectory,
+    smoothing: float,
+    collides: Collides,
+    max_curvature: float,
+    goal: Endpoints,
+    deadline: float,
+) -> DrivableResult:
     """The smoothest verified trajectory: the configured factor, smaller ones, interpolation,
     then the raw kinematic path (feasible by construction, and verified too)."""
     attempts: list[str] = []

@@ -30,8 +30,9 @@ def summary(plan: Plan) -> dict[str, Any]:
         "expansions": plan.expansions,
         "smoothing_factor": plan.smoothing_factor,
         "timings_s": {k: _clean(v) for k, v in plan.timings.items()},
-        "metrics": ({k: _clean(v) for k, v in plan.metrics.to_dict().items()}
-                    if plan.metrics else None),
+        "metrics": (
+            {k: _clean(v) for k, v in plan.metrics.to_dict().items()} if plan.metrics else None
+        ),
     }
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 from . import _core
 from ._core import InvalidConfigError, InvalidInputError
@@ -34,8 +34,13 @@ class Goal:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "pose", as_pose(self.pose, "goal"))
-        for name in ("position_tolerance", "heading_tolerance_deg", "longitudinal_tolerance",
-                     "lateral_tolerance", "approach_length"):
+        for name in (
+            "position_tolerance",
+            "heading_tolerance_deg",
+            "longitudinal_tolerance",
+            "lateral_tolerance",
+            "approach_length",
+        ):
             value = getattr(self, name)
             if value is None and name != "approach_length":
                 continue
@@ -44,14 +49,19 @@ class Goal:
         if isinstance(self.approach_direction, bool) or self.approach_direction not in (1, -1):
             raise InvalidConfigError(
                 f"goal.approach_direction must be +1 (forward) or -1 (reverse), got "
-                f"{self.approach_direction!r}")
+                f"{self.approach_direction!r}"
+            )
         self.to_core().validate()
 
     def to_core(self) -> _core.Goal:
         core = _core.Goal()
         core.pose = self.pose
-        for name in ("position_tolerance", "heading_tolerance_deg", "longitudinal_tolerance",
-                     "lateral_tolerance"):
+        for name in (
+            "position_tolerance",
+            "heading_tolerance_deg",
+            "longitudinal_tolerance",
+            "lateral_tolerance",
+        ):
             value = getattr(self, name)
             setattr(core, name, None if value is None else _float(name, value))
         core.approach_length = _float("approach_length", self.approach_length)
@@ -83,6 +93,6 @@ def as_pose(value: Sequence[float], name: str) -> tuple[float, float, float]:
     return x, y, yaw
 
 
-def as_goal(value: "Goal | Sequence[float]") -> Goal:
+def as_goal(value: Goal | Sequence[float]) -> Goal:
     """A :class:`Goal` as given, or one made from an (x, y, yaw) pose."""
     return value if isinstance(value, Goal) else Goal(as_pose(value, "goal"))

@@ -11,14 +11,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 from PIL import Image, ImageDraw
 
 from ._core import InvalidInputError
-from .config import KinematicConfig, PlannerConfig, VehicleConfig
 from .arcs import drive_segments
+from .config import KinematicConfig, PlannerConfig, VehicleConfig
 from .goal import Goal
 
 #: Extra clearance (m) the witnesses keep from every obstacle beyond the footprint margin.
@@ -46,64 +47,97 @@ class LoadingArea:
     dump_witness: NDArray[np.float64]
     vehicle: VehicleConfig
 
-    def config(self, **kinematic: object) -> PlannerConfig:
+    def config(self, **kinematic: Any) -> PlannerConfig:
         """The planner configuration these areas are made for: the truck, reverse allowed."""
-        return PlannerConfig(profile="kinematic", resolution=self.resolution, vehicle=self.vehicle,
-                             kinematic=KinematicConfig(allow_reverse=True, **kinematic))  # type: ignore[arg-type]
+        return PlannerConfig(
+            profile="kinematic",
+            resolution=self.resolution,
+            vehicle=self.vehicle,
+            kinematic=KinematicConfig(allow_reverse=True, **kinematic),
+        )
 
 
-def _rectangle(centre: tuple[float, float], half_x: float, half_y: float
-               ) -> list[tuple[float, float]]:
+def _rectangle(
+    centre: tuple[float, float], half_x: float, half_y: float
+) -> list[tuple[float, float]]:
     x, y = centre
-    return [(x - half_x, y - half_y), (x + half_x, y - half_y), (x + half_x, y + half_y),
-            (x - half_x, y + half_y)]
+    return [
+        (x - half_x, y - half_y),
+        (x + half_x, y - half_y),
+        (x + half_x, y + half_y),
+        (x - half_x, y + half_y),
+    ]
 
 
-def _blob(rng: np.random.Generator, centre: tuple[float, float], radius: float
-          ) -> list[tuple[float, float]]:
+def _blob(
+    rng: np.random.Generator, centre: tuple[float, float], radius: float
+) -> list[tuple[float, float]]:
     """An irregular outline reaching at most ``radius`` from ``centre``."""
     n = int(rng.integers(7, 12))
     angles = np.sort(rng.uniform(0, 2 * np.pi, n))
     radii = radius * rng.uniform(0.6, 1.0, n)
-    return [(centre[0] + r * math.cos(a), centre[1] + r * math.sin(a)) for a, r in zip(angles, radii)]
+    return [
+        (centre[0] + r * math.cos(a), centre[1] + r * math.sin(a)) for a, r in zip(angles, radii)
+    ]
 
 
-def _witness(spot: tuple[float, float, float], approach: float, radius: float, run_in: float,
-             side: int) -> tuple[NDArray[np.float64], tuple[float, float, float]]:
+def _witness(
+    spot: tuple[float, float, float], approach: float, radius: float, run_in: float, side: int
+) -> tuple[NDArray[np.float64], tuple[float, float, float]]:
     """The manoeuvre onto ``spot`` (facing away from where it reverses to): forward along the
     lane, a cusp, a quarter turn in reverse of ``radius``, ``approach`` metres straight in
     reverse. Built backwards from the spot; returns its poses (start first) and the start."""
     # From the spot, drive the manoeuvre backwards in time: forward out of the spot, forward on
     # the quarter turn, then reverse back along the lane to the start.
-    back = drive_segments(spot, [(0.0, approach), (side / radius, radius * math.pi / 2),
-                                 (0.0, -run_in)], step=0.05)
+    back = drive_segments(
+        spot, [(0.0, approach), (side / radius, radius * math.pi / 2), (0.0, -run_in)], step=0.05
+    )
     return back[::-1].copy(), (float(back[-1, 0]), float(back[-1, 1]), float(back[-1, 2]))
 
 
-def loading_area(seed: int, resolution: float = 0.1, vehicle: VehicleConfig | None = None,
-                 margin: float = 0.1, name: str | None = None) -> LoadingArea:
+def loading_area(
+    seed: int,
+    resolution: float = 0.1,
+    vehicle: VehicleConfig | None = None,
+    margin: float = 0.1,
+    name: str | None = None,
+) -> LoadingArea:
     """A certified loading area for ``vehicle`` (the default truck), the same for the same seed."""
     vehicle = vehicle or VehicleConfig()
-    if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
-            and 0.02 <= resolution <= 0.5):
+    if not (
+        isinstance(resolution, (int, float))
+        and math.isfinite(resolution)
+        and 0.02 <= resolution <= 0.5
+    ):
         raise InvalidInputError(f"resolution must be in [0.02, 0.5] m, got {resolution!r}")
     for attempt in range(40):
         rng = np.random.default_rng([seed, 2000 + attempt])
-        area = _try_loading_area(rng, seed, float(resolution), vehicle, margin,
-                                 name or f"pocket{seed}")
+        area = _try_loading_area(
+            rng, seed, float(resolution), vehicle, margin, name or f"pocket{seed}"
+        )
         if area is not None:
             return area
     raise RuntimeError(f"could not generate a loading area for seed {seed}")  # pragma: no cover
 
 
-def _try_loading_area(rng: np.random.Generator, seed: int, resolution: float,
-                      vehicle: VehicleConfig, margin: float, name: str) -> LoadingArea | None:
+def _try_loading_area(
+    rng: np.random.Generator,
+    seed: int,
+    resolution: float,
+    vehicle: VehicleConfig,
+    margin: float,
+    name: str,
+) -> LoadingArea | None:
     from .planner import Planner
 
     length, width, rear = vehicle.length, vehicle.width, vehicle.rear_overhang
     turn = vehicle.min_turning_radius / KinematicConfig().steer_fraction * rng.uniform(1.2, 1.5)
     # The pocket: the truck faces down the map (+y), its rear towards the face at the top.
-    face_gap, shovel_gap, pile_gap = rng.uniform(1.0, 2.5), rng.uniform(1.0, 2.0), rng.uniform(1.0, 2.5)
+    face_gap, shovel_gap, pile_gap = (
+        rng.uniform(1.0, 2.5),
+        rng.uniform(1.0, 2.0),
+        rng.uniform(1.0, 2.5),
+    )
     approach = rng.uniform(0.8, 1.3) * length
     side = 1 if rng.random() < 0.5 else -1  # which way the lane runs past the pocket
     face_y = 12.0
@@ -117,7 +151,10 @@ def _try_loading_area(rng: np.random.Generator, seed: int, resolution: float,
     # Facing the other way, the same turn onto the lane bends the other way.
     dump_witness, dump_start = _witness(dump_spot, dump_approach, turn, 0.0, -side)
     # Both manoeuvres start on the lane: join the dump one onto the pocket's start.
-    if abs(dump_start[1] - lane_y) > 1e-6 or abs(math.remainder(dump_start[2] - start[2], 2 * math.pi)) > 1e-6:
+    if (
+        abs(dump_start[1] - lane_y) > 1e-6
+        or abs(math.remainder(dump_start[2] - start[2], 2 * math.pi)) > 1e-6
+    ):
         raise AssertionError("the two manoeuvres do not meet on the lane")  # pragma: no cover
     run = (dump_start[0] - start[0]) * math.cos(start[2])
     if run < 0:
@@ -142,9 +179,9 @@ def _try_loading_area(rng: np.random.Generator, seed: int, resolution: float,
     image = Image.new("L", (cols, rows), 0)
     draw = ImageDraw.Draw(image)
     berm = 1.5
-    draw.rectangle([0, 0, cols - 1, (face_y + shift[1]) * to_px], fill=1)              # the face
-    draw.rectangle([0, (windrow_y + shift[1]) * to_px, cols - 1, rows - 1], fill=1)     # windrow
-    draw.rectangle([0, 0, berm * to_px, rows - 1], fill=1)                             # side berms
+    draw.rectangle([0, 0, cols - 1, (face_y + shift[1]) * to_px], fill=1)  # the face
+    draw.rectangle([0, (windrow_y + shift[1]) * to_px, cols - 1, rows - 1], fill=1)  # windrow
+    draw.rectangle([0, 0, berm * to_px, rows - 1], fill=1)  # side berms
     draw.rectangle([cols - 1 - berm * to_px, 0, cols - 1, rows - 1], fill=1)
     # The shovel on one side of the pocket, the muck pile on the other, both from the face down.
     half = width / 2 + margin
@@ -154,51 +191,87 @@ def _try_loading_area(rng: np.random.Generator, seed: int, resolution: float,
     shovel_x = shovel_side * (half + shovel_gap + shovel_w / 2)
     draw.polygon(px(_rectangle((shovel_x, face_y + depth / 2), shovel_w / 2, depth / 2)), fill=1)
     pile_x = -shovel_side * (half + pile_gap)
-    pile = [(pile_x, face_y), (pile_x, face_y + depth * rng.uniform(0.6, 1.0)),
-            (pile_x - shovel_side * rng.uniform(6.0, 10.0), face_y + depth * rng.uniform(0.8, 1.3)),
-            (pile_x - shovel_side * 14.0, face_y)]
+    pile = [
+        (pile_x, face_y),
+        (pile_x, face_y + depth * rng.uniform(0.6, 1.0)),
+        (pile_x - shovel_side * rng.uniform(6.0, 10.0), face_y + depth * rng.uniform(0.8, 1.3)),
+        (pile_x - shovel_side * 14.0, face_y),
+    ]
     draw.polygon(px(pile), fill=1)
     grid = np.asarray(image, dtype=np.uint8).astype(bool)
     # Keep the obstacles only where they leave the witnesses clear.
-    shifted = [np.column_stack([w[:, 0] + shift[0], w[:, 1] + shift[1], w[:, 2]])
-               for w in (witness, dump_witness)]
+    shifted = [
+        np.column_stack([w[:, 0] + shift[0], w[:, 1] + shift[1], w[:, 2]])
+        for w in (witness, dump_witness)
+    ]
     grid = _scatter_boulders(rng, grid, resolution, shifted, vehicle, margin)
     # The certificate: both manoeuvres, as continuous motions, keep the footprint grown by the
     # margin and a further WITNESS_CLEARANCE off every obstacle.
-    config = PlannerConfig(profile="kinematic", resolution=resolution, vehicle=vehicle,
-                           kinematic=KinematicConfig(footprint_margin=margin + WITNESS_CLEARANCE))
+    config = PlannerConfig(
+        profile="kinematic",
+        resolution=resolution,
+        vehicle=vehicle,
+        kinematic=KinematicConfig(footprint_margin=margin + WITNESS_CLEARANCE),
+    )
     if any(Planner(grid, config).trajectory_collides(w).any() for w in shifted):
         return None
     start_pose = (start[0] + shift[0], start[1] + shift[1], start[2])
 
     def spot(goal: tuple[float, float, float], length_m: float) -> Goal:
-        return Goal(pose=(goal[0] + shift[0], goal[1] + shift[1], goal[2]),
-                    position_tolerance=0.05, heading_tolerance_deg=0.5,
-                    approach_length=length_m, approach_direction=-1)
+        return Goal(
+            pose=(goal[0] + shift[0], goal[1] + shift[1], goal[2]),
+            position_tolerance=0.05,
+            heading_tolerance_deg=0.5,
+            approach_length=length_m,
+            approach_direction=-1,
+        )
 
-    return LoadingArea(name=name, seed=seed, grid=grid, resolution=resolution, start=start_pose,
-                       goal=spot(pocket, approach), dump_goal=spot(dump_spot, dump_approach),
-                       witness=shifted[0], dump_witness=shifted[1], vehicle=vehicle)
+    return LoadingArea(
+        name=name,
+        seed=seed,
+        grid=grid,
+        resolution=resolution,
+        start=start_pose,
+        goal=spot(pocket, approach),
+        dump_goal=spot(dump_spot, dump_approach),
+        witness=shifted[0],
+        dump_witness=shifted[1],
+        vehicle=vehicle,
+    )
 
 
-def _clear_of(witnesses: list[NDArray[np.float64]], vehicle: VehicleConfig, centre: tuple[float, float],
-              distance: float) -> bool:
-    """Whether the point ``centre`` is more than ``distance`` from the body at every witness pose."""
+def _clear_of(
+    witnesses: list[NDArray[np.float64]],
+    vehicle: VehicleConfig,
+    centre: tuple[float, float],
+    distance: float,
+) -> bool:
+    """Whether ``centre`` is more than ``distance`` from the body at every witness pose."""
     for poses in witnesses:
         c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
         dx, dy = centre[0] - poses[:, 0], centre[1] - poses[:, 1]
         along, across = c * dx + s * dy, -s * dx + c * dy
-        ex = np.maximum.reduce([-vehicle.rear_overhang - along,
-                                along - (vehicle.length - vehicle.rear_overhang), np.zeros(len(poses))])
+        ex = np.maximum.reduce(
+            [
+                -vehicle.rear_overhang - along,
+                along - (vehicle.length - vehicle.rear_overhang),
+                np.zeros(len(poses)),
+            ]
+        )
         ey = np.maximum(np.abs(across) - vehicle.width / 2, 0.0)
         if np.hypot(ex, ey).min() <= distance:
             return False
     return True
 
 
-def _scatter_boulders(rng: np.random.Generator, grid: NDArray[np.bool_], resolution: float,
-                      witnesses: list[NDArray[np.float64]], vehicle: VehicleConfig,
-                      margin: float) -> NDArray[np.bool_]:
+def _scatter_boulders(
+    rng: np.random.Generator,
+    grid: NDArray[np.bool_],
+    resolution: float,
+    witnesses: list[NDArray[np.float64]],
+    vehicle: VehicleConfig,
+    margin: float,
+) -> NDArray[np.bool_]:
     """Boulders on the bench floor, each kept only where it leaves the witnesses clear."""
     rows, cols = grid.shape
     image = Image.fromarray(grid.astype(np.uint8))
@@ -207,7 +280,11 @@ def _scatter_boulders(rng: np.random.Generator, grid: NDArray[np.bool_], resolut
         centre = (rng.uniform(0, cols * resolution), rng.uniform(0, rows * resolution))
         radius = rng.uniform(0.6, 1.8)
         # The raster marks cells whose centres lie inside the outline: within half a cell more.
-        if not _clear_of(witnesses, vehicle, centre, radius + margin + BOULDER_CLEARANCE + resolution):
+        if not _clear_of(
+            witnesses, vehicle, centre, radius + margin + BOULDER_CLEARANCE + resolution
+        ):
             continue
-        draw.polygon([(x / resolution, y / resolution) for x, y in _blob(rng, centre, radius)], fill=1)
+        draw.polygon(
+            [(x / resolution, y / resolution) for x, y in _blob(rng, centre, radius)], fill=1
+        )
     return np.asarray(image, dtype=np.uint8).astype(bool)

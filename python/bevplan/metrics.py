@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -54,8 +54,9 @@ def densify(points: NDArray[np.float64], max_step: float) -> NDArray[np.float64]
     return np.vstack([pts[:1], pts[owner] + t[:, None] * seg[owner]])
 
 
-def min_clearance(points: NDArray[np.float64], distance: NDArray[np.float32],
-                  resolution: float) -> float:
+def min_clearance(
+    points: NDArray[np.float64], distance: NDArray[np.float32], resolution: float
+) -> float:
     """Smallest distance (m) to an obstacle along the path: the EDT times the resolution,
     sampled at most resolution/2 apart and bilinearly interpolated between cell centres. The
     field is read in place (float32, no map-sized copy: that alone took 20 ms at 2000 x 2000)."""
@@ -64,8 +65,9 @@ def min_clearance(points: NDArray[np.float64], distance: NDArray[np.float32],
         return math.inf
     coords = np.vstack([samples[:, 1] / resolution, samples[:, 0] / resolution])
     with np.errstate(invalid="ignore"):  # inf * 0 on a map without obstacles (all inf)
-        values = map_coordinates(np.asarray(distance), coords, order=1, mode="nearest",
-                                 output=np.float64)
+        values = map_coordinates(
+            np.asarray(distance), coords, order=1, mode="nearest", output=np.float64
+        )
     if np.isnan(values).any():
         return math.inf  # only a map without obstacles has an infinite distance to interpolate
     return float(values.min() * resolution)
@@ -99,12 +101,18 @@ def max_curvature_rate(trajectory: Trajectory) -> float:
     return float(np.max(np.abs(np.diff(trajectory.curvature))[same] / ds[same]))
 
 
-def evaluate(cells: NDArray[np.integer], points: NDArray[np.float64], trajectory: Trajectory,
-             distance: NDArray[np.float32], resolution: float,
-             footprint_clearance: Callable[[NDArray[np.float64]], NDArray[np.float64]],
-             footprint_collides: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
-             curvature_limit: float, poses: NDArray[np.float64] | None = None,
-             curvatures: NDArray[np.float64] | None = None) -> PathMetrics:
+def evaluate(
+    cells: NDArray[np.integer],
+    points: NDArray[np.float64],
+    trajectory: Trajectory,
+    distance: NDArray[np.float32],
+    resolution: float,
+    footprint_clearance: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+    footprint_collides: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
+    curvature_limit: float,
+    poses: NDArray[np.float64] | None = None,
+    curvatures: NDArray[np.float64] | None = None,
+) -> PathMetrics:
     """All measures of a plan; the footprint ones are of the configured vehicle driven along
     the trajectory (for the grid profiles they show whether a truck could follow it). With the
     raw kinematic ``poses`` and their ``curvatures``, heading changes are those of the poses

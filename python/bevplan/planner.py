@@ -7,7 +7,8 @@ import math
 import signal
 import threading
 import time
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -69,8 +70,10 @@ def as_grid(grid: ArrayLike) -> NDArray[np.uint8]:
     if array.size == 0:
         raise InvalidMapError(f"grid is empty: shape {array.shape}")
     if array.size > _core.MAX_CELLS:
-        raise InvalidMapError(f"grid of {array.shape[0]} x {array.shape[1]} cells exceeds the "
-                              f"limit of {_core.MAX_CELLS} cells")
+        raise InvalidMapError(
+            f"grid of {array.shape[0]} x {array.shape[1]} cells exceeds the "
+            f"limit of {_core.MAX_CELLS} cells"
+        )
     if array.strides[1] != 1 or array.strides[0] < array.shape[1]:
         array = np.ascontiguousarray(array)
     return array
@@ -101,7 +104,9 @@ def as_poses(poses: ArrayLike) -> NDArray[np.float64]:
     if array.ndim == 1 and array.size == 3:
         array = array.reshape(1, 3)
     if array.ndim != 2 or array.shape[1] != 3:
-        raise InvalidInputError(f"poses must be an N x 3 array of (x, y, yaw), got shape {array.shape}")
+        raise InvalidInputError(
+            f"poses must be an N x 3 array of (x, y, yaw), got shape {array.shape}"
+        )
     return np.ascontiguousarray(array)
 
 
@@ -183,8 +188,10 @@ class Planner:
         """``call(*args)`` (a planning call, which releases the GIL). On the main thread it runs
         on a helper thread so that Ctrl-C reaches Python: the query is cancelled and
         KeyboardInterrupt raised within a few tens of milliseconds."""
-        if (threading.current_thread() is not threading.main_thread()
-                or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+        if (
+            threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+        ):
             return call(*args)
         box: dict[str, Any] = {}
         done = threading.Event()
@@ -221,14 +228,19 @@ class Planner:
         (row, col, yaw) for ``kinematic`` (the cell centre, yaw in radians in the grid frame)."""
         if self.config.profile != "kinematic":
             t0 = time.perf_counter()
-            raw = self._interruptible(self._core.plan, as_cell(start, "start"), as_cell(goal, "goal"))
+            raw = self._interruptible(
+                self._core.plan, as_cell(start, "start"), as_cell(goal, "goal")
+            )
             return self._finish(raw, t0)
         r = self.config.resolution
         poses = []
         for value, name in ((start, "start"), (goal, "goal")):
-            if not isinstance(value, Sequence) and not isinstance(value, np.ndarray) or len(value) != 3:
-                raise InvalidInputError(f"the kinematic profile needs {name} as (row, col, yaw), "
-                                        f"got {value!r:.60}")
+            if (not isinstance(value, Sequence) and not isinstance(value, np.ndarray)) or len(
+                value
+            ) != 3:
+                raise InvalidInputError(
+                    f"the kinematic profile needs {name} as (row, col, yaw), got {value!r:.60}"
+                )
             row, col, yaw = value
             cell = as_cell((row, col), name)
             poses.append((cell[1] * r, cell[0] * r, as_pose((0, 0, yaw), name)[2]))
@@ -244,9 +256,13 @@ class Planner:
         raw = self._interruptible(self._core.plan_pose, start_pose, goal_spec.to_core())
         return self._finish(raw, t0, start_pose, goal_spec)
 
-    def _finish(self, raw: _core.PlanResult, t0: float,
-                start: tuple[float, float, float] | None = None,
-                goal: Goal | None = None) -> Plan:
+    def _finish(
+        self,
+        raw: _core.PlanResult,
+        t0: float,
+        start: tuple[float, float, float] | None = None,
+        goal: Goal | None = None,
+    ) -> Plan:
         """The raw result smoothed (for ``kinematic``: verified too) and measured, all within
         the query's budget: a stage that starts after it ran out ends the query as TIMEOUT."""
         deadline = t0 + self.config.max_planning_time
@@ -270,56 +286,106 @@ class Planner:
             metrics = self._measure(raw, poses, finished.trajectory)
         timings["total"] = time.perf_counter() - t0 + raw.field_time
         ok = finished.status is Status.SUCCESS
-        return Plan(status=finished.status, message=finished.message, profile=self.config.profile,
-                    cells=np.asarray(raw.cells, dtype=np.int32).reshape(-1, 2),
-                    points=np.asarray(raw.points, dtype=np.float64).reshape(-1, 2),
-                    cost=float(raw.cost), expansions=int(raw.expansions), timings=timings,
-                    trajectory=finished.trajectory if ok else None,
-                    smoothing_factor=finished.factor, metrics=metrics, poses=poses,
-                    trajectory_source=finished.source if ok else "none",
-                    smoothing_attempts=finished.attempts)
+        return Plan(
+            status=finished.status,
+            message=finished.message,
+            profile=self.config.profile,
+            cells=np.asarray(raw.cells, dtype=np.int32).reshape(-1, 2),
+            points=np.asarray(raw.points, dtype=np.float64).reshape(-1, 2),
+            cost=float(raw.cost),
+            expansions=int(raw.expansions),
+            timings=timings,
+            trajectory=finished.trajectory if ok else None,
+            smoothing_factor=finished.factor,
+            metrics=metrics,
+            poses=poses,
+            trajectory_source=finished.source if ok else "none",
+            smoothing_attempts=finished.attempts,
+        )
 
-    def _drivable(self, raw: _core.PlanResult, poses: NDArray[np.float64],
-                  start: tuple[float, float, float], goal: Goal, deadline: float) -> "_Finished":
+    def _drivable(
+        self,
+        raw: _core.PlanResult,
+        poses: NDArray[np.float64],
+        start: tuple[float, float, float],
+        goal: Goal,
+        deadline: float,
+    ) -> _Finished:
         """The kinematic path smoothed as far as verification allows (else the raw path)."""
         config = self.config
         raw_traj = Trajectory(
-            x=poses[:, 0].copy(), y=poses[:, 1].copy(), yaw=poses[:, 2].copy(),
+            x=poses[:, 0].copy(),
+            y=poses[:, 1].copy(),
+            yaw=poses[:, 2].copy(),
             curvature=np.asarray(raw.curvatures, dtype=np.float64),
             s=arc_length(poses[:, 0], poses[:, 1]),
-            direction=np.asarray(raw.directions, dtype=np.int8))
+            direction=np.asarray(raw.directions, dtype=np.int8),
+        )
         k = config.kinematic
-        tolerance = k.goal_position_tolerance if goal.position_tolerance is None else goal.position_tolerance
-        heading = k.goal_heading_tolerance_deg if goal.heading_tolerance_deg is None else goal.heading_tolerance_deg
-        result = make_drivable(raw_traj, config.smoothing, self.trajectory_collides,
-                               config.vehicle.max_curvature,
-                               Endpoints(start, goal.pose, tolerance, math.radians(heading),
-                                         goal.approach_length, goal.approach_direction),
-                               deadline=deadline)
+        tolerance = (
+            k.goal_position_tolerance
+            if goal.position_tolerance is None
+            else goal.position_tolerance
+        )
+        heading = (
+            k.goal_heading_tolerance_deg
+            if goal.heading_tolerance_deg is None
+            else goal.heading_tolerance_deg
+        )
+        result = make_drivable(
+            raw_traj,
+            config.smoothing,
+            self.trajectory_collides,
+            config.vehicle.max_curvature,
+            Endpoints(
+                start,
+                goal.pose,
+                tolerance,
+                math.radians(heading),
+                goal.approach_length,
+                goal.approach_direction,
+            ),
+            deadline=deadline,
+        )
         attempts = tuple(result.attempts)
         if result.timed_out:
-            return _Finished(Status.TIMEOUT, "max_planning_time ran out while verifying the "
-                                             "smoothed trajectory", attempts=attempts)
+            return _Finished(
+                Status.TIMEOUT,
+                "max_planning_time ran out while verifying the smoothed trajectory",
+                attempts=attempts,
+            )
         if result.trajectory is None:  # pragma: no cover - the raw path is feasible by construction
             return _Finished(Status.NO_PATH, "; ".join(attempts), attempts=attempts)
-        return _Finished(Status.SUCCESS, "", result.trajectory, result.smoothing_factor,
-                         result.source, attempts)
+        return _Finished(
+            Status.SUCCESS, "", result.trajectory, result.smoothing_factor, result.source, attempts
+        )
 
-    def _smoothed(self, raw: _core.PlanResult) -> "_Finished":
+    def _smoothed(self, raw: _core.PlanResult) -> _Finished:
         """The grid path as a B-spline kept in free space (else the path itself, resampled)."""
         config = self.config
-        trajectory, factor = smooth_in_free_space(raw.points, self._occupancy, config.resolution,
-                                                  config.smoothing, config.sample_spacing)
-        return _Finished(Status.SUCCESS, "", trajectory, factor,
-                         "smoothed" if factor is not None else "raw")
+        trajectory, factor = smooth_in_free_space(
+            raw.points, self._occupancy, config.resolution, config.smoothing, config.sample_spacing
+        )
+        return _Finished(
+            Status.SUCCESS, "", trajectory, factor, "smoothed" if factor is not None else "raw"
+        )
 
-    def _measure(self, raw: _core.PlanResult, poses: NDArray[np.float64],
-                 trajectory: Trajectory) -> PathMetrics:
+    def _measure(
+        self, raw: _core.PlanResult, poses: NDArray[np.float64], trajectory: Trajectory
+    ) -> PathMetrics:
         kinematic = self.config.profile == "kinematic"
-        return evaluate(raw.cells, raw.points, trajectory, self.distance, self.config.resolution,
-                        self.footprint_clearance, self.trajectory_collides,
-                        self.config.vehicle.max_curvature, poses=poses if kinematic else None,
-                        curvatures=np.asarray(raw.curvatures) if kinematic else None)
+        return evaluate(
+            raw.cells,
+            raw.points,
+            trajectory,
+            self.distance,
+            self.config.resolution,
+            self.footprint_clearance,
+            self.trajectory_collides,
+            self.config.vehicle.max_curvature,
+            poses=poses if kinematic else None,
+            curvatures=np.asarray(raw.curvatures) if kinematic else None,
+        )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -334,7 +400,11 @@ class _Finished:
     attempts: tuple[str, ...] = ()
 
 
-def plan(grid: ArrayLike, start: Sequence[float], goal: Sequence[float],
-         config: PlannerConfig | None = None) -> Plan:
+def plan(
+    grid: ArrayLike,
+    start: Sequence[float],
+    goal: Sequence[float],
+    config: PlannerConfig | None = None,
+) -> Plan:
     """Plan once on ``grid`` from ``start`` to ``goal``. See :meth:`Planner.plan`."""
     return Planner(grid, config).plan(start, goal)

@@ -3,20 +3,22 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import matplotlib
 
 matplotlib.use("Agg")  # files only; no display is assumed
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.axes import Axes  # noqa: E402
-from matplotlib.colors import ListedColormap  # noqa: E402
-from matplotlib.transforms import Affine2D  # noqa: E402
-from numpy.typing import NDArray  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.transforms import Affine2D
+from numpy.typing import NDArray
 
-from .planner import Plan, Planner  # noqa: E402
+from .planner import Plan, Planner
 
 if TYPE_CHECKING:
     from .config import VehicleConfig
@@ -24,8 +26,11 @@ if TYPE_CHECKING:
     from .scenarios import Scenario
 
 PROFILE_COLOURS = {"astar": "tab:red", "paper": "tab:green", "kinematic": "tab:blue"}
-PROFILE_LABELS = {"astar": "Baseline A* (raw)", "paper": "Ours: paper (smoothed)",
-                  "kinematic": "Kinematic (smoothed)"}
+PROFILE_LABELS = {
+    "astar": "Baseline A* (raw)",
+    "paper": "Ours: paper (smoothed)",
+    "kinematic": "Kinematic (smoothed)",
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -38,16 +43,28 @@ class Panel:
     plans: Mapping[str, object]  # Plan, or the error of a refused query
     start: tuple[int, int]
     goal: tuple[int, int]
-    vehicle: "VehicleConfig | None" = None
+    vehicle: VehicleConfig | None = None
 
     @classmethod
-    def of(cls, title: str, scenario: "Scenario", plans: Mapping[str, object],
-           vehicle: "VehicleConfig | None" = None) -> "Panel":
+    def of(
+        cls,
+        title: str,
+        scenario: Scenario,
+        plans: Mapping[str, object],
+        vehicle: VehicleConfig | None = None,
+    ) -> Panel:
         from .config import PlannerConfig, VehicleConfig
 
         potential = Planner(scenario.grid, PlannerConfig(resolution=scenario.resolution)).potential
-        return cls(title, scenario.grid, potential, plans, scenario.start, scenario.goal,
-                   vehicle or VehicleConfig())
+        return cls(
+            title,
+            scenario.grid,
+            potential,
+            plans,
+            scenario.start,
+            scenario.goal,
+            vehicle or VehicleConfig(),
+        )
 
 
 def _extent(shape: tuple[int, ...], resolution: float) -> tuple[float, float, float, float]:
@@ -56,7 +73,7 @@ def _extent(shape: tuple[int, ...], resolution: float) -> tuple[float, float, fl
     return (-half, shape[1] * resolution - half, shape[0] * resolution - half, -half)
 
 
-def _save(fig: plt.Figure, path: str | Path) -> Path:
+def _save(fig: Figure, path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
@@ -66,15 +83,28 @@ def _save(fig: plt.Figure, path: str | Path) -> Path:
 
 
 def draw_obstacles(ax: Axes, grid: NDArray[np.bool_], resolution: float) -> None:
-    ax.imshow(np.ma.masked_where(~grid, grid), cmap=ListedColormap(["black"]),
-              extent=_extent(grid.shape, resolution), interpolation="nearest")
+    ax.imshow(
+        np.ma.masked_where(~grid, grid),
+        cmap=ListedColormap(["black"]),
+        extent=_extent(grid.shape, resolution),
+        interpolation="nearest",
+    )
 
 
-def draw_field(ax: Axes, grid: NDArray[np.bool_], potential: NDArray[np.float32],
-               resolution: float, colorbar: bool = True) -> None:
+def draw_field(
+    ax: Axes,
+    grid: NDArray[np.bool_],
+    potential: NDArray[np.float32],
+    resolution: float,
+    colorbar: bool = True,
+) -> None:
     """The potential field as a heat map with the obstacles in black."""
-    image = ax.imshow(np.ma.masked_where(grid, potential), cmap="viridis_r",
-                      extent=_extent(grid.shape, resolution), interpolation="nearest")
+    image = ax.imshow(
+        np.ma.masked_where(grid, potential),
+        cmap="viridis_r",
+        extent=_extent(grid.shape, resolution),
+        interpolation="nearest",
+    )
     draw_obstacles(ax, grid, resolution)
     if colorbar:
         ax.figure.colorbar(image, ax=ax, shrink=0.7, label="potential α/(d·r + ε)")
@@ -82,18 +112,19 @@ def draw_field(ax: Axes, grid: NDArray[np.bool_], potential: NDArray[np.float32]
     ax.set_ylabel("y (m)")
 
 
-def body_outline(pose: Sequence[float], vehicle: "VehicleConfig") -> NDArray[np.float64]:
+def body_outline(pose: Sequence[float], vehicle: VehicleConfig) -> NDArray[np.float64]:
     """Corners (closed, 5 x 2) of the truck's body at a reference-point pose."""
     x, y, yaw = pose
     back, front = -vehicle.rear_overhang, vehicle.length - vehicle.rear_overhang
     half = vehicle.width / 2
     local = np.array([[back, -half], [front, -half], [front, half], [back, half], [back, -half]])
     c, s = np.cos(yaw), np.sin(yaw)
-    return local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
+    return np.asarray(local @ np.array([[c, s], [-s, c]]) + np.array([x, y]), dtype=np.float64)
 
 
-def draw_footprints(ax: Axes, plan: Plan, vehicle: "VehicleConfig", colour: str | None,
-                    every: float = 8.0) -> None:
+def draw_footprints(
+    ax: Axes, plan: Plan, vehicle: VehicleConfig, colour: str | None, every: float = 8.0
+) -> None:
     """The truck's outline about every ``every`` metres along the trajectory, and at the end."""
     traj = plan.trajectory
     if traj is None or len(traj) == 0:
@@ -104,8 +135,14 @@ def draw_footprints(ax: Axes, plan: Plan, vehicle: "VehicleConfig", colour: str 
         ax.plot(outline[:, 0], outline[:, 1], color=colour, lw=0.8, alpha=0.8)
 
 
-def draw_plans(ax: Axes, plans: Mapping[str, object], start: Sequence[int], goal: Sequence[int],
-               resolution: float, vehicle: "VehicleConfig | None" = None) -> None:
+def draw_plans(
+    ax: Axes,
+    plans: Mapping[str, object],
+    start: Sequence[int],
+    goal: Sequence[int],
+    resolution: float,
+    vehicle: VehicleConfig | None = None,
+) -> None:
     """Each plan in its own colour (the baseline as its raw path, others smoothed); the truck's
     footprint along the kinematic one."""
     for name, plan in plans.items():
@@ -116,23 +153,40 @@ def draw_plans(ax: Axes, plans: Mapping[str, object], start: Sequence[int], goal
         ax.plot(xy[:, 0], xy[:, 1], color=colour, lw=2.0, label=PROFILE_LABELS.get(name, name))
         if name == "kinematic" and vehicle is not None:
             draw_footprints(ax, plan, vehicle, colour)
-    ax.plot(start[1] * resolution, start[0] * resolution, "o", color="white", mec="black", ms=9,
-            label="start")
-    ax.plot(goal[1] * resolution, goal[0] * resolution, "*", color="gold", mec="black", ms=14,
-            label="goal")
+    ax.plot(
+        start[1] * resolution,
+        start[0] * resolution,
+        "o",
+        color="white",
+        mec="black",
+        ms=9,
+        label="start",
+    )
+    ax.plot(
+        goal[1] * resolution,
+        goal[0] * resolution,
+        "*",
+        color="gold",
+        mec="black",
+        ms=14,
+        label="goal",
+    )
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.25), ncol=3, fontsize=8, framealpha=0.9)
 
 
-def _free_box(grid: NDArray[np.bool_], resolution: float, pad: float = 3.0
-              ) -> tuple[float, float, float, float]:
+def _free_box(
+    grid: NDArray[np.bool_], resolution: float, pad: float = 3.0
+) -> tuple[float, float, float, float]:
     """(x0, x1, y0, y1) of the free cells, padded by ``pad`` metres and clipped to the map."""
     rows, cols = np.nonzero(~grid)
     if len(rows) == 0:
         return (0.0, grid.shape[1] * resolution, 0.0, grid.shape[0] * resolution)
-    return (max(cols.min() * resolution - pad, -resolution / 2),
-            min(cols.max() * resolution + pad, grid.shape[1] * resolution),
-            max(rows.min() * resolution - pad, -resolution / 2),
-            min(rows.max() * resolution + pad, grid.shape[0] * resolution))
+    return (
+        max(cols.min() * resolution - pad, -resolution / 2),
+        min(cols.max() * resolution + pad, grid.shape[1] * resolution),
+        max(rows.min() * resolution - pad, -resolution / 2),
+        min(rows.max() * resolution + pad, grid.shape[0] * resolution),
+    )
 
 
 def comparison_figure(panels: Sequence[Panel], resolution: float, path: str | Path) -> Path:
@@ -155,8 +209,12 @@ def comparison_figure(panels: Sequence[Panel], resolution: float, path: str | Pa
 def field_figure(panel: Panel, resolution: float, path: str | Path) -> Path:
     """The paper's Fig. 2: (a) the drivable area, (b) the safety potential field."""
     fig, (left, right) = plt.subplots(1, 2, figsize=(13, 6))
-    left.imshow(~panel.grid, cmap="gray", extent=_extent(panel.grid.shape, resolution),
-                interpolation="nearest")
+    left.imshow(
+        ~panel.grid,
+        cmap="gray",
+        extent=_extent(panel.grid.shape, resolution),
+        interpolation="nearest",
+    )
     left.set_title("(a) Drivable area (white) and obstacles (black)")
     left.set_xlabel("x (m)")
     left.set_ylabel("y (m)")
@@ -165,7 +223,7 @@ def field_figure(panel: Panel, resolution: float, path: str | Path) -> Path:
     return _save(fig, path)
 
 
-def map_figure(grid_map: "GridMap", plan: Plan, path: str | Path) -> Path:
+def map_figure(grid_map: GridMap, plan: Plan, path: str | Path) -> Path:
     """A loaded map in its own frame (origin pose applied) with the planned trajectory."""
     fig, ax = plt.subplots(figsize=(8, 8))
     rows, cols = grid_map.shape
@@ -175,31 +233,73 @@ def map_figure(grid_map: "GridMap", plan: Plan, path: str | Path) -> Path:
         shade = np.where(grid_map.unknown, 0.6, shade)
     ox, oy, yaw = grid_map.origin
     to_map = Affine2D().rotate(yaw).translate(ox, oy) + ax.transData
-    ax.imshow(shade, cmap="gray", vmin=0, vmax=1, extent=(0, cols * r, 0, rows * r),
-              interpolation="nearest", transform=to_map)
-    corners = np.array([grid_map.to_world(rr, cc) for rr, cc in
-                        [(-0.5, -0.5), (-0.5, cols - 0.5), (rows - 0.5, -0.5), (rows - 0.5, cols - 0.5)]])
+    ax.imshow(
+        shade,
+        cmap="gray",
+        vmin=0,
+        vmax=1,
+        extent=(0, cols * r, 0, rows * r),
+        interpolation="nearest",
+        transform=to_map,
+    )
+    corners = np.array(
+        [
+            grid_map.to_world(rr, cc)
+            for rr, cc in [
+                (-0.5, -0.5),
+                (-0.5, cols - 0.5),
+                (rows - 0.5, -0.5),
+                (rows - 0.5, cols - 0.5),
+            ]
+        ]
+    )
     ax.set_xlim(corners[:, 0].min(), corners[:, 0].max())
     ax.set_ylim(corners[:, 1].min(), corners[:, 1].max())
     if plan.trajectory is not None:
         colour = PROFILE_COLOURS.get(plan.profile, "tab:green")
-        ax.plot(plan.trajectory.x, plan.trajectory.y, color=colour, lw=2,
-                label=PROFILE_LABELS.get(plan.profile, plan.profile))
-        ax.plot(plan.trajectory.x[0], plan.trajectory.y[0], "o", color="white", mec="black",
-                ms=9, label="start")
-        ax.plot(plan.trajectory.x[-1], plan.trajectory.y[-1], "*", color="gold", mec="black",
-                ms=14, label="goal")
+        ax.plot(
+            plan.trajectory.x,
+            plan.trajectory.y,
+            color=colour,
+            lw=2,
+            label=PROFILE_LABELS.get(plan.profile, plan.profile),
+        )
+        ax.plot(
+            plan.trajectory.x[0],
+            plan.trajectory.y[0],
+            "o",
+            color="white",
+            mec="black",
+            ms=9,
+            label="start",
+        )
+        ax.plot(
+            plan.trajectory.x[-1],
+            plan.trajectory.y[-1],
+            "*",
+            color="gold",
+            mec="black",
+            ms=14,
+            label="goal",
+        )
         ax.legend(loc="best", fontsize=8)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m, map frame)")
     ax.set_ylabel("y (m, map frame)")
-    ax.set_title(f"{grid_map.source.name if grid_map.source else 'map'}: obstacles black, "
-                 "unknown grey")
+    ax.set_title(
+        f"{grid_map.source.name if grid_map.source else 'map'}: obstacles black, unknown grey"
+    )
     return _save(fig, path)
 
 
-def manoeuvre_figure(grid: NDArray[np.bool_], resolution: float, plans: Mapping[str, Plan],
-                     vehicle: "VehicleConfig", path: str | Path, title: str) -> Path:
+def manoeuvre_figure(
+    grid: NDArray[np.bool_],
+    resolution: float,
+    plans: Mapping[str, Plan],
+    vehicle: VehicleConfig,
+    path: str | Path,
+    title: str,
+) -> Path:
     """Spotting manoeuvres: each plan with the truck's outline every 3 m (forward blue, reverse
     orange), its cusps marked, and the goal's outline in bold."""
     fig, ax = plt.subplots(figsize=(9, 8))
@@ -208,12 +308,22 @@ def manoeuvre_figure(grid: NDArray[np.bool_], resolution: float, plans: Mapping[
         traj = plan.trajectory
         if traj is None or len(traj) == 0:
             continue
-        ax.plot(traj.x, traj.y, lw=2, label=f"{name} ({plan.trajectory_source}, "
-                                             f"{traj.cusps} cusp{'s' if traj.cusps != 1 else ''})")
+        ax.plot(
+            traj.x,
+            traj.y,
+            lw=2,
+            label=f"{name} ({plan.trajectory_source}, "
+            f"{traj.cusps} cusp{'s' if traj.cusps != 1 else ''})",
+        )
         for i in np.searchsorted(traj.s, np.arange(0.0, traj.s[-1], 3.0)):
             outline = body_outline((traj.x[i], traj.y[i], traj.yaw[i]), vehicle)
-            ax.plot(outline[:, 0], outline[:, 1], lw=0.6, alpha=0.7,
-                    color="tab:blue" if traj.direction[i] > 0 else "tab:orange")
+            ax.plot(
+                outline[:, 0],
+                outline[:, 1],
+                lw=0.6,
+                alpha=0.7,
+                color="tab:blue" if traj.direction[i] > 0 else "tab:orange",
+            )
         cusps = np.flatnonzero(np.diff(traj.direction) != 0) + 1
         ax.plot(traj.x[cusps], traj.y[cusps], "X", color="red", ms=11, mec="black")
         end = body_outline((traj.x[-1], traj.y[-1], traj.yaw[-1]), vehicle)

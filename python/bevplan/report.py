@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Sequence
+from collections.abc import Callable, Sequence
 
 from ._core import InvalidInputError
 from .config import PROFILES, PlannerConfig
@@ -36,8 +36,11 @@ class Row:
     note: str = ""
 
 
-def run_profiles(scenario: Scenario, profiles: Sequence[str] = DEFAULT_PROFILES,
-                 base: PlannerConfig | None = None) -> dict[str, Plan | InvalidInputError]:
+def run_profiles(
+    scenario: Scenario,
+    profiles: Sequence[str] = DEFAULT_PROFILES,
+    base: PlannerConfig | None = None,
+) -> dict[str, Plan | InvalidInputError]:
     """Plan the scenario's query with each profile. A query a profile refuses (for
     ``kinematic``: the truck's body does not fit at the start or goal) is kept as its error."""
     base = base or PlannerConfig(resolution=scenario.resolution)
@@ -60,31 +63,49 @@ def row(profile: str, plan: Plan | InvalidInputError) -> Row:
         return Row(profile, False, nan, nan, nan, None, None, nan, None, "REFUSED", note=str(plan))
     time_ms = 1e3 * plan.timings["total"]
     if not plan.ok or plan.metrics is None:
-        return Row(profile, False, nan, nan, nan, None, None, time_ms, plan.expansions,
-                   plan.status.name, note=plan.message)
+        return Row(
+            profile,
+            False,
+            nan,
+            nan,
+            nan,
+            None,
+            None,
+            time_ms,
+            plan.expansions,
+            plan.status.name,
+            note=plan.message,
+        )
     m = plan.metrics
     raw = profile == "astar"
-    return Row(profile=profile, ok=True,
-               length=m.path_length if raw else m.length,
-               min_clearance=m.path_min_clearance if raw else m.min_clearance,
-               max_heading_change_deg=m.max_heading_change_deg,
-               heading_changes=m.heading_changes,
-               max_curvature=None if raw else m.max_curvature,
-               time_ms=time_ms, expansions=plan.expansions, status=plan.status.name,
-               footprint_collisions=m.footprint_collisions,
-               min_footprint_clearance=m.min_footprint_clearance,
-               curvature_limit=m.curvature_limit, cusps=m.cusps,
-               note=f"trajectory: {plan.trajectory_source}")
+    return Row(
+        profile=profile,
+        ok=True,
+        length=m.path_length if raw else m.length,
+        min_clearance=m.path_min_clearance if raw else m.min_clearance,
+        max_heading_change_deg=m.max_heading_change_deg,
+        heading_changes=m.heading_changes,
+        max_curvature=None if raw else m.max_curvature,
+        time_ms=time_ms,
+        expansions=plan.expansions,
+        status=plan.status.name,
+        footprint_collisions=m.footprint_collisions,
+        min_footprint_clearance=m.min_footprint_clearance,
+        curvature_limit=m.curvature_limit,
+        cusps=m.cusps,
+        note=f"trajectory: {plan.trajectory_source}",
+    )
 
 
 def markdown_table(rows: Sequence[Row]) -> str:
     """Table 2 as Markdown: indicators down, profiles across."""
+
     def fmt(value: float | int | None, digits: int) -> str:
         if value is None or (isinstance(value, float) and math.isnan(value)):
             return "n/a"
         return f"{value:.{digits}f}" if isinstance(value, float) else str(value)
 
-    indicators = [
+    indicators: list[tuple[str, Callable[[Row], str]]] = [
         ("Path length (m)", lambda r: fmt(r.length, 2)),
         ("Minimum clearance (m)", lambda r: fmt(r.min_clearance, 2)),
         ("Max heading change per step (deg)", lambda r: fmt(r.max_heading_change_deg, 1)),

@@ -5,13 +5,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 from PIL import Image, ImageDraw
 from scipy import ndimage
-
-from typing import TYPE_CHECKING
 
 from ._core import InvalidInputError
 
@@ -56,9 +55,9 @@ class Scenario:
 class RoadStyle:
     """Shape knobs of a generated road."""
 
-    winding: float = 1.0          # amplitude of the bends, relative to the room the map leaves
+    winding: float = 1.0  # amplitude of the bends, relative to the room the map leaves
     intrusions_per_100m: float = 8.0
-    max_intrusion: float = 0.45   # deepest intrusion, as a fraction of the local road width
+    max_intrusion: float = 0.45  # deepest intrusion, as a fraction of the local road width
 
 
 #: The three typical scenarios of the paper's Fig. 3: (a) obstacles intruding from both edges of
@@ -78,32 +77,43 @@ def typical(name: str, size: int = 400, resolution: float = 0.1) -> Scenario:
     return generate(seed, size=size, resolution=resolution, style=style, name=name)
 
 
-def generate(seed: int, size: int = 400, resolution: float = 0.1,
-             style: RoadStyle | None = None, name: str | None = None) -> Scenario:
+def generate(
+    seed: int,
+    size: int = 400,
+    resolution: float = 0.1,
+    style: RoadStyle | None = None,
+    name: str | None = None,
+) -> Scenario:
     """A random haul-road scenario, the same for the same arguments.
 
     The map is ``size`` x ``size`` cells (200 to 4000) of ``resolution`` metres.
     """
     if not (isinstance(size, int) and MIN_SIZE <= size <= MAX_SIZE):
-        raise InvalidInputError(f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}")
+        raise InvalidInputError(
+            f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}"
+        )
     if not (math.isfinite(resolution) and resolution > 0):
         raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
     extent = size * resolution
     if extent < MIN_EXTENT_M:
         raise InvalidInputError(
             f"a {size}-cell map at {resolution} m is {extent:.1f} m wide; a haul road needs at "
-            f"least {MIN_EXTENT_M:.0f} m")
+            f"least {MIN_EXTENT_M:.0f} m"
+        )
     style = style or RoadStyle()
     for attempt in range(20):
         rng = np.random.default_rng([seed, attempt])
         scenario = _try_generate(rng, seed, size, resolution, style, name or f"seed{seed}")
         if scenario is not None:
             return scenario
-    raise RuntimeError(f"could not generate a connected scenario for seed {seed}")  # pragma: no cover
+    raise RuntimeError(
+        f"could not generate a connected scenario for seed {seed}"
+    )  # pragma: no cover
 
 
-def _centreline(rng: np.random.Generator, extent: float, style: RoadStyle
-                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _centreline(
+    rng: np.random.Generator, extent: float, style: RoadStyle
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Road centre (x, y) every 0.25 m from beyond the left edge to beyond the right one, and
     the road width at each point."""
     x = np.arange(-MAX_WIDTH_M, extent + MAX_WIDTH_M, 0.25)
@@ -112,40 +122,52 @@ def _centreline(rng: np.random.Generator, extent: float, style: RoadStyle
     a1 = style.winding * rng.uniform(0.35, 0.6) * room
     a2 = style.winding * rng.uniform(0.05, 0.15) * room
     phase1, phase2, phase_w = rng.uniform(0, 2 * np.pi, 3)
-    y = (extent / 2 + a1 * np.sin(2 * np.pi * x / wavelength + phase1)
-         + a2 * np.sin(2 * np.pi * x / (wavelength / 2.7) + phase2))
+    y = (
+        extent / 2
+        + a1 * np.sin(2 * np.pi * x / wavelength + phase1)
+        + a2 * np.sin(2 * np.pi * x / (wavelength / 2.7) + phase2)
+    )
     y = np.clip(y, MAX_WIDTH_M / 2 + 0.5, extent - MAX_WIDTH_M / 2 - 0.5)
     w_lo = rng.uniform(MIN_WIDTH_M, 8.0)
     w_hi = rng.uniform(9.0, MAX_WIDTH_M)
-    width = w_lo + (w_hi - w_lo) * (0.5 + 0.5 * np.sin(2 * np.pi * x / (0.6 * wavelength) + phase_w))
+    width = w_lo + (w_hi - w_lo) * (
+        0.5 + 0.5 * np.sin(2 * np.pi * x / (0.6 * wavelength) + phase_w)
+    )
     return np.column_stack([x, y]), width
 
 
-def _road_image(size: int, centre: NDArray[np.float64], width: NDArray[np.float64],
-                to_px: float) -> tuple[Image.Image, ImageDraw.ImageDraw]:
+def _road_image(
+    size: int, centre: NDArray[np.float64], width: NDArray[np.float64], to_px: float
+) -> tuple[Image.Image, ImageDraw.ImageDraw]:
     """All rock (1) but the road (0): the centreline drawn with its local width, round joints."""
     image = Image.new("L", (size, size), 1)
     draw = ImageDraw.Draw(image)
-    for (p, q, w) in zip(centre[:-1], centre[1:], width[:-1]):
+    for p, q, w in zip(centre[:-1], centre[1:], width[:-1]):
         draw.line([tuple(p * to_px), tuple(q * to_px)], fill=0, width=max(1, round(w * to_px)))
     for p, w in zip(centre, width):
         r = w / 2 * to_px
-        draw.ellipse([p[0] * to_px - r, p[1] * to_px - r, p[0] * to_px + r, p[1] * to_px + r], fill=0)
+        draw.ellipse(
+            [p[0] * to_px - r, p[1] * to_px - r, p[0] * to_px + r, p[1] * to_px + r], fill=0
+        )
     return image, draw
 
 
-def _star_polygon(rng: np.random.Generator, centre: NDArray[np.float64], radius: float
-                  ) -> list[tuple[float, float]]:
+def _star_polygon(
+    rng: np.random.Generator, centre: NDArray[np.float64], radius: float
+) -> list[tuple[float, float]]:
     """An irregular rock outline: 7 to 12 vertices at jittered angles and radii."""
     n = int(rng.integers(7, 13))
     angles = np.sort(rng.uniform(0, 2 * np.pi, n))
     radii = radius * rng.uniform(0.65, 1.0, n)
-    return [(float(centre[0] + r * np.cos(a)), float(centre[1] + r * np.sin(a)))
-            for a, r in zip(angles, radii)]
+    return [
+        (float(centre[0] + r * np.cos(a)), float(centre[1] + r * np.sin(a)))
+        for a, r in zip(angles, radii)
+    ]
 
 
-def _try_generate(rng: np.random.Generator, seed: int, size: int, resolution: float,
-                  style: RoadStyle, name: str) -> Scenario | None:
+def _try_generate(
+    rng: np.random.Generator, seed: int, size: int, resolution: float, style: RoadStyle, name: str
+) -> Scenario | None:
     extent = size * resolution
     centre, width = _centreline(rng, extent, style)
     to_px = 1.0 / resolution  # metres -> pixel coordinates (pixel centre = cell centre)
@@ -165,8 +187,9 @@ def _try_generate(rng: np.random.Generator, seed: int, size: int, resolution: fl
         depth = rng.uniform(0.25, style.max_intrusion) * width[i]
         radius = rng.uniform(1.5, 3.5)
         rock_centre = centre[i] + side * normal * (width[i] / 2 - depth + radius)
-        draw.polygon([(x * to_px, y * to_px) for x, y in _star_polygon(rng, rock_centre, radius)],
-                     fill=1)
+        draw.polygon(
+            [(x * to_px, y * to_px) for x, y in _star_polygon(rng, rock_centre, radius)], fill=1
+        )
         side = -side if rng.random() < 0.75 else side
 
     grid = np.asarray(image, dtype=np.uint8).astype(bool)
@@ -180,9 +203,18 @@ def _try_generate(rng: np.random.Generator, seed: int, size: int, resolution: fl
     labels, _ = ndimage.label(~grid)  # 4-connected: reachable without any diagonal
     if labels[start] != labels[goal]:
         return None
-    return Scenario(name=name, seed=seed, grid=grid, resolution=resolution, start=start, goal=goal,
-                    centreline=centre, road_width=width, start_yaw=_heading(centre, start_xy),
-                    goal_yaw=_heading(centre, goal_xy))
+    return Scenario(
+        name=name,
+        seed=seed,
+        grid=grid,
+        resolution=resolution,
+        start=start,
+        goal=goal,
+        centreline=centre,
+        road_width=width,
+        start_yaw=_heading(centre, start_xy),
+        goal_yaw=_heading(centre, goal_xy),
+    )
 
 
 def _heading(centre: NDArray[np.float64], xy: NDArray[np.float64]) -> float:
@@ -198,9 +230,14 @@ def _heading(centre: NDArray[np.float64], xy: NDArray[np.float64]) -> float:
 HAUL_SEED = 7
 
 
-def drivable(seed: int, size: int = 1000, resolution: float = 0.1,
-             vehicle: "VehicleConfig | None" = None, margin: float = 0.1,
-             name: str | None = None) -> Scenario:
+def drivable(
+    seed: int,
+    size: int = 1000,
+    resolution: float = 0.1,
+    vehicle: VehicleConfig | None = None,
+    margin: float = 0.1,
+    name: str | None = None,
+) -> Scenario:
     """A haul road the truck can drive, 100 m x 100 m by default: at least vehicle width + 3 m
     wide, centreline radius at least 1.5 R, rocks intruding while leaving the swept width free,
     start and goal poses on the centreline. Drivability is certified: the truck's footprint
@@ -210,27 +247,50 @@ def drivable(seed: int, size: int = 1000, resolution: float = 0.1,
 
     vehicle = vehicle or VehicleConfig()
     if not (isinstance(size, int) and MIN_SIZE <= size <= MAX_SIZE):
-        raise InvalidInputError(f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}")
+        raise InvalidInputError(
+            f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}"
+        )
     if not (math.isfinite(resolution) and resolution > 0):
         raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
     extent = size * resolution
     radius = vehicle.min_turning_radius
     needed = 4 * vehicle.length + 20.0
     if extent < needed:
-        raise InvalidInputError(f"a drivable scenario for this truck needs a map at least "
-                                f"{needed:.0f} m wide; {size} cells at {resolution} m is {extent:.1f} m")
+        raise InvalidInputError(
+            f"a drivable scenario for this truck needs a map at least "
+            f"{needed:.0f} m wide; {size} cells at {resolution} m is {extent:.1f} m"
+        )
     for attempt in range(30):
         rng = np.random.default_rng([seed, 1000 + attempt])
-        scenario = _try_drivable(rng, seed, size, resolution, vehicle, margin, radius,
-                                 name or f"drive{seed}", PlannerConfig)
+        scenario = _try_drivable(
+            rng,
+            seed,
+            size,
+            resolution,
+            vehicle,
+            margin,
+            radius,
+            name or f"drive{seed}",
+            PlannerConfig,
+        )
         if scenario is not None:
             return scenario
-    raise RuntimeError(f"could not generate a drivable scenario for seed {seed}")  # pragma: no cover
+    raise RuntimeError(
+        f"could not generate a drivable scenario for seed {seed}"
+    )  # pragma: no cover
 
 
-def _try_drivable(rng: np.random.Generator, seed: int, size: int, resolution: float,
-                  vehicle: "VehicleConfig", margin: float, radius: float, name: str,
-                  config_type: type) -> Scenario | None:
+def _try_drivable(
+    rng: np.random.Generator,
+    seed: int,
+    size: int,
+    resolution: float,
+    vehicle: VehicleConfig,
+    margin: float,
+    radius: float,
+    name: str,
+    config_type: type,
+) -> Scenario | None:
     from .planner import Planner
 
     extent = size * resolution
@@ -238,8 +298,9 @@ def _try_drivable(rng: np.random.Generator, seed: int, size: int, resolution: fl
     wavelength = rng.uniform(0.6, 1.0) * extent
     k = 2 * np.pi / wavelength
     # y = a sin(k x + p): curvature at most a k^2, kept below 1 / (1.5 R).
-    amplitude = min(rng.uniform(0.3, 1.0) / (1.5 * radius * k * k),
-                    extent / 2 - vehicle.width - 8.0)
+    amplitude = min(
+        rng.uniform(0.3, 1.0) / (1.5 * radius * k * k), extent / 2 - vehicle.width - 8.0
+    )
     phase = rng.uniform(0, 2 * np.pi)
     y = extent / 2 + amplitude * np.sin(k * x + phase)
     centre = np.column_stack([x, y])
@@ -266,8 +327,10 @@ def _try_drivable(rng: np.random.Generator, seed: int, size: int, resolution: fl
         rock_radius = rng.uniform(2.0, 5.0)
         # The rock's offset assumes its outline reaches rock_radius at most (see _star_polygon).
         rock_centre = centre[i] + side * normal * (width[i] / 2 - depth + rock_radius)
-        draw.polygon([(px * to_px, py * to_px) for px, py in _star_polygon(rng, rock_centre, rock_radius)],
-                     fill=1)
+        draw.polygon(
+            [(px * to_px, py * to_px) for px, py in _star_polygon(rng, rock_centre, rock_radius)],
+            fill=1,
+        )
         side = -side
     grid = np.asarray(image, dtype=np.uint8).astype(bool)
 
@@ -276,19 +339,34 @@ def _try_drivable(rng: np.random.Generator, seed: int, size: int, resolution: fl
     yaw = np.arctan2(np.gradient(y), np.gradient(x))
     along = (x >= start_x) & (x <= goal_x)
     poses = np.column_stack([x[along], y[along], yaw[along]])
-    planner = Planner(grid, config_type(resolution=resolution, vehicle=vehicle,
-                                        kinematic=config_type().kinematic.__class__(footprint_margin=margin)))
+    planner = Planner(
+        grid,
+        config_type(
+            resolution=resolution,
+            vehicle=vehicle,
+            kinematic=config_type().kinematic.__class__(footprint_margin=margin),
+        ),
+    )
     if planner.footprint_collides(poses).any():
         return None  # the certificate failed: try another draw
     start_xy, goal_xy = poses[0, :2], poses[-1, :2]
-    return Scenario(name=name, seed=seed, grid=grid, resolution=resolution,
-                    start=_cell(start_xy, resolution, size), goal=_cell(goal_xy, resolution, size),
-                    centreline=centre, road_width=width, start_yaw=float(poses[0, 2]),
-                    goal_yaw=float(poses[-1, 2]))
+    return Scenario(
+        name=name,
+        seed=seed,
+        grid=grid,
+        resolution=resolution,
+        start=_cell(start_xy, resolution, size),
+        goal=_cell(goal_xy, resolution, size),
+        centreline=centre,
+        road_width=width,
+        start_yaw=float(poses[0, 2]),
+        goal_yaw=float(poses[-1, 2]),
+    )
 
 
-def pocket(seed: int, resolution: float = 0.1, vehicle: "VehicleConfig | None" = None,
-           margin: float = 0.1) -> "LoadingArea":
+def pocket(
+    seed: int, resolution: float = 0.1, vehicle: VehicleConfig | None = None, margin: float = 0.1
+) -> LoadingArea:
     """A certified loading area: the truck must reverse into the pocket beside the shovel (and
     to the dump edge) along a straight approach. See :mod:`bevplan.loading_area`."""
     from .loading_area import loading_area

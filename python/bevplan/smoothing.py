@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import math
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -27,20 +27,22 @@ def distinct_points(points: NDArray[np.float64]) -> NDArray[np.float64]:
     if len(points) < 2:
         return points
     keep = np.concatenate([[True], np.any(np.diff(points, axis=0) != 0, axis=1)])
-    return points[keep]
+    return np.asarray(points[keep], dtype=np.float64)
 
 
-def fit_bspline(coords: list[NDArray[np.float64]], weights: NDArray[np.float64],
-                smoothing: float, degree: int) -> tuple:
+def fit_bspline(
+    coords: list[NDArray[np.float64]], weights: NDArray[np.float64], smoothing: float, degree: int
+) -> tuple[Any, ...]:
     """``scipy.interpolate.splprep``'s (t, c, k), accepting a fit whose iterations stopped short
     of fp = s (FITPACK's ier 1-3, which splprep would report as a RuntimeWarning): it is still a
     smoothing spline through the points, and every caller verifies the curve it samples. Bad
     input (ier >= 10) raises ValueError."""
-    (tck, _u), _fp, ier, message = splprep(coords, w=weights, s=smoothing, k=degree,
-                                           full_output=True)
+    (tck, _u), _fp, ier, message = splprep(
+        coords, w=weights, s=smoothing, k=degree, full_output=True
+    )
     if ier > 3:
         raise ValueError(f"B-spline fit failed: {message}")
-    return tck
+    return cast(tuple[Any, ...], tck)
 
 
 def bspline(points: NDArray[np.float64], smoothing: float, spacing: float) -> Trajectory:
@@ -48,8 +50,9 @@ def bspline(points: NDArray[np.float64], smoothing: float, spacing: float) -> Tr
     pts = distinct_points(points)
     if len(pts) == 1:
         zero = np.zeros(1)
-        return Trajectory(x=pts[:, 0].copy(), y=pts[:, 1].copy(), yaw=zero, curvature=zero.copy(),
-                          s=zero.copy())
+        return Trajectory(
+            x=pts[:, 0].copy(), y=pts[:, 1].copy(), yaw=zero, curvature=zero.copy(), s=zero.copy()
+        )
     degree = min(3, len(pts) - 1)
     # Heavy weights on the end points pin the curve to the start and goal (residual there is
     # at most sqrt(s) / END_WEIGHT) while the interior is smoothed.
@@ -96,9 +99,13 @@ def samples_free(traj: Trajectory, occupancy: NDArray[np.uint8], resolution: flo
     return not occupancy[rows, cols].any()
 
 
-def smooth_in_free_space(points: NDArray[np.float64], occupancy: NDArray[np.uint8],
-                         resolution: float, smoothing: float,
-                         spacing: float) -> tuple[Trajectory, float | None]:
+def smooth_in_free_space(
+    points: NDArray[np.float64],
+    occupancy: NDArray[np.uint8],
+    resolution: float,
+    smoothing: float,
+    spacing: float,
+) -> tuple[Trajectory, float | None]:
     """Smooth as much as ``smoothing`` allows while every sample stays in a free cell.
 
     Returns the trajectory and the smoothing factor used: the configured one, a smaller one,

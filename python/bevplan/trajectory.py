@@ -60,8 +60,15 @@ class Trajectory:
         return np.column_stack([self.x, self.y, self.yaw, self.curvature, self.s, self.direction])
 
     @classmethod
-    def from_samples(cls, x: FloatArray, y: FloatArray, dx: FloatArray, dy: FloatArray,
-                     ddx: FloatArray, ddy: FloatArray) -> "Trajectory":
+    def from_samples(
+        cls,
+        x: FloatArray,
+        y: FloatArray,
+        dx: FloatArray,
+        dy: FloatArray,
+        ddx: FloatArray,
+        ddy: FloatArray,
+    ) -> Trajectory:
         """Build from positions and first/second derivatives along any parameter."""
         speed_sq = dx * dx + dy * dy
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -80,7 +87,8 @@ def sample_count(length: float, spacing: float, minimum: int = 2) -> int:
     if count > MAX_SAMPLES:
         raise InvalidConfigError(
             f"sample_spacing {spacing:g} m would give {count} samples along this {length:.0f} m "
-            f"path (at most {MAX_SAMPLES}); use a larger sample_spacing")
+            f"path (at most {MAX_SAMPLES}); use a larger sample_spacing"
+        )
     return count
 
 

@@ -24,11 +24,13 @@ struct TextMap {
 };
 
 /// Every cell free, every step one of the 8 moves, and no diagonal step cutting a corner.
-inline ::testing::AssertionResult valid_grid_path(const GridView& grid, const std::vector<Cell>& path) {
+inline ::testing::AssertionResult valid_grid_path(const GridView& grid,
+                                                  const std::vector<Cell>& path) {
   for (std::size_t i = 0; i < path.size(); ++i) {
     const Cell& c = path[i];
     if (!grid.contains(c) || grid.occupied(c))
-      return ::testing::AssertionFailure() << "cell " << i << " (" << c.row << "," << c.col << ") not free";
+      return ::testing::AssertionFailure()
+             << "cell " << i << " (" << c.row << "," << c.col << ") not free";
     if (i == 0) continue;
     const Cell& p = path[i - 1];
     int dir = -1;

@@ -36,9 +36,12 @@ TEST(PlannerConfig, RejectsEachBadValueByName) {
       {"goal_tolerance", [](PlannerConfig& c, double v) { c.goal_tolerance = v; }, nan},
       {"max_planning_time", [](PlannerConfig& c, double v) { c.max_planning_time = v; }, 0.0},
       {"max_planning_time", [](PlannerConfig& c, double v) { c.max_planning_time = v; }, inf},
-      {"max_expansions", [](PlannerConfig& c, double v) { c.max_expansions = static_cast<std::int64_t>(v); }, -5},
-      {"search_threads", [](PlannerConfig& c, double v) { c.search_threads = static_cast<int>(v); }, 0},
-      {"search_threads", [](PlannerConfig& c, double v) { c.search_threads = static_cast<int>(v); }, 3},
+      {"max_expansions",
+       [](PlannerConfig& c, double v) { c.max_expansions = static_cast<std::int64_t>(v); }, -5},
+      {"search_threads", [](PlannerConfig& c, double v) { c.search_threads = static_cast<int>(v); },
+       0},
+      {"search_threads", [](PlannerConfig& c, double v) { c.search_threads = static_cast<int>(v); },
+       3},
   };
   for (const auto& bad : cases) {
     PlannerConfig c;

@@ -115,7 +115,7 @@ TEST(Footprint, ClearanceIsTheExactDistanceToTheGrownBody) {
   EXPECT_NEAR(moved.clearance({5.0, 5.0, 0.0}), std::hypot(0.4, 0.9), 1e-9);
   // Cells outside the map are obstacles: the nearest is the virtual row y = -0.1.
   EXPECT_NEAR(moved.clearance({5.0, 1.5, 0.0}), 1.5 - 1.1 + 0.1, 1e-9);
-  EXPECT_EQ(moved.clearance({8.0, 7.0, 0.0}), 0.0);  // covers the obstacle
+  EXPECT_EQ(moved.clearance({8.0, 7.0, 0.0}), 0.0);                     // covers the obstacle
   EXPECT_NEAR(moved.clearance({5.0, 5.0, 0.0}, 0.2, 0.3), 0.3, 1e-12);  // capped
 }
 

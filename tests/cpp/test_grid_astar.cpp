@@ -40,9 +40,7 @@ TEST(GridAStar, NeverCutsACorner) {
 }
 
 TEST(GridAStar, AroundAWallThroughTheGap) {
-  const TextMap map({"......",
-                     "####..",
-                     "......"});
+  const TextMap map({"......", "####..", "......"});
   const auto out = run(map, {0, 0}, {2, 0}, 1.0);
   ASSERT_EQ(out.status, Status::Success);
   // The diagonals past the wall's end would cut its corner, so: 4 east, 2 south, 4 west.

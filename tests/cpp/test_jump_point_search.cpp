@@ -48,15 +48,15 @@ TEST(JumpPointSearch, OpenMapIsOneDiagonalAndOneStraightRun) {
 TEST(JumpPointSearch, TurnsAtTheForcedNeighbourPastAWall) {
   // Heading east along row 0 the wall ends at column 4: (1,4) is free, (1,3) behind it is
   // blocked, so (0,4) is a jump point and the path turns down there.
-  const TextMap map({"........",
-                     "####....",
-                     "........"});
+  const TextMap map({"........", "####....", "........"});
   const auto out = jps(map.view(1.0), {0, 0}, {2, 0});
   ASSERT_EQ(out.status, Status::Success);
   EXPECT_NEAR(out.cost, 10.0, 1e-12);  // 4 east, 2 south, 4 west: the diagonals would cut corners
   EXPECT_TRUE(valid_grid_path(map.view(1.0), out.path));
-  EXPECT_EQ(out.path, (std::vector<Cell>{{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 4}, {2, 4},
-                                         {2, 3}, {2, 2}, {2, 1}, {2, 0}}));
+  EXPECT_EQ(
+      out.path,
+      (std::vector<Cell>{
+          {0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 4}, {2, 4}, {2, 3}, {2, 2}, {2, 1}, {2, 0}}));
   // The start, (0,4), and (2,4) (forced going south: (2,3) free, (1,3) blocked), whose west
   // scan holds the goal.
   EXPECT_EQ(out.expansions, 3);

@@ -17,7 +17,8 @@ struct Map {
   void block(double x0, double y0, double x1, double y1) {
     for (int row = 0; row < rows; ++row)
       for (int col = 0; col < cols; ++col)
-        if (col * r >= x0 && col * r <= x1 && row * r >= y0 && row * r <= y1) cells[row * cols + col] = 1;
+        if (col * r >= x0 && col * r <= x1 && row * r >= y0 && row * r <= y1)
+          cells[row * cols + col] = 1;
   }
   GridView view() const { return GridView(cells, rows, cols, r); }
 };
@@ -40,7 +41,8 @@ void expect_drivable(const Planner& planner, const PlanResult& r, const Pose& go
     const Pose p{r.poses(i, 0), r.poses(i, 1), r.poses(i, 2)};
     ASSERT_FALSE(fp.collides(p)) << "sample " << i;
     if (i == 0) continue;
-    const double ds = std::hypot(r.poses(i, 0) - r.poses(i - 1, 0), r.poses(i, 1) - r.poses(i - 1, 1));
+    const double ds =
+        std::hypot(r.poses(i, 0) - r.poses(i - 1, 0), r.poses(i, 1) - r.poses(i - 1, 1));
     EXPECT_LE(ds, 0.1 + 1e-9);
     // A chord ds of a circle of radius R turns the heading by 2 asin(ds / 2R).
     EXPECT_LE(std::abs(wrap(r.poses(i, 2) - r.poses(i - 1, 2))),
@@ -48,7 +50,8 @@ void expect_drivable(const Planner& planner, const PlanResult& r, const Pose& go
   }
   const Eigen::Index last = r.poses.rows() - 1;
   const auto& k = planner.config().kinematic;
-  EXPECT_LE(std::hypot(r.poses(last, 0) - goal.x, r.poses(last, 1) - goal.y), k.goal_position_tolerance);
+  EXPECT_LE(std::hypot(r.poses(last, 0) - goal.x, r.poses(last, 1) - goal.y),
+            k.goal_position_tolerance);
   EXPECT_LE(std::abs(wrap(r.poses(last, 2) - goal.yaw)), k.goal_heading_tolerance_deg * M_PI / 180);
 }
 
@@ -58,7 +61,8 @@ TEST(KinematicSearch, PrimitiveTurnsOneHeadingBinAtFullLock) {
   const PlannerConfig c = kinematic();
   const double step = primitive_length(c, 0.1);
   EXPECT_NEAR(step / planning_radius(c), 2 * M_PI / c.kinematic.heading_bins, 1e-12);
-  EXPECT_NEAR(planning_radius(c), c.vehicle.min_turning_radius() / c.kinematic.steer_fraction, 1e-12);
+  EXPECT_NEAR(planning_radius(c), c.vehicle.min_turning_radius() / c.kinematic.steer_fraction,
+              1e-12);
   EXPECT_GT(step, 0.1 * M_SQRT2);  // leaves the cell
 }
 
@@ -74,7 +78,7 @@ TEST(KinematicSearch, OpenRoadStraightAhead) {
 }
 
 TEST(KinematicSearch, AroundARockIntoAnOffsetLane) {
-  Map map(250, 500, 0.2);  // 100 m x 50 m
+  Map map(250, 500, 0.2);     // 100 m x 50 m
   map.block(35, 10, 45, 32);  // a rock across the direct line
   const Planner planner(map.view(), kinematic());
   const Pose start{8, 20, 0}, goal{85, 38, 0};
@@ -112,8 +116,8 @@ TEST(KinematicSearch, EnclosedGoalIsNoPathAndBadPosesThrow) {
   const PlanResult r = planner.plan_pose({10, 20, 0}, {62, 20, 0});
   EXPECT_EQ(r.status, Status::NoPath);
   EXPECT_FALSE(r.message.empty());
-  EXPECT_THROW(planner.plan_pose({1, 20, 0}, {30, 20, 0}), Occupied);     // rear leaves the map
-  EXPECT_THROW(planner.plan_pose({10, 20, 0}, {51, 20, 0}), Occupied);    // goal on the wall
+  EXPECT_THROW(planner.plan_pose({1, 20, 0}, {30, 20, 0}), Occupied);   // rear leaves the map
+  EXPECT_THROW(planner.plan_pose({10, 20, 0}, {51, 20, 0}), Occupied);  // goal on the wall
   EXPECT_THROW(planner.plan_pose({10, 20, 0}, {500, 20, 0}), OutOfBounds);
   EXPECT_THROW(planner.plan({0, 0}, {1, 1}), InvalidConfig);  // cells are for the grid profiles
 }

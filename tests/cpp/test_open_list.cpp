@@ -43,7 +43,7 @@ TEST(OpenList, KeysBeyondTheWindowComeOutInOrder) {
   OpenListStorage storage;
   OpenList open(storage);
   // Far apart: each key but the first starts beyond the window of the one before.
-  const std::vector<std::uint64_t> keys = {5 * kWindow + 3, 3, 2 * kWindow, 9 * kWindow,
+  const std::vector<std::uint64_t> keys = {5 * kWindow + 3, 3,          2 * kWindow, 9 * kWindow,
                                            2 * kWindow + 1, kWindow - 1};
   for (std::uint32_t i = 0; i < keys.size(); ++i) open.push_key(keys[i], i);
   const std::vector<std::uint32_t> order = {1, 5, 2, 4, 0, 3};

@@ -16,8 +16,7 @@ using bevplan::test::valid_grid_path;
 
 namespace {
 
-SearchOutcome run(const TextMap& map, Cell s, Cell g, PlannerConfig config = {},
-                  double r = 0.1) {
+SearchOutcome run(const TextMap& map, Cell s, Cell g, PlannerConfig config = {}, double r = 0.1) {
   const GridView view = map.view(r);
   const SafetyField field(view, config.alpha, config.eps);
   PaperWorkspace ws;
@@ -34,8 +33,11 @@ double dijkstra_cost(const TextMap& map, Cell s, Cell g, const PlannerConfig& c,
   const int R = map.rows, C = map.cols;
   const int dr[8] = {0, 1, 1, 1, 0, -1, -1, -1};
   const int dc[8] = {1, 1, 0, -1, -1, -1, 0, 1};
-  auto blocked = [&](int y, int x) { return y < 0 || x < 0 || y >= R || x >= C || map.cells[y * C + x]; };
-  std::vector<double> dist(static_cast<std::size_t>(R * C * 9), std::numeric_limits<double>::infinity());
+  auto blocked = [&](int y, int x) {
+    return y < 0 || x < 0 || y >= R || x >= C || map.cells[y * C + x];
+  };
+  std::vector<double> dist(static_cast<std::size_t>(R * C * 9),
+                           std::numeric_limits<double>::infinity());
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
   const int start_state = (s.row * C + s.col) * 9 + 8;  // heading 8 = none

@@ -10,11 +10,7 @@ using namespace bevplan;
 using bevplan::test::TextMap;
 
 namespace {
-const TextMap kRoom({"..........",
-                     "..........",
-                     "...####...",
-                     "...#......",
-                     "...#......",
+const TextMap kRoom({"..........", "..........", "...####...", "...#......", "...#......",
                      ".........."});
 }
 
@@ -123,7 +119,8 @@ TEST(Planner, CancelFromAnotherThreadStopsTheQueryAtOnce) {
   const auto cancelled_at = std::chrono::steady_clock::now();
   planner.cancel();
   worker.join();
-  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - cancelled_at).count();
+  const double after =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - cancelled_at).count();
   EXPECT_EQ(result.status, Status::Cancelled) << result.message;
   EXPECT_NE(result.message.find("cancel"), std::string::npos);
   EXPECT_LT(after, 0.1);

@@ -75,24 +75,27 @@ TEST(RandomSweep, GridProfilesAreValidAndCompleteExactlyWhenReachable) {
       config.max_steer_diff_deg = (trial % 3 == 0) ? 90.0 : 45.0;
       const Planner planner(grid, config);
       const PlanResult r = planner.plan(s, g);
-      const bool expect = reachable(grid, s, g, profile == Profile::Paper, config.max_steer_diff_deg);
+      const bool expect =
+          reachable(grid, s, g, profile == Profile::Paper, config.max_steer_diff_deg);
       ASSERT_NE(r.status, Status::Timeout) << "trial " << trial;
-      ASSERT_EQ(r.status == Status::Success, expect) << "trial " << trial << " profile "
-                                                     << to_string(profile);
+      ASSERT_EQ(r.status == Status::Success, expect)
+          << "trial " << trial << " profile " << to_string(profile);
       if (!r.ok()) {
         EXPECT_FALSE(r.message.empty());
         continue;
       }
       ++successes;
       std::vector<Cell> path;
-      for (Eigen::Index i = 0; i < r.cells.rows(); ++i) path.push_back({r.cells(i, 0), r.cells(i, 1)});
+      for (Eigen::Index i = 0; i < r.cells.rows(); ++i)
+        path.push_back({r.cells(i, 0), r.cells(i, 1)});
       ASSERT_TRUE(test::valid_grid_path(grid, path)) << "trial " << trial;
       ASSERT_EQ(path.front(), s);
       ASSERT_EQ(path.back(), g);
       if (profile == Profile::Paper)
         for (std::size_t i = 2; i < path.size(); ++i)
           ASSERT_LE(moves::heading_delta(test::step_dir(path[i - 2], path[i - 1]),
-                                         test::step_dir(path[i - 1], path[i])) * 45.0,
+                                         test::step_dir(path[i - 1], path[i])) *
+                        45.0,
                     config.max_steer_diff_deg + 1e-9);
       // Deterministic: the same query gives the same answer, bit for bit.
       const PlanResult again = planner.plan(s, g);

@@ -110,7 +110,8 @@ TEST(GridView, RejectsBadGeometry) {
   // The buffer is measured before anything is read: too short for the rows, a stride past its
   // end, sizes near 2^32 (once "-1 x -1"), each named.
   EXPECT_THROW(GridView(cells, 3, 3, 0.1), bevplan::InvalidMap);
-  EXPECT_THROW(GridView(cells.data(), cells.size(), 2, 3, 0.1, std::int64_t{1} << 40), bevplan::InvalidMap);
+  EXPECT_THROW(GridView(cells.data(), cells.size(), 2, 3, 0.1, std::int64_t{1} << 40),
+               bevplan::InvalidMap);
   try {
     GridView(cells.data(), cells.size(), (std::int64_t{1} << 32) + 3, 3, 0.1);
     FAIL() << "no error";

@@ -18,27 +18,35 @@ DENSE_STEP = 0.01
 
 
 class ReferenceFootprint:
-    def __init__(self, grid: NDArray[np.bool_], resolution: float,
-                 vehicle: bevplan.VehicleConfig, margin: float) -> None:
+    def __init__(
+        self,
+        grid: NDArray[np.bool_],
+        resolution: float,
+        vehicle: bevplan.VehicleConfig,
+        margin: float,
+    ) -> None:
         rows, cols = grid.shape
         occupied = np.argwhere(grid)
         # The ring of virtual obstacle cells round the map: a body that reaches farther out
         # covers one of them too (it is wider than a cell).
         ring_cols = np.arange(-1, cols + 1)
         ring_rows = np.arange(0, rows)
-        ring = np.concatenate([
-            np.column_stack([np.full_like(ring_cols, -1), ring_cols]),
-            np.column_stack([np.full_like(ring_cols, rows), ring_cols]),
-            np.column_stack([ring_rows, np.full_like(ring_rows, -1)]),
-            np.column_stack([ring_rows, np.full_like(ring_rows, cols)]),
-        ])
+        ring = np.concatenate(
+            [
+                np.column_stack([np.full_like(ring_cols, -1), ring_cols]),
+                np.column_stack([np.full_like(ring_cols, rows), ring_cols]),
+                np.column_stack([ring_rows, np.full_like(ring_rows, -1)]),
+                np.column_stack([ring_rows, np.full_like(ring_rows, cols)]),
+            ]
+        )
         cells = np.concatenate([occupied, ring]).astype(np.float64)
         self.resolution = resolution
         # Occupancy with the ring of virtual obstacles, and per-row counts of obstacles to the left.
         padded = np.ones((rows + 2, cols + 2), dtype=bool)
         padded[1:-1, 1:-1] = grid
-        self.prefix = np.concatenate([np.zeros((rows + 2, 1), dtype=np.int64),
-                                      np.cumsum(padded, axis=1)], axis=1)
+        self.prefix = np.concatenate(
+            [np.zeros((rows + 2, 1), dtype=np.int64), np.cumsum(padded, axis=1)], axis=1
+        )
         self.points = np.column_stack([cells[:, 1], cells[:, 0]]) * resolution  # x, y
         self.tree = cKDTree(self.points)
         self.rear = vehicle.rear_overhang + margin
@@ -94,8 +102,9 @@ class ReferenceFootprint:
         offset = half_length - self.rear  # reference point to rectangle centre
         c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
         centres = poses[:, :2] + offset * np.column_stack([c, s])
-        near = self.tree.query_ball_point(centres, np.hypot(half_length, self.half_width) + 1e-9,
-                                          return_sorted=False)
+        near = self.tree.query_ball_point(
+            centres, np.hypot(half_length, self.half_width) + 1e-9, return_sorted=False
+        )
         counts = np.fromiter((len(n) for n in near), dtype=np.int64, count=len(near))
         if counts.sum() == 0:
             return np.zeros(len(poses), dtype=bool)
@@ -117,8 +126,9 @@ class ReferenceFootprint:
             if not idx:
                 continue
             local = self._local(pose, self.points[idx])
-            ex = np.maximum.reduce([-self.rear - local[:, 0], local[:, 0] - self.front,
-                                    np.zeros(len(idx))])
+            ex = np.maximum.reduce(
+                [-self.rear - local[:, 0], local[:, 0] - self.front, np.zeros(len(idx))]
+            )
             ey = np.maximum(np.abs(local[:, 1]) - self.half_width, 0.0)
             d = np.hypot(ex, ey)
             out[i] = d.min() if d.min() <= radius else np.inf
@@ -143,4 +153,6 @@ class ReferenceFootprint:
     def trajectory_collides(self, poses: NDArray[np.float64], step: float = DENSE_STEP) -> bool:
         """Does the continuous motion through ``poses`` collide at any dense sample?"""
         dense = self.dense(poses, step)
-        return any(bool(self.collides(dense[i:i + 5000]).any()) for i in range(0, len(dense), 5000))
+        return any(
+            bool(self.collides(dense[i : i + 5000]).any()) for i in range(0, len(dense), 5000)
+        )

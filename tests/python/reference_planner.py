@@ -36,8 +36,9 @@ def _moves(grid: np.ndarray, r: int, c: int):
         yield k, y, x, math.sqrt(2.0) if DR[k] and DC[k] else 1.0
 
 
-def paper_cost(grid, start, goal, resolution=0.1, alpha=1.0, eps=1.0, steer_weight=0.5,
-               max_steer_diff_deg=45.0) -> float:
+def paper_cost(
+    grid, start, goal, resolution=0.1, alpha=1.0, eps=1.0, steer_weight=0.5, max_steer_diff_deg=45.0
+) -> float:
     """Minimum total cost over (row, col, heading) states, or inf."""
     pot = potential(grid, resolution, alpha, eps)
     best = {(start[0], start[1], -1): 0.0}

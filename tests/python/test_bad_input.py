@@ -4,22 +4,33 @@ import numpy as np
 import pytest
 
 import bevplan
-from bevplan import (InvalidConfigError, InvalidInputError, InvalidMapError, OccupiedError,
-                     OutOfBoundsError, PlannerConfig, Status, scenarios)
-from bevplan import _core
+from bevplan import (
+    InvalidConfigError,
+    InvalidInputError,
+    InvalidMapError,
+    OccupiedError,
+    OutOfBoundsError,
+    PlannerConfig,
+    Status,
+    _core,
+    scenarios,
+)
 
 GRID = np.zeros((10, 12), dtype=bool)
 GRID[4, 4] = True
 
 
-@pytest.mark.parametrize("grid, problem", [
-    (np.zeros((10, 12), dtype=np.float64), "dtype bool or uint8"),
-    (np.zeros((10, 12), dtype=np.int32), "dtype bool or uint8"),
-    (np.zeros((2, 3, 4), dtype=bool), "2-D"),
-    (np.zeros(5, dtype=bool), "2-D"),
-    (np.zeros((0, 5), dtype=bool), "empty"),
-    ([[0, 1], [2, 3]], "dtype"),
-])
+@pytest.mark.parametrize(
+    "grid, problem",
+    [
+        (np.zeros((10, 12), dtype=np.float64), "dtype bool or uint8"),
+        (np.zeros((10, 12), dtype=np.int32), "dtype bool or uint8"),
+        (np.zeros((2, 3, 4), dtype=bool), "2-D"),
+        (np.zeros(5, dtype=bool), "2-D"),
+        (np.zeros((0, 5), dtype=bool), "empty"),
+        ([[0, 1], [2, 3]], "dtype"),
+    ],
+)
 def test_bad_grids(grid: object, problem: str) -> None:
     with pytest.raises(InvalidMapError, match=problem):
         bevplan.plan(grid, (0, 0), (1, 1))
@@ -38,18 +49,21 @@ def test_core_refuses_a_strided_grid_the_package_copies_it() -> None:
     assert bevplan.plan(strided, (0, 0), (9, 11)).ok
 
 
-@pytest.mark.parametrize("start, goal, error, problem", [
-    ((-1, 0), (9, 11), OutOfBoundsError, r"start \(-1, 0\) is outside"),
-    ((0, 0), (10, 0), OutOfBoundsError, r"goal \(10, 0\) is outside"),
-    ((0, 12), (9, 11), OutOfBoundsError, "outside"),
-    ((0, 0), (2**40, 0), OutOfBoundsError, "outside"),
-    ((4, 4), (9, 11), OccupiedError, r"start \(4, 4\) is on an obstacle"),
-    ((0, 0), (4, 4), OccupiedError, r"goal \(4, 4\) is on an obstacle"),
-    ((0.5, 0), (9, 11), InvalidInputError, "two integers"),
-    ((0, 0, 0), (9, 11), InvalidInputError, r"\(row, col\) pair"),
-    ("ab", (9, 11), InvalidInputError, "two integers"),
-    (None, (9, 11), InvalidInputError, "pair"),
-])
+@pytest.mark.parametrize(
+    "start, goal, error, problem",
+    [
+        ((-1, 0), (9, 11), OutOfBoundsError, r"start \(-1, 0\) is outside"),
+        ((0, 0), (10, 0), OutOfBoundsError, r"goal \(10, 0\) is outside"),
+        ((0, 12), (9, 11), OutOfBoundsError, "outside"),
+        ((0, 0), (2**40, 0), OutOfBoundsError, "outside"),
+        ((4, 4), (9, 11), OccupiedError, r"start \(4, 4\) is on an obstacle"),
+        ((0, 0), (4, 4), OccupiedError, r"goal \(4, 4\) is on an obstacle"),
+        ((0.5, 0), (9, 11), InvalidInputError, "two integers"),
+        ((0, 0, 0), (9, 11), InvalidInputError, r"\(row, col\) pair"),
+        ("ab", (9, 11), InvalidInputError, "two integers"),
+        (None, (9, 11), InvalidInputError, "pair"),
+    ],
+)
 def test_bad_endpoints(start: object, goal: object, error: type, problem: str) -> None:
     with pytest.raises(error, match=problem):
         bevplan.plan(GRID, start, goal)
@@ -80,18 +94,23 @@ def test_unreachable_goal_is_a_status_not_an_error() -> None:
 
 def test_tiny_budgets_give_timeout() -> None:
     scenario = scenarios.typical("a")
-    result = bevplan.plan(scenario.grid, scenario.start, scenario.goal,
-                          PlannerConfig(max_expansions=100))
+    result = bevplan.plan(
+        scenario.grid, scenario.start, scenario.goal, PlannerConfig(max_expansions=100)
+    )
     assert result.status is Status.TIMEOUT
     assert result.expansions == 100
     assert "max_expansions" in result.message
 
 
-@pytest.mark.parametrize("kwargs, problem", [
-    ({"size": 100}, "size must be"), ({"size": 5000}, "size must be"),
-    ({"size": 400, "resolution": 0.0}, "resolution"),
-    ({"size": 200, "resolution": 0.05}, "haul road needs"),  # 10 m
-])
+@pytest.mark.parametrize(
+    "kwargs, problem",
+    [
+        ({"size": 100}, "size must be"),
+        ({"size": 5000}, "size must be"),
+        ({"size": 400, "resolution": 0.0}, "resolution"),
+        ({"size": 200, "resolution": 0.05}, "haul road needs"),  # 10 m
+    ],
+)
 def test_bad_scenario_arguments(kwargs: dict, problem: str) -> None:
     with pytest.raises(InvalidInputError, match=problem):
         scenarios.generate(0, **kwargs)

@@ -27,8 +27,8 @@ def maze(n: int = 401) -> np.ndarray:
 
 def open_with_unreachable_goal(n: int = 2000) -> np.ndarray:
     grid = np.zeros((n, n), dtype=bool)
-    grid[n - 10:n - 9, n - 10:] = True
-    grid[n - 10:, n - 10:n - 9] = True  # a walled-off corner
+    grid[n - 10 : n - 9, n - 10 :] = True
+    grid[n - 10 :, n - 10 : n - 9] = True  # a walled-off corner
     return grid
 
 
@@ -38,7 +38,7 @@ def wall_with_gap(gap_m: float | None) -> np.ndarray:
     grid[:, 250] = True
     if gap_m is not None:
         half = int(gap_m / 0.2 / 2)
-        grid[250 - half:250 + half, 250] = False
+        grid[250 - half : 250 + half, 250] = False
     return grid
 
 
@@ -52,8 +52,9 @@ def random_with_unreachable_goal(n: int = 2000) -> np.ndarray:
 
 
 def test_astar_stops_on_time_on_a_large_random_map() -> None:
-    planner = bevplan.Planner(random_with_unreachable_goal(),
-                              PlannerConfig(profile="astar", max_planning_time=BUDGET))
+    planner = bevplan.Planner(
+        random_with_unreachable_goal(), PlannerConfig(profile="astar", max_planning_time=BUDGET)
+    )
     result = planner.plan((0, 0), (1999, 1999))
     assert result.status is Status.TIMEOUT and "max_planning_time" in result.message
     assert within_budget(result)
@@ -69,27 +70,38 @@ def test_paper_stops_on_time_on_a_long_road() -> None:
 
 def test_kinematic_stops_on_time_at_a_gap_the_body_cannot_pass() -> None:
     # 6 m: wide enough for the heuristic (the rear axle fits), too narrow for a 6.7 m body.
-    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=BUDGET,
-                           kinematic=KinematicConfig(allow_reverse=True))
-    result = bevplan.Planner(wall_with_gap(6.0), config).plan_pose((20.0, 50.0, 0.0),
-                                                                   (80.0, 50.0, 0.0))
+    config = PlannerConfig(
+        profile="kinematic",
+        resolution=0.2,
+        max_planning_time=BUDGET,
+        kinematic=KinematicConfig(allow_reverse=True),
+    )
+    result = bevplan.Planner(wall_with_gap(6.0), config).plan_pose(
+        (20.0, 50.0, 0.0), (80.0, 50.0, 0.0)
+    )
     assert result.status is Status.TIMEOUT
     assert within_budget(result)
 
 
-@pytest.mark.parametrize("profile, grid, start, goal", [
-    ("paper", maze(), (0, 0), (400, 400)),  # every U-turn is sharper than 45 degrees
-    ("paper", open_with_unreachable_goal(), (0, 0), (1999, 1999)),
-])
+@pytest.mark.parametrize(
+    "profile, grid, start, goal",
+    [
+        ("paper", maze(), (0, 0), (400, 400)),  # every U-turn is sharper than 45 degrees
+        ("paper", open_with_unreachable_goal(), (0, 0), (1999, 1999)),
+    ],
+)
 def test_unreachable_goals_are_answered_within_budget(profile, grid, start, goal) -> None:
-    result = bevplan.Planner(grid, PlannerConfig(profile=profile, max_planning_time=BUDGET)).plan(start, goal)
+    result = bevplan.Planner(grid, PlannerConfig(profile=profile, max_planning_time=BUDGET)).plan(
+        start, goal
+    )
     assert result.status is Status.NO_PATH and within_budget(result)
 
 
 def test_kinematic_unreachable_goal_is_answered_within_budget() -> None:
     config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=BUDGET)
-    result = bevplan.Planner(wall_with_gap(None), config).plan_pose((20.0, 50.0, 0.0),
-                                                                    (80.0, 50.0, 0.0))
+    result = bevplan.Planner(wall_with_gap(None), config).plan_pose(
+        (20.0, 50.0, 0.0), (80.0, 50.0, 0.0)
+    )
     assert result.status is Status.NO_PATH and within_budget(result)
 
 
@@ -98,5 +110,7 @@ def test_expansion_budget_is_exact(profile) -> None:
     s = scenarios.generate(0)
     needed = bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(profile=profile)).expansions
     budget = needed // 2
-    result = bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(profile=profile, max_expansions=budget))
+    result = bevplan.plan(
+        s.grid, s.start, s.goal, PlannerConfig(profile=profile, max_expansions=budget)
+    )
     assert result.status is Status.TIMEOUT and result.expansions == budget

@@ -12,7 +12,6 @@ import pytest
 from PIL import Image
 
 from bevplan.cli import main
-
 from conftest import REPO
 
 
@@ -22,8 +21,9 @@ def readme_plan_lines() -> list[str]:
 
 
 def run(args: list[str]) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "bevplan.cli", *args], capture_output=True,
-                          text=True)
+    return subprocess.run(
+        [sys.executable, "-m", "bevplan.cli", *args], capture_output=True, text=True
+    )
 
 
 def test_readme_shows_a_line_for_every_ros_map(shared_data: Path) -> None:
@@ -53,8 +53,10 @@ def make_map(tmp_path: Path) -> Path:
 def test_csv_json_and_plot(tmp_path: Path, capsys) -> None:
     path = make_map(tmp_path)
     common = [str(path), "--resolution", "0.1", "--start", "0.5", "5.5", "--goal", "7.5", "5.5"]
-    assert main(["plan", *common, "--out", str(tmp_path / "t.csv"),
-                 "--plot", str(tmp_path / "f.png")]) == 0
+    assert (
+        main(["plan", *common, "--out", str(tmp_path / "t.csv"), "--plot", str(tmp_path / "f.png")])
+        == 0
+    )
     assert "SUCCESS" in capsys.readouterr().out
     text = (tmp_path / "t.csv").read_text().splitlines()
     assert any(line.startswith("# min_clearance:") for line in text)
@@ -83,13 +85,28 @@ def test_exit_codes_and_one_line_reasons(tmp_path: Path) -> None:
     pixels = np.full((20, 20), 255, dtype=np.uint8)
     pixels[:, 10] = 0
     Image.fromarray(pixels).save(tmp_path / "split.png")
-    none = run(["plan", str(tmp_path / "split.png"), "--resolution", "0.1", "--start", "0.2",
-                "1.0", "--goal", "1.8", "1.0", "--json"])
+    none = run(
+        [
+            "plan",
+            str(tmp_path / "split.png"),
+            "--resolution",
+            "0.1",
+            "--start",
+            "0.2",
+            "1.0",
+            "--goal",
+            "1.8",
+            "1.0",
+            "--json",
+        ]
+    )
     assert none.returncode == 1 and "NO_PATH" in none.stderr
     assert json.loads(none.stdout)["status"] == "NO_PATH"
     cfg = tmp_path / "c.toml"
     cfg.write_text("alpha = -1\n")
-    bad_cfg = run(["plan", *base, "--config", str(cfg), "--start", "0.5", "5.5", "--goal", "7.5", "5.5"])
+    bad_cfg = run(
+        ["plan", *base, "--config", str(cfg), "--start", "0.5", "5.5", "--goal", "7.5", "5.5"]
+    )
     assert bad_cfg.returncode == 2 and "alpha" in bad_cfg.stderr
 
 
@@ -118,9 +135,25 @@ def test_kinematic_from_the_shell_in_the_map_frame(tmp_path: Path) -> None:
     grid_map = load(tmp_path / "road.npy", resolution=0.1)
     (sx, sy), (gx, gy) = grid_map.to_world(*s.start), grid_map.to_world(*s.goal)
     # Row 0 is the top of the image: a grid-frame yaw is mirrored in the map frame.
-    args = ["plan", str(tmp_path / "road.npy"), "--resolution", "0.1", "--profile", "kinematic",
-            "--start", str(sx), str(sy), str(-s.start_yaw), "--goal", str(gx), str(gy),
-            str(-s.goal_yaw), "--out", str(tmp_path / "t.json"), "--json"]
+    args = [
+        "plan",
+        str(tmp_path / "road.npy"),
+        "--resolution",
+        "0.1",
+        "--profile",
+        "kinematic",
+        "--start",
+        str(sx),
+        str(sy),
+        str(-s.start_yaw),
+        "--goal",
+        str(gx),
+        str(gy),
+        str(-s.goal_yaw),
+        "--out",
+        str(tmp_path / "t.json"),
+        "--json",
+    ]
     proc = run(args)
     assert proc.returncode == 0, proc.stderr
     data = json.loads((tmp_path / "t.json").read_text())
@@ -129,22 +162,61 @@ def test_kinematic_from_the_shell_in_the_map_frame(tmp_path: Path) -> None:
     assert abs(traj["x"][0] - sx) < 0.01 and abs(traj["y"][0] - sy) < 0.01
     assert abs(traj["x"][-1] - gx) < 0.5 and abs(traj["y"][-1] - gy) < 0.5
     assert set(traj["direction"]) == {1}
-    missing_yaw = run(["plan", str(tmp_path / "road.npy"), "--resolution", "0.1", "--profile",
-                       "kinematic", "--start", str(sx), str(sy), "--goal", str(gx), str(gy)])
+    missing_yaw = run(
+        [
+            "plan",
+            str(tmp_path / "road.npy"),
+            "--resolution",
+            "0.1",
+            "--profile",
+            "kinematic",
+            "--start",
+            str(sx),
+            str(sy),
+            "--goal",
+            str(gx),
+            str(gy),
+        ]
+    )
     assert missing_yaw.returncode == 2 and "(x, y, yaw)" in missing_yaw.stderr
 
 
-def test_plan_a_tpcap_case_with_its_own_poses_and_vehicle(shared_data: Path, tmp_path: Path) -> None:
-    proc = run(["plan", str(shared_data / "tpcap" / "Case2.csv"), "--json",
-                "--position-tolerance", "0.01", "--heading-tolerance", "0.1"])
+def test_plan_a_tpcap_case_with_its_own_poses_and_vehicle(
+    shared_data: Path, tmp_path: Path
+) -> None:
+    proc = run(
+        [
+            "plan",
+            str(shared_data / "tpcap" / "Case2.csv"),
+            "--json",
+            "--position-tolerance",
+            "0.01",
+            "--heading-tolerance",
+            "0.1",
+        ]
+    )
     assert proc.returncode == 0, proc.stderr
     result = json.loads(proc.stdout)
     assert result["status"] == "SUCCESS" and result["metrics"]["cusps"] >= 1
     goal = [float(v) for v in (shared_data / "tpcap" / "Case2.csv").read_text().split(",")[3:6]]
-    assert main(["plan", str(shared_data / "tpcap" / "Case2.csv"), "--position-tolerance", "0.01",
-                 "--out", str(tmp_path / "t.csv")]) == 0
-    rows = [line.split(",") for line in (tmp_path / "t.csv").read_text().splitlines()
-            if line and line[0] not in "#x"]
+    assert (
+        main(
+            [
+                "plan",
+                str(shared_data / "tpcap" / "Case2.csv"),
+                "--position-tolerance",
+                "0.01",
+                "--out",
+                str(tmp_path / "t.csv"),
+            ]
+        )
+        == 0
+    )
+    rows = [
+        line.split(",")
+        for line in (tmp_path / "t.csv").read_text().splitlines()
+        if line and line[0] not in "#x"
+    ]
     assert abs(float(rows[-1][0]) - goal[0]) < 0.01 and abs(float(rows[-1][1]) - goal[1]) < 0.01
 
 
@@ -157,9 +229,26 @@ def test_plan_with_a_reverse_approach_from_the_shell(tmp_path: Path) -> None:
     config = tmp_path / "truck.toml"
     config.write_text('[planner]\nprofile = "kinematic"\n[kinematic]\nallow_reverse = true\n')
     # The map frame has y up: the bay's spot in map coordinates (row 0 is the top).
-    args = ["plan", str(tmp_path / "yard.npy"), "--resolution", "0.2", "--config", str(config),
-            "--start", "10.1", "10.1", "0.0", "--goal", "28.8", "32.1", "-1.5707963",
-            "--approach-length", "9", "--approach-reverse", "--json"]
+    args = [
+        "plan",
+        str(tmp_path / "yard.npy"),
+        "--resolution",
+        "0.2",
+        "--config",
+        str(config),
+        "--start",
+        "10.1",
+        "10.1",
+        "0.0",
+        "--goal",
+        "28.8",
+        "32.1",
+        "-1.5707963",
+        "--approach-length",
+        "9",
+        "--approach-reverse",
+        "--json",
+    ]
     proc = run(args)
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["metrics"]["cusps"] >= 1

@@ -11,18 +11,43 @@ from bevplan import InvalidConfigError, PlannerConfig
 def test_defaults_are_the_papers() -> None:
     c = PlannerConfig()
     assert (c.profile, c.resolution, c.alpha, c.eps, c.steer_weight, c.max_steer_diff_deg) == (
-        "paper", 0.1, 1.0, 1.0, 0.5, 45.0)
+        "paper",
+        0.1,
+        1.0,
+        1.0,
+        0.5,
+        45.0,
+    )
 
 
-@pytest.mark.parametrize("field, value", [
-    ("alpha", math.nan), ("alpha", -1.0), ("eps", 0.0), ("eps", math.inf),
-    ("steer_weight", -0.5), ("max_steer_diff_deg", 181.0), ("goal_tolerance", -1.0),
-    ("max_expansions", -1), ("max_planning_time", 0.0), ("max_planning_time", math.nan),
-    ("resolution", 0.0), ("resolution", -0.1), ("smoothing", -1.0), ("sample_spacing", 0.0),
-    ("alpha", "1.0"), ("max_expansions", 2.5), ("alpha", True), ("profile", "dijkstra"),
-    ("search_threads", 0), ("search_threads", 3), ("search_threads", 2.0),
-    ("search_threads", 2**40), ("max_expansions", 2**70),
-])
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("alpha", math.nan),
+        ("alpha", -1.0),
+        ("eps", 0.0),
+        ("eps", math.inf),
+        ("steer_weight", -0.5),
+        ("max_steer_diff_deg", 181.0),
+        ("goal_tolerance", -1.0),
+        ("max_expansions", -1),
+        ("max_planning_time", 0.0),
+        ("max_planning_time", math.nan),
+        ("resolution", 0.0),
+        ("resolution", -0.1),
+        ("smoothing", -1.0),
+        ("sample_spacing", 0.0),
+        ("alpha", "1.0"),
+        ("max_expansions", 2.5),
+        ("alpha", True),
+        ("profile", "dijkstra"),
+        ("search_threads", 0),
+        ("search_threads", 3),
+        ("search_threads", 2.0),
+        ("search_threads", 2**40),
+        ("max_expansions", 2**70),
+    ],
+)
 def test_bad_values_are_refused_by_name(field: str, value: object) -> None:
     with pytest.raises(InvalidConfigError, match=field if field != "profile" else "profile"):
         PlannerConfig(**{field: value})
@@ -49,11 +74,14 @@ def test_from_toml(tmp_path: Path) -> None:
     assert PlannerConfig.from_toml(path).alpha == 2.0
 
 
-@pytest.mark.parametrize("text, problem", [
-    ("alpha = = 1", "not valid TOML"),
-    ("alpha = -2.0", "alpha"),
-    ("colour = 'red'", "unknown config key"),
-])
+@pytest.mark.parametrize(
+    "text, problem",
+    [
+        ("alpha = = 1", "not valid TOML"),
+        ("alpha = -2.0", "alpha"),
+        ("colour = 'red'", "unknown config key"),
+    ],
+)
 def test_bad_toml_names_file_and_problem(tmp_path: Path, text: str, problem: str) -> None:
     path = tmp_path / "cfg.toml"
     path.write_text(text)

@@ -4,14 +4,16 @@ Seeds live in tests/python/fuzz_corpus/; hypothesis mutates them."""
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from bevplan.maps import MapFormatError, load, read_scenarios
 
 CORPUS = Path(__file__).parent / "fuzz_corpus"
 SEEDS = sorted(p for p in CORPUS.iterdir() if p.is_file())
-SETTINGS = settings(max_examples=40, deadline=None,
-                    suppress_health_check=[HealthCheck.function_scoped_fixture])
+SETTINGS = settings(
+    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 
 
 def mutate(data: bytes, edits: list[tuple[int, int]], cut: int) -> bytes:
@@ -31,8 +33,10 @@ def load_quietly(path: Path, **options) -> None:
 
 @pytest.mark.parametrize("seed", SEEDS, ids=lambda p: p.name)
 @SETTINGS
-@given(edits=st.lists(st.tuples(st.integers(0, 10_000), st.integers(0, 255)), max_size=12),
-       cut=st.integers(0, 64))
+@given(
+    edits=st.lists(st.tuples(st.integers(0, 10_000), st.integers(0, 255)), max_size=12),
+    cut=st.integers(0, 64),
+)
 def test_mutated_files_raise_only_map_format_errors(tmp_path, seed: Path, edits, cut) -> None:
     data = mutate(seed.read_bytes(), edits, cut)
     if seed.suffix == ".yaml":
@@ -51,7 +55,9 @@ def test_mutated_files_raise_only_map_format_errors(tmp_path, seed: Path, edits,
 
 
 @SETTINGS
-@given(data=st.binary(max_size=400), suffix=st.sampled_from([".map", ".yaml", ".pgm", ".png", ".npy"]))
+@given(
+    data=st.binary(max_size=400), suffix=st.sampled_from([".map", ".yaml", ".pgm", ".png", ".npy"])
+)
 def test_random_bytes_raise_only_map_format_errors(tmp_path, data: bytes, suffix: str) -> None:
     target = tmp_path / f"random{suffix}"
     target.write_bytes(data)

@@ -15,23 +15,29 @@ def yard() -> np.ndarray:
     """A 60 m x 40 m yard at 0.2 m with a walled bay (7.5 m wide, 14 m deep) at its top."""
     grid = np.zeros((200, 300), dtype=bool)
     grid[:8, :] = grid[-3:, :] = grid[:, :3] = grid[:, -3:] = True
-    grid[:70, 100:125] = True   # bay wall, x 20-25 m
-    grid[:70, 162:187] = True   # bay wall, x 32.4-37.4 m: the bay is x 25-32.4 m
+    grid[:70, 100:125] = True  # bay wall, x 20-25 m
+    grid[:70, 162:187] = True  # bay wall, x 32.4-37.4 m: the bay is x 25-32.4 m
     return grid
 
 
 def truck(**kinematic: object) -> PlannerConfig:
-    return PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=5.0,
-                         kinematic=KinematicConfig(allow_reverse=True, **kinematic))
+    return PlannerConfig(
+        profile="kinematic",
+        resolution=0.2,
+        max_planning_time=5.0,
+        kinematic=KinematicConfig(allow_reverse=True, **kinematic),
+    )
 
 
 def tail_is_straight(traj: bevplan.Trajectory, length: float, direction: int) -> None:
     first = int(np.searchsorted(traj.s, traj.s[-1] - length - 1e-6))
     assert traj.s[-1] - traj.s[first] >= length - 1e-3
-    assert np.all(traj.direction[first + 1:] == direction)
-    assert np.abs(traj.curvature[first + 1:]).max() <= 1e-9
+    assert np.all(traj.direction[first + 1 :] == direction)
+    assert np.abs(traj.curvature[first + 1 :]).max() <= 1e-9
     heading = traj.yaw[-1] + (math.pi if direction < 0 else 0.0)
-    offsets = -(traj.x[first:] - traj.x[-1]) * math.sin(heading) + (traj.y[first:] - traj.y[-1]) * math.cos(heading)
+    offsets = -(traj.x[first:] - traj.x[-1]) * math.sin(heading) + (
+        traj.y[first:] - traj.y[-1]
+    ) * math.cos(heading)
     assert np.abs(offsets).max() <= 1e-6
     # Driven in `direction`: each step moves along the heading (forward) or against it.
     steps = np.diff(np.column_stack([traj.x[first:], traj.y[first:]]), axis=0)
@@ -46,8 +52,13 @@ def test_straight_approach_into_a_bay_ends_exactly_on_the_spot(direction: int, y
     planner = bevplan.Planner(yard(), truck())
     start = (10.0, 30.0, 0.0)
     spot = (28.7, 8.0 if direction < 0 else 14.0, yaw)
-    goal = Goal(pose=spot, position_tolerance=0.01, heading_tolerance_deg=0.1, approach_length=9.0,
-                approach_direction=direction)
+    goal = Goal(
+        pose=spot,
+        position_tolerance=0.01,
+        heading_tolerance_deg=0.1,
+        approach_length=9.0,
+        approach_direction=direction,
+    )
     plan = planner.plan_pose(start, goal)
     assert plan.ok, plan.message
     traj = plan.trajectory
@@ -61,8 +72,9 @@ def test_tight_tolerances_without_approach_are_met_by_the_final_connection() -> 
     s = scenarios.drivable(4)
     planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
     goal = grid_pose(s, "goal")
-    plan = planner.plan_pose(grid_pose(s, "start"), Goal(goal, position_tolerance=0.01,
-                                                         heading_tolerance_deg=0.1))
+    plan = planner.plan_pose(
+        grid_pose(s, "start"), Goal(goal, position_tolerance=0.01, heading_tolerance_deg=0.1)
+    )
     assert plan.ok, plan.message
     traj = plan.trajectory
     assert math.hypot(traj.x[-1] - goal[0], traj.y[-1] - goal[1]) <= 0.01
@@ -82,9 +94,15 @@ def test_lateral_and_longitudinal_tolerances_bound_the_end() -> None:
     s = scenarios.drivable(5)
     planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
     gx, gy, gyaw = grid_pose(s, "goal")
-    plan = planner.plan_pose(grid_pose(s, "start"), Goal((gx, gy, gyaw), position_tolerance=2.0,
-                                                          lateral_tolerance=0.05,
-                                                          longitudinal_tolerance=1.5))
+    plan = planner.plan_pose(
+        grid_pose(s, "start"),
+        Goal(
+            (gx, gy, gyaw),
+            position_tolerance=2.0,
+            lateral_tolerance=0.05,
+            longitudinal_tolerance=1.5,
+        ),
+    )
     assert plan.ok, plan.message
     dx, dy = plan.trajectory.x[-1] - gx, plan.trajectory.y[-1] - gy
     assert abs(-dx * math.sin(gyaw) + dy * math.cos(gyaw)) <= 0.05 + 1e-9
@@ -95,8 +113,10 @@ def test_a_blocked_approach_is_named_in_the_message() -> None:
     grid = yard()
     grid[85:90, 140:146] = True  # a boulder in the bay's mouth, clear of the spot itself
     planner = bevplan.Planner(grid, truck())
-    plan = planner.plan_pose((10.0, 30.0, 0.0), Goal((28.7, 3.0 + 5.0, math.pi / 2),
-                                                     approach_length=9.0, approach_direction=-1))
+    plan = planner.plan_pose(
+        (10.0, 30.0, 0.0),
+        Goal((28.7, 3.0 + 5.0, math.pi / 2), approach_length=9.0, approach_direction=-1),
+    )
     assert plan.status is Status.NO_PATH
     assert "approach" in plan.message and "blocked" in plan.message
 
@@ -111,16 +131,19 @@ def test_no_path_names_the_limits_it_searched_under() -> None:
     assert "passage" in plan.message or "turning radius" in plan.message
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"position_tolerance": -1.0}, "goal.position_tolerance"),
-    ({"heading_tolerance_deg": math.nan}, "goal.heading_tolerance_deg"),
-    ({"heading_tolerance_deg": 270.0}, "goal.heading_tolerance_deg"),
-    ({"approach_length": -2.0}, "goal.approach_length"),
-    ({"approach_length": math.inf}, "goal.approach_length"),
-    ({"approach_direction": 0}, "goal.approach_direction"),
-    ({"approach_direction": True}, "goal.approach_direction"),
-    ({"lateral_tolerance": "wide"}, "goal.lateral_tolerance"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"position_tolerance": -1.0}, "goal.position_tolerance"),
+        ({"heading_tolerance_deg": math.nan}, "goal.heading_tolerance_deg"),
+        ({"heading_tolerance_deg": 270.0}, "goal.heading_tolerance_deg"),
+        ({"approach_length": -2.0}, "goal.approach_length"),
+        ({"approach_length": math.inf}, "goal.approach_length"),
+        ({"approach_direction": 0}, "goal.approach_direction"),
+        ({"approach_direction": True}, "goal.approach_direction"),
+        ({"lateral_tolerance": "wide"}, "goal.lateral_tolerance"),
+    ],
+)
 def test_bad_goals_raise_typed_errors(kwargs: dict, match: str) -> None:
     with pytest.raises(bevplan.InvalidConfigError, match=match):
         Goal((1.0, 2.0, 0.0), **kwargs)

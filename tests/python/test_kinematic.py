@@ -14,8 +14,13 @@ from footprint_reference import ReferenceFootprint
 N_SCENARIOS = 100
 
 
-def drivability_problems(planner: bevplan.Planner, plan: bevplan.Plan, start, goal,
-                         tolerance: tuple[float, float] | None = None) -> list[str]:
+def drivability_problems(
+    planner: bevplan.Planner,
+    plan: bevplan.Plan,
+    start,
+    goal,
+    tolerance: tuple[float, float] | None = None,
+) -> list[str]:
     """The checks of the issue, written here from scratch on the returned samples only;
     ``tolerance`` (metres, degrees) defaults to the planner's configured goal tolerances."""
     traj = plan.trajectory
@@ -24,8 +29,12 @@ def drivability_problems(planner: bevplan.Planner, plan: bevplan.Plan, start, go
     step = np.hypot(np.diff(traj.x), np.diff(traj.y))
     if step.max() > 0.1 + 1e-9:
         problems.append(f"samples {step.max():.3f} m apart")
-    reference = ReferenceFootprint(planner.grid.astype(bool), config.resolution, config.vehicle,
-                                   config.kinematic.footprint_margin)
+    reference = ReferenceFootprint(
+        planner.grid.astype(bool),
+        config.resolution,
+        config.vehicle,
+        config.kinematic.footprint_margin,
+    )
     if reference.trajectory_collides(traj.poses):
         problems.append("footprint collides between or at samples")
     limit = 1.0 / config.vehicle.min_turning_radius
@@ -40,9 +49,14 @@ def drivability_problems(planner: bevplan.Planner, plan: bevplan.Plan, start, go
         problems.append("heading jumps")
     k = config.kinematic
     position, heading = tolerance or (k.goal_position_tolerance, k.goal_heading_tolerance_deg)
-    for (x, y, yaw), i, tol, deg in ((start, 0, 1e-3, math.degrees(1e-3)), (goal, -1, position, heading)):
+    for (x, y, yaw), i, tol, deg in (
+        (start, 0, 1e-3, math.degrees(1e-3)),
+        (goal, -1, position, heading),
+    ):
         if math.hypot(traj.x[i] - x, traj.y[i] - y) > tol + 1e-9:
-            problems.append(f"end {i} position off by {math.hypot(traj.x[i] - x, traj.y[i] - y):.3f} m")
+            problems.append(
+                f"end {i} position off by {math.hypot(traj.x[i] - x, traj.y[i] - y):.3f} m"
+            )
         if abs(np.angle(np.exp(1j * (traj.yaw[i] - yaw)))) > math.radians(deg) + 1e-9:
             problems.append(f"end {i} heading off")
     return problems
@@ -111,15 +125,19 @@ def test_grid_profile_paths_are_not_truck_drivable() -> None:
 
 def dead_end():
     grid = np.zeros((150, 400), dtype=bool)  # 80 m x 30 m at 0.2 m
-    grid[:51, :] = True    # y <= 10 m
-    grid[100:, :] = True   # y >= 20 m
-    grid[:, 350:] = True   # x >= 70 m
+    grid[:51, :] = True  # y <= 10 m
+    grid[100:, :] = True  # y >= 20 m
+    grid[:, 350:] = True  # x >= 70 m
     return grid
 
 
 def test_reverse_out_of_a_dead_end() -> None:
-    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=2.0,
-                           kinematic=KinematicConfig(allow_reverse=True))
+    config = PlannerConfig(
+        profile="kinematic",
+        resolution=0.2,
+        max_planning_time=2.0,
+        kinematic=KinematicConfig(allow_reverse=True),
+    )
     planner = bevplan.Planner(dead_end(), config)
     start, goal = (40.0, 15.0, 0.0), (15.0, 15.0, 0.0)
     plan = planner.plan_pose(start, goal)
@@ -133,15 +151,19 @@ def test_reverse_out_of_a_dead_end() -> None:
 def yard_and_dead_end() -> np.ndarray:
     """An open yard (x < 30 m) and a 10 m wide dead-end corridor off it (30-70 m)."""
     grid = np.ones((300, 400), dtype=bool)  # 80 m x 60 m at 0.2 m
-    grid[:, :150] = False                   # the yard
-    grid[125:176, 150:350] = False          # the corridor, y 25-35 m
+    grid[:, :150] = False  # the yard
+    grid[125:176, 150:350] = False  # the corridor, y 25-35 m
     return grid
 
 
 def test_cusps_respect_the_minimum_segment_length() -> None:
     # Facing into the dead end, the goal in the yard facing north: reverse out, then forward.
-    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=5.0,
-                           kinematic=KinematicConfig(allow_reverse=True, min_segment_length=4.0))
+    config = PlannerConfig(
+        profile="kinematic",
+        resolution=0.2,
+        max_planning_time=5.0,
+        kinematic=KinematicConfig(allow_reverse=True, min_segment_length=4.0),
+    )
     planner = bevplan.Planner(yard_and_dead_end(), config)
     start, goal = (55.0, 30.0, 0.0), (12.0, 45.0, math.pi / 2)
     plan = planner.plan_pose(start, goal)
@@ -160,9 +182,13 @@ def test_verification_rejects_and_falls_back_to_raw() -> None:
     plan = planner.plan(s.start_pose, s.goal_pose)
     from bevplan.trajectory import Trajectory, arc_length
 
-    raw = Trajectory(x=plan.poses[:, 0], y=plan.poses[:, 1], yaw=plan.poses[:, 2],
-                     curvature=np.zeros(len(plan.poses)),
-                     s=arc_length(plan.poses[:, 0], plan.poses[:, 1]))
+    raw = Trajectory(
+        x=plan.poses[:, 0],
+        y=plan.poses[:, 1],
+        yaw=plan.poses[:, 2],
+        curvature=np.zeros(len(plan.poses)),
+        s=arc_length(plan.poses[:, 0], plan.poses[:, 1]),
+    )
     goal = Endpoints(grid_pose(s, "start"), grid_pose(s, "goal"), 0.5, math.radians(5))
     assert check(raw, planner.trajectory_collides, 0.0969, goal) is None
     # A curvature limit no smoothing can meet: every smoothed candidate is refused.
@@ -170,8 +196,9 @@ def test_verification_rejects_and_falls_back_to_raw() -> None:
     assert strict.source == "none" or strict.source == "raw"
     assert all("curvature" in a for a in strict.attempts)
     # A collision check that refuses everything leaves nothing to return.
-    always = make_drivable(raw, 1.0, lambda p: np.ones(len(p), dtype=bool), 0.0969, goal,
-                           deadline=math.inf)
+    always = make_drivable(
+        raw, 1.0, lambda p: np.ones(len(p), dtype=bool), 0.0969, goal, deadline=math.inf
+    )
     assert always.trajectory is None and always.source == "none"
     assert always.attempts[-1].startswith("raw: footprint collides")
     # An expired budget stops the smoothing.
@@ -183,18 +210,27 @@ def test_check_names_each_problem() -> None:
     x = np.linspace(0, 5, 51)
     from bevplan.trajectory import Trajectory
 
-    ok = Trajectory(x=x, y=np.zeros_like(x), yaw=np.zeros_like(x), curvature=np.zeros_like(x),
-                    s=x.copy())
-    free = lambda p: np.zeros(len(p), dtype=bool)  # noqa: E731
+    ok = Trajectory(
+        x=x, y=np.zeros_like(x), yaw=np.zeros_like(x), curvature=np.zeros_like(x), s=x.copy()
+    )
+    free = lambda p: np.zeros(len(p), dtype=bool)
     goal = Endpoints((0, 0, 0), (5, 0, 0), 0.5, 0.1)
     assert check(ok, free, 0.1, goal) is None
-    sparse = Trajectory(x=x[::3], y=np.zeros(17), yaw=np.zeros(17), curvature=np.zeros(17), s=x[::3])
+    sparse = Trajectory(
+        x=x[::3], y=np.zeros(17), yaw=np.zeros(17), curvature=np.zeros(17), s=x[::3]
+    )
     assert "apart" in check(sparse, free, 0.1, goal)
-    bent = Trajectory(x=x, y=np.zeros_like(x), yaw=np.zeros_like(x),
-                      curvature=np.full_like(x, 0.2), s=x.copy())
+    bent = Trajectory(
+        x=x, y=np.zeros_like(x), yaw=np.zeros_like(x), curvature=np.full_like(x, 0.2), s=x.copy()
+    )
     assert "curvature" in check(bent, free, 0.1, goal)
-    jump = Trajectory(x=x, y=np.zeros_like(x), yaw=np.where(x > 2, 0.3, 0.0),
-                      curvature=np.zeros_like(x), s=x.copy())
+    jump = Trajectory(
+        x=x,
+        y=np.zeros_like(x),
+        yaw=np.where(x > 2, 0.3, 0.0),
+        curvature=np.zeros_like(x),
+        s=x.copy(),
+    )
     assert "heading jumps" in check(jump, free, 0.1, goal)
     assert "end at the goal" in check(ok, free, 0.1, Endpoints((0, 0, 0), (9, 0, 0), 0.5, 0.1))
 
@@ -212,13 +248,22 @@ def test_kinematic_needs_poses_and_fitting_endpoints() -> None:
         planner.plan_pose((math.nan, 50.0, 0.0), grid_pose(s, "goal"))
 
 
-@pytest.mark.parametrize("section, field, value", [
-    ("vehicle", "length", 0.0), ("vehicle", "wheelbase", 50.0), ("vehicle", "max_steer_deg", 90.0),
-    ("vehicle", "rear_overhang", -1.0), ("kinematic", "heading_bins", 4),
-    ("kinematic", "steer_fraction", 1.5), ("kinematic", "collision_step", 0.5),
-    ("kinematic", "reverse_penalty", 0.5), ("kinematic", "heuristic_weight", 0.5),
-    ("kinematic", "allow_reverse", 1), ("kinematic", "heading_bins", 2**40),
-])
+@pytest.mark.parametrize(
+    "section, field, value",
+    [
+        ("vehicle", "length", 0.0),
+        ("vehicle", "wheelbase", 50.0),
+        ("vehicle", "max_steer_deg", 90.0),
+        ("vehicle", "rear_overhang", -1.0),
+        ("kinematic", "heading_bins", 4),
+        ("kinematic", "steer_fraction", 1.5),
+        ("kinematic", "collision_step", 0.5),
+        ("kinematic", "reverse_penalty", 0.5),
+        ("kinematic", "heuristic_weight", 0.5),
+        ("kinematic", "allow_reverse", 1),
+        ("kinematic", "heading_bins", 2**40),
+    ],
+)
 def test_bad_vehicle_and_kinematic_values(section: str, field: str, value: object) -> None:
     cls = VehicleConfig if section == "vehicle" else KinematicConfig
     with pytest.raises(bevplan.InvalidConfigError, match=f"{section}.{field}"):
@@ -226,12 +271,17 @@ def test_bad_vehicle_and_kinematic_values(section: str, field: str, value: objec
 
 
 def test_nested_config_round_trip(tmp_path) -> None:
-    c = PlannerConfig(profile="kinematic", vehicle=VehicleConfig(width=5.0),
-                      kinematic=KinematicConfig(allow_reverse=True))
+    c = PlannerConfig(
+        profile="kinematic",
+        vehicle=VehicleConfig(width=5.0),
+        kinematic=KinematicConfig(allow_reverse=True),
+    )
     assert PlannerConfig.from_dict(c.to_dict()) == c
     path = tmp_path / "truck.toml"
-    path.write_text('[planner]\nprofile = "kinematic"\n[vehicle]\nwidth = 5.5\n'
-                    '[kinematic]\nallow_reverse = true\n')
+    path.write_text(
+        '[planner]\nprofile = "kinematic"\n[vehicle]\nwidth = 5.5\n'
+        "[kinematic]\nallow_reverse = true\n"
+    )
     loaded = PlannerConfig.from_toml(path)
     assert loaded.vehicle.width == 5.5 and loaded.kinematic.allow_reverse
     with pytest.raises(bevplan.InvalidConfigError, match="vehicle.colour"):

@@ -11,8 +11,15 @@ from scipy import ndimage
 from bevplan import PlannerConfig
 from bevplan.maps import GridMap, MapFormatError, load
 
-ROS_MAPS = ["f1tenth_columbia", "f1tenth_levinelobby", "mit_basement_fixed", "nav2_depot",
-            "nav2_tb3_sandbox", "nav2_warehouse", "willow-2010-02-18-0.10"]
+ROS_MAPS = [
+    "f1tenth_columbia",
+    "f1tenth_levinelobby",
+    "mit_basement_fixed",
+    "nav2_depot",
+    "nav2_tb3_sandbox",
+    "nav2_warehouse",
+    "willow-2010-02-18-0.10",
+]
 
 
 def read_pgm_independently(path: Path) -> np.ndarray:
@@ -20,21 +27,21 @@ def read_pgm_independently(path: Path) -> np.ndarray:
     data = path.read_bytes()
     tokens, pos = [], 0
     while len(tokens) < 4:
-        while data[pos:pos + 1].isspace():
+        while data[pos : pos + 1].isspace():
             pos += 1
-        if data[pos:pos + 1] == b"#":
+        if data[pos : pos + 1] == b"#":
             pos = data.index(b"\n", pos) + 1
             continue
         end = pos
-        while not data[end:end + 1].isspace():
+        while not data[end : end + 1].isspace():
             end += 1
         tokens.append(data[pos:end].decode())
         pos = end
     magic, width, height, _ = tokens[0], int(tokens[1]), int(tokens[2]), int(tokens[3])
     if magic == "P5":
-        pixels = np.frombuffer(data[pos + 1:pos + 1 + width * height], dtype=np.uint8)
+        pixels = np.frombuffer(data[pos + 1 : pos + 1 + width * height], dtype=np.uint8)
     else:
-        pixels = np.array(data[pos:].split(), dtype=np.int64)[:width * height]
+        pixels = np.array(data[pos:].split(), dtype=np.int64)[: width * height]
     return pixels.reshape(height, width)
 
 
@@ -60,7 +67,9 @@ def far_apart_free_points(grid_map: GridMap) -> tuple[tuple[int, int], tuple[int
     labels, _ = ndimage.label(free)
     sizes = np.bincount(labels.ravel())
     sizes[0] = 0
-    inner = (ndimage.distance_transform_edt(free) * grid_map.resolution >= 0.4) & (labels == sizes.argmax())
+    inner = (ndimage.distance_transform_edt(free) * grid_map.resolution >= 0.4) & (
+        labels == sizes.argmax()
+    )
     rows, cols = np.nonzero(inner)
     i = np.argmin(rows + cols)
     j = np.argmax(np.hypot(rows - rows[i], cols - cols[i]))  # the farthest from the first
@@ -90,8 +99,11 @@ def test_plan_across_each_ros_map(shared_data: Path, name: str) -> None:
     a, b, diagonal = far_apart_free_points(grid_map)
     assert np.hypot(a[0] - b[0], a[1] - b[1]) > 0.5 * diagonal
     for profile in ("astar", "paper"):
-        result = grid_map.plan(grid_map.to_world(*a), grid_map.to_world(*b),
-                               PlannerConfig(profile=profile, max_planning_time=20.0))
+        result = grid_map.plan(
+            grid_map.to_world(*a),
+            grid_map.to_world(*b),
+            PlannerConfig(profile=profile, max_planning_time=20.0),
+        )
         assert result.ok, (name, profile, result.message)
         assert not grid_map.occupancy[result.cells[:, 0], result.cells[:, 1]].any()
 
@@ -104,7 +116,9 @@ def test_movingai_maps_load(shared_data: Path, name: str) -> None:
 
 
 def test_every_shared_map_loads(shared_data: Path) -> None:
-    files = sorted((shared_data / "ros_maps").glob("*.yaml")) + sorted((shared_data / "movingai").glob("*.map"))
+    files = sorted((shared_data / "ros_maps").glob("*.yaml")) + sorted(
+        (shared_data / "movingai").glob("*.map")
+    )
     assert len(files) == 16
     for path in files:
         assert load(path).occupancy.ndim == 2
@@ -128,8 +142,14 @@ def test_plain_image_and_npy(tmp_path: Path) -> None:
     assert load(tmp_path / "rgb.png", resolution=0.1).occupancy.sum() == 11
 
 
-GOOD_YAML = {"image": "m.pgm", "resolution": 0.05, "origin": [0.0, 0.0, 0.0], "negate": 0,
-             "occupied_thresh": 0.65, "free_thresh": 0.196}
+GOOD_YAML = {
+    "image": "m.pgm",
+    "resolution": 0.05,
+    "origin": [0.0, 0.0, 0.0],
+    "negate": 0,
+    "occupied_thresh": 0.65,
+    "free_thresh": 0.196,
+}
 
 
 def write_ros(tmp_path: Path, **changes: object) -> Path:
@@ -140,19 +160,22 @@ def write_ros(tmp_path: Path, **changes: object) -> Path:
     return path
 
 
-@pytest.mark.parametrize("changes, problem", [
-    ({"image": None}, "missing key.*image"),
-    ({"resolution": None, "origin": None}, "missing key.*resolution, origin"),
-    ({"resolution": "fine"}, "resolution must be a finite number"),
-    ({"resolution": -0.05}, "resolution must be positive"),
-    ({"origin": [0.0, 0.0]}, r"origin must be \[x, y, yaw\]"),
-    ({"origin": [0.0, "a", 0.0]}, "origin must be"),
-    ({"negate": 2}, "negate must be 0 or 1"),
-    ({"occupied_thresh": 1.5}, "thresholds must satisfy"),
-    ({"free_thresh": 0.9}, "thresholds must satisfy"),
-    ({"mode": "fuzzy"}, "mode must be one of"),
-    ({"image": "absent.pgm"}, "image file not found"),
-])
+@pytest.mark.parametrize(
+    "changes, problem",
+    [
+        ({"image": None}, "missing key.*image"),
+        ({"resolution": None, "origin": None}, "missing key.*resolution, origin"),
+        ({"resolution": "fine"}, "resolution must be a finite number"),
+        ({"resolution": -0.05}, "resolution must be positive"),
+        ({"origin": [0.0, 0.0]}, r"origin must be \[x, y, yaw\]"),
+        ({"origin": [0.0, "a", 0.0]}, "origin must be"),
+        ({"negate": 2}, "negate must be 0 or 1"),
+        ({"occupied_thresh": 1.5}, "thresholds must satisfy"),
+        ({"free_thresh": 0.9}, "thresholds must satisfy"),
+        ({"mode": "fuzzy"}, "mode must be one of"),
+        ({"image": "absent.pgm"}, "image file not found"),
+    ],
+)
 def test_malformed_ros_yaml(tmp_path: Path, changes: dict, problem: str) -> None:
     path = write_ros(tmp_path, **changes)
     with pytest.raises(MapFormatError, match=problem):
@@ -180,13 +203,16 @@ def test_unreadable_and_truncated_images(tmp_path: Path) -> None:
         load(tmp_path / "junk.png", resolution=0.1)
 
 
-@pytest.mark.parametrize("make, problem", [
-    (lambda p: np.save(p, np.zeros((2, 3, 4))), "2-D array"),
-    (lambda p: np.save(p, np.array([["a", "b"]])), "boolean or numeric"),
-    (lambda p: np.save(p, np.array([[np.nan, 0.0]])), "NaN"),
-    (lambda p: np.save(p, np.array([{"a": 1}], dtype=object)), "not a readable"),
-    (lambda p: p.write_bytes(b"garbage"), "not a readable"),
-])
+@pytest.mark.parametrize(
+    "make, problem",
+    [
+        (lambda p: np.save(p, np.zeros((2, 3, 4))), "2-D array"),
+        (lambda p: np.save(p, np.array([["a", "b"]])), "boolean or numeric"),
+        (lambda p: np.save(p, np.array([[np.nan, 0.0]])), "NaN"),
+        (lambda p: np.save(p, np.array([{"a": 1}], dtype=object)), "not a readable"),
+        (lambda p: p.write_bytes(b"garbage"), "not a readable"),
+    ],
+)
 def test_malformed_npy(tmp_path: Path, make, problem: str) -> None:
     path = tmp_path / "m.npy"
     make(path)

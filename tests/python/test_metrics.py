@@ -19,7 +19,9 @@ def test_min_clearance_along_a_wall() -> None:
     pts = np.array([[0.0, 0.3], [1.9, 0.3]])  # along row 3 at r = 0.1
     assert metrics.min_clearance(pts, distance, 0.1) == pytest.approx(0.3)
     # Between rows 2 and 3 the bilinear value is in between.
-    assert metrics.min_clearance(np.array([[0.0, 0.25], [1.0, 0.25]]), distance, 0.1) == pytest.approx(0.25)
+    assert metrics.min_clearance(
+        np.array([[0.0, 0.25], [1.0, 0.25]]), distance, 0.1
+    ) == pytest.approx(0.25)
 
 
 def test_min_clearance_samples_finely_enough_to_see_a_dip() -> None:
@@ -37,8 +39,13 @@ def test_heading_changes() -> None:
 
 
 def test_max_curvature() -> None:
-    traj = Trajectory(x=np.zeros(3), y=np.zeros(3), yaw=np.zeros(3),
-                      curvature=np.array([0.1, -0.4, 0.2]), s=np.arange(3.0))
+    traj = Trajectory(
+        x=np.zeros(3),
+        y=np.zeros(3),
+        yaw=np.zeros(3),
+        curvature=np.array([0.1, -0.4, 0.2]),
+        s=np.arange(3.0),
+    )
     assert metrics.max_curvature(traj) == pytest.approx(0.4)
 
 

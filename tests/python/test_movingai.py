@@ -9,8 +9,17 @@ import bevplan
 from bevplan import PlannerConfig
 from bevplan.maps import MapFormatError, read_movingai, read_scenarios
 
-MAPS = ["Berlin_0_256", "Boston_0_256", "Paris_0_512", "NewYork_0_1024", "den520d", "brc202d",
-        "maze512-8-0", "random512-10-0", "32room_000"]
+MAPS = [
+    "Berlin_0_256",
+    "Boston_0_256",
+    "Paris_0_512",
+    "NewYork_0_1024",
+    "den520d",
+    "brc202d",
+    "maze512-8-0",
+    "random512-10-0",
+    "32room_000",
+]
 LINES_PER_MAP = 200
 
 
@@ -45,16 +54,19 @@ def test_crlf_and_lf_maps_read_alike(tmp_path: Path) -> None:
     np.testing.assert_array_equal(a.occupancy, b.occupancy)
 
 
-@pytest.mark.parametrize("content, problem", [
-    ("type octile\nheight 2\nwidth 2\nmap\n..\n", "header says 2 rows"),
-    ("type octile\nheight 1\nwidth 3\nmap\n..\n", "row 1 has 2 characters"),
-    ("type octile\nheight 1\nwidth 2\nmap\n.X\n", "unknown map character"),
-    ("type hex\nheight 1\nwidth 2\nmap\n..\n", "type must be 'octile'"),
-    ("type octile\nheight one\nwidth 2\nmap\n..\n", "must be integers"),
-    ("type octile\nwidth 2\nmap\n..\n", "lacks 'height'"),
-    ("type octile\nheight 1\nwidth 2\n..\n", "line 4: expected a 'key value'"),
-    ("type octile\nheight 1\nwidth 2\n", "no 'map' line"),
-])
+@pytest.mark.parametrize(
+    "content, problem",
+    [
+        ("type octile\nheight 2\nwidth 2\nmap\n..\n", "header says 2 rows"),
+        ("type octile\nheight 1\nwidth 3\nmap\n..\n", "row 1 has 2 characters"),
+        ("type octile\nheight 1\nwidth 2\nmap\n.X\n", "unknown map character"),
+        ("type hex\nheight 1\nwidth 2\nmap\n..\n", "type must be 'octile'"),
+        ("type octile\nheight one\nwidth 2\nmap\n..\n", "must be integers"),
+        ("type octile\nwidth 2\nmap\n..\n", "lacks 'height'"),
+        ("type octile\nheight 1\nwidth 2\n..\n", "line 4: expected a 'key value'"),
+        ("type octile\nheight 1\nwidth 2\n", "no 'map' line"),
+    ],
+)
 def test_malformed_map_names_file_and_problem(tmp_path: Path, content: str, problem: str) -> None:
     path = tmp_path / "bad.map"
     path.write_text(content)

@@ -23,8 +23,17 @@ def test_witnesses_certify_the_area() -> None:
         assert not reference.trajectory_collides(witness)
         np.testing.assert_allclose(witness[0], area.start, atol=1e-9)
         np.testing.assert_allclose(witness[-1, :2], goal.pose[:2], atol=1e-6)
-        assert np.count_nonzero(np.diff(np.sign(np.diff(witness[:, 0]) * np.cos(witness[1:, 2])
-                                                + np.diff(witness[:, 1]) * np.sin(witness[1:, 2])))) >= 1
+        assert (
+            np.count_nonzero(
+                np.diff(
+                    np.sign(
+                        np.diff(witness[:, 0]) * np.cos(witness[1:, 2])
+                        + np.diff(witness[:, 1]) * np.sin(witness[1:, 2])
+                    )
+                )
+            )
+            >= 1
+        )
     assert scenarios.pocket(3).grid.tobytes() == area.grid.tobytes()  # seeded: the same again
 
 
@@ -57,8 +66,13 @@ def test_every_area_is_solved_with_an_exact_straight_reverse_approach(which: str
             failures.append((seed, plan.status, plan.message))
             continue
         traj = plan.trajectory
-        found = drivability_problems(planner, plan, area.start, goal.pose,
-                                     tolerance=(goal.position_tolerance, goal.heading_tolerance_deg))
+        found = drivability_problems(
+            planner,
+            plan,
+            area.start,
+            goal.pose,
+            tolerance=(goal.position_tolerance, goal.heading_tolerance_deg),
+        )
         try:
             tail_is_straight(traj, goal.approach_length, -1)
         except AssertionError as exc:

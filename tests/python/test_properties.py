@@ -6,15 +6,19 @@ import os
 import threading
 
 import numpy as np
-from hypothesis import HealthCheck, example, given, settings, strategies as st
+from hypothesis import HealthCheck, example, given, settings
+from hypothesis import strategies as st
 
 import bevplan
 from bevplan import PlannerConfig, Status
 
 EXAMPLES = int(os.environ.get("BEVPLAN_HYPOTHESIS_EXAMPLES", "60"))
 MAX_SIDE = int(os.environ.get("BEVPLAN_HYPOTHESIS_MAX_SIDE", "60"))
-SETTINGS = settings(max_examples=EXAMPLES, deadline=None,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+SETTINGS = settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 
 
 @st.composite
@@ -75,8 +79,9 @@ def test_threads_give_the_serial_results(case) -> None:
     serial = bevplan.Planner(grid, config).plan(start, goal)
     shared = bevplan.Planner(grid, config)
     results = []
-    threads = [threading.Thread(target=lambda: results.append(shared.plan(start, goal)))
-               for _ in range(3)]
+    threads = [
+        threading.Thread(target=lambda: results.append(shared.plan(start, goal))) for _ in range(3)
+    ]
     for t in threads:
         t.start()
     for t in threads:
@@ -86,8 +91,9 @@ def test_threads_give_the_serial_results(case) -> None:
         np.testing.assert_array_equal(r.cells, serial.cells)
 
 
-@settings(max_examples=max(8, EXAMPLES // 4), deadline=None,
-          suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=max(8, EXAMPLES // 4), deadline=None, suppress_health_check=[HealthCheck.too_slow]
+)
 @given(seed=st.integers(0, 2**32 - 1), rocks=st.integers(0, 12), reverse=st.booleans())
 @example(seed=316, rocks=0, reverse=True)  # splprep stopped short of fp = s (it used to warn)
 def test_kinematic_successes_pass_every_drivability_check(seed, rocks, reverse) -> None:
@@ -98,9 +104,13 @@ def test_kinematic_successes_pass_every_drivability_check(seed, rocks, reverse) 
     for _ in range(rocks):
         r, c = rng.integers(0, 300, size=2)
         half = rng.integers(5, 25)
-        grid[max(r - half, 0):r + half, max(c - half, 0):c + half] = True
-    config = PlannerConfig(profile="kinematic", resolution=0.2, max_planning_time=0.5,
-                           kinematic=bevplan.KinematicConfig(allow_reverse=reverse))
+        grid[max(r - half, 0) : r + half, max(c - half, 0) : c + half] = True
+    config = PlannerConfig(
+        profile="kinematic",
+        resolution=0.2,
+        max_planning_time=0.5,
+        kinematic=bevplan.KinematicConfig(allow_reverse=reverse),
+    )
     planner = bevplan.Planner(grid, config)
     poses = rng.uniform([12, 12, -np.pi], [48, 48, np.pi], size=(40, 3))
     free = poses[~planner.footprint_collides(poses)]

@@ -11,5 +11,5 @@ def test_readme_python_blocks_run() -> None:
     assert len(blocks) >= 2
     namespace: dict = {}
     for block in blocks:
-        exec(compile(block, "README.md", "exec"), namespace)  # noqa: S102 - the README's own code
+        exec(compile(block, "README.md", "exec"), namespace)
     assert namespace["plan"].ok

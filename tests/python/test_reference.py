@@ -4,11 +4,11 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import bevplan
 from bevplan import PlannerConfig, Status
-
 from reference_planner import astar_length, paper_cost
 
 
@@ -28,15 +28,18 @@ def random_query(draw):
 
 
 @settings(max_examples=150, deadline=None)
-@given(query=random_query(),
-       alpha=st.sampled_from([0.5, 1.0, 2.0]),
-       steer_weight=st.sampled_from([0.0, 0.5, 1.5]),
-       max_steer=st.sampled_from([45.0, 90.0, 135.0]),
-       resolution=st.sampled_from([0.1, 0.25]))
+@given(
+    query=random_query(),
+    alpha=st.sampled_from([0.5, 1.0, 2.0]),
+    steer_weight=st.sampled_from([0.0, 0.5, 1.5]),
+    max_steer=st.sampled_from([45.0, 90.0, 135.0]),
+    resolution=st.sampled_from([0.1, 0.25]),
+)
 def test_paper_cost_matches_reference(query, alpha, steer_weight, max_steer, resolution):
     grid, start, goal = query
-    config = PlannerConfig(resolution=resolution, alpha=alpha, steer_weight=steer_weight,
-                           max_steer_diff_deg=max_steer)
+    config = PlannerConfig(
+        resolution=resolution, alpha=alpha, steer_weight=steer_weight, max_steer_diff_deg=max_steer
+    )
     result = bevplan.plan(grid, start, goal, config)
     expected = paper_cost(grid, start, goal, resolution, alpha, 1.0, steer_weight, max_steer)
     if math.isinf(expected):

@@ -19,8 +19,8 @@ def test_road_shape(seed: int) -> None:
     s = scenarios.generate(seed)
     assert s.grid.shape == (400, 400) and s.grid.dtype == bool
     assert not s.grid[s.start] and not s.grid[s.goal]
-    assert s.start[1] * s.resolution < 5.0                          # near the left end
-    assert s.goal[1] * s.resolution > 40.0 - 6.0                    # near the other
+    assert s.start[1] * s.resolution < 5.0  # near the left end
+    assert s.goal[1] * s.resolution > 40.0 - 6.0  # near the other
     assert s.road_width.min() >= 6.0 and s.road_width.max() <= 12.0
     # Obstacles intrude: the road is not just the clean band.
     assert 0.2 < s.grid.mean() < 0.9
@@ -30,8 +30,9 @@ def test_road_shape(seed: int) -> None:
 def test_sizes(size: int) -> None:
     s = scenarios.generate(1, size=size)  # 20 m and 100 m at the default 0.1 m
     assert s.grid.shape == (size, size)
-    assert bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(profile="astar",
-                                                               resolution=s.resolution)).ok
+    assert bevplan.plan(
+        s.grid, s.start, s.goal, PlannerConfig(profile="astar", resolution=s.resolution)
+    ).ok
 
 
 @pytest.mark.parametrize("name", ["a", "b", "c"])

@@ -15,9 +15,15 @@ def test_duplicates_removed() -> None:
     np.testing.assert_array_equal(distinct_points(pts), [[0, 0], [1, 0], [2, 1]])
 
 
-@pytest.mark.parametrize("points", [
-    [[1.0, 2.0]], [[1.0, 2.0], [1.0, 2.0]], [[0, 0], [1.0, 0]], [[0, 0], [1.0, 0], [2.0, 1.0]],
-])
+@pytest.mark.parametrize(
+    "points",
+    [
+        [[1.0, 2.0]],
+        [[1.0, 2.0], [1.0, 2.0]],
+        [[0, 0], [1.0, 0]],
+        [[0, 0], [1.0, 0], [2.0, 1.0]],
+    ],
+)
 def test_short_paths(points: list) -> None:
     traj = bspline(np.array(points, dtype=float), 1.0, 0.1)
     assert len(traj) >= 1

@@ -10,9 +10,8 @@ import pytest
 import bevplan
 from bevplan import Goal, KinematicConfig, PlannerConfig
 from bevplan.maps import MapFormatError, load_tpcap
-from footprint_reference import ReferenceFootprint
-
 from conftest import DATA
+from footprint_reference import ReferenceFootprint
 
 CASES = sorted((DATA / "tpcap").glob("Case*.csv"), key=lambda p: int(p.stem[4:]))
 
@@ -43,10 +42,12 @@ def body_polygon(pose, vehicle):
     x, y, yaw = pose
     c, s = math.cos(yaw), math.sin(yaw)
     pts = []
-    for lx, ly in ((-vehicle.rear_overhang, -vehicle.width / 2),
-                   (vehicle.length - vehicle.rear_overhang, -vehicle.width / 2),
-                   (vehicle.length - vehicle.rear_overhang, vehicle.width / 2),
-                   (-vehicle.rear_overhang, vehicle.width / 2)):
+    for lx, ly in (
+        (-vehicle.rear_overhang, -vehicle.width / 2),
+        (vehicle.length - vehicle.rear_overhang, -vehicle.width / 2),
+        (vehicle.length - vehicle.rear_overhang, vehicle.width / 2),
+        (-vehicle.rear_overhang, vehicle.width / 2),
+    ):
         pts.append((x + c * lx - s * ly, y + s * lx + c * ly))
     return np.array(pts)
 
@@ -54,6 +55,7 @@ def body_polygon(pose, vehicle):
 def segments_cross(p, q, a, b) -> bool:
     def orient(u, v, w):
         return np.sign((v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]))
+
     return orient(p, q, a) != orient(p, q, b) and orient(a, b, p) != orient(a, b, q)
 
 
@@ -64,15 +66,23 @@ def test_a_footprint_free_with_the_safe_margin_keeps_the_real_body_off_the_polyg
 
     case = load_tpcap(CASES[3])
     gm, vehicle = case.grid_map, case.vehicle
-    config = PlannerConfig(profile="kinematic", resolution=gm.resolution, vehicle=vehicle,
-                           kinematic=KinematicConfig(footprint_margin=case.safe_margin + 1e-9))
+    config = PlannerConfig(
+        profile="kinematic",
+        resolution=gm.resolution,
+        vehicle=vehicle,
+        kinematic=KinematicConfig(footprint_margin=case.safe_margin + 1e-9),
+    )
     planner = bevplan.Planner(gm.occupancy, config)
     rng = np.random.default_rng(1)
     checked = 0
     xs = np.vstack(case.polygons)[:, 0]
     ys = np.vstack(case.polygons)[:, 1]
     for _ in range(1200):
-        pose = (rng.uniform(xs.min(), xs.max()), rng.uniform(ys.min(), ys.max()), rng.uniform(-3.2, 3.2))
+        pose = (
+            rng.uniform(xs.min(), xs.max()),
+            rng.uniform(ys.min(), ys.max()),
+            rng.uniform(-3.2, 3.2),
+        )
         if planner.footprint_collides([gm.to_grid_pose(pose)])[0]:
             continue
         checked += 1
@@ -86,14 +96,17 @@ def test_a_footprint_free_with_the_safe_margin_keeps_the_real_body_off_the_polyg
     assert checked > 100
 
 
-@pytest.mark.parametrize("text, match", [
-    ("1,2,3", "expected start"),
-    ("0,0,0,1,1,0,1,3,0,0,1,0", "vertex coordinates"),
-    ("0,0,0,1,1,0,1,2,0,0,1,0", "at least 3"),
-    ("0,0,0,1,1,0,x", "not a number"),
-    ("0,0,0,1,1,0,1.5,3,0,0,1,0,1,1", "polygon count"),
-    ("0,0,0,1,nan,0,0", "finite"),
-])
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("1,2,3", "expected start"),
+        ("0,0,0,1,1,0,1,3,0,0,1,0", "vertex coordinates"),
+        ("0,0,0,1,1,0,1,2,0,0,1,0", "at least 3"),
+        ("0,0,0,1,1,0,x", "not a number"),
+        ("0,0,0,1,1,0,1.5,3,0,0,1,0,1,1", "polygon count"),
+        ("0,0,0,1,nan,0,0", "finite"),
+    ],
+)
 def test_malformed_cases_raise_map_format_errors(tmp_path: Path, text: str, match: str) -> None:
     path = tmp_path / "bad.csv"
     path.write_text(text)
@@ -117,8 +130,12 @@ def test_nine_of_ten_cases_verified_with_defaults_from_the_vehicle() -> None:
     for path in CASES:
         case = load_tpcap(path)
         gm = case.grid_map
-        config = PlannerConfig(profile="kinematic", max_planning_time=1.0, vehicle=case.vehicle,
-                               kinematic=KinematicConfig(allow_reverse=True))
+        config = PlannerConfig(
+            profile="kinematic",
+            max_planning_time=1.0,
+            vehicle=case.vehicle,
+            kinematic=KinematicConfig(allow_reverse=True),
+        )
         plan = gm.plan(case.start, Goal(case.goal), config)
         if not plan.ok:
             continue

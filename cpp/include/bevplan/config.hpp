@@ -10,8 +10,9 @@ namespace bevplan {
 
 /// Which search the planner runs.
 enum class Profile {
-  AStar,  ///< the paper's baseline: minimum-length 8-connected path (jump point search)
-  Paper,  ///< the paper's search on (row, col, heading) with steering penalty, pruning and potential
+  AStar,      ///< the paper's baseline: minimum-length 8-connected path (jump point search)
+  Paper,      ///< the paper's search on (row, col, heading) with steering penalty, pruning and
+              ///< potential
   Kinematic,  ///< Hybrid A* for the truck: footprint, turning radius, optional reverse
 };
 
@@ -24,20 +25,20 @@ constexpr double kUnlimitedTime = 1e9;
 
 struct PlannerConfig {
   Profile profile = Profile::Paper;
-  double alpha = 1.0;               ///< safety weight of the potential alpha / (d * r + eps)
-  double eps = 1.0;                 ///< keeps the potential finite next to obstacles (> 0)
-  double steer_weight = 0.5;        ///< cost per 45-degree heading index of turning
-  double max_steer_diff_deg = 45.0; ///< a step turning by more than this is pruned
-  double goal_tolerance = 0.0;      ///< metres; 0 = the goal cell itself
-  std::int64_t max_expansions = 0;  ///< 0 = no limit
-  double max_planning_time = 5.0;   ///< seconds, > 0; kUnlimitedTime or more: no limit
+  double alpha = 1.0;                ///< safety weight of the potential alpha / (d * r + eps)
+  double eps = 1.0;                  ///< keeps the potential finite next to obstacles (> 0)
+  double steer_weight = 0.5;         ///< cost per 45-degree heading index of turning
+  double max_steer_diff_deg = 45.0;  ///< a step turning by more than this is pruned
+  double goal_tolerance = 0.0;       ///< metres; 0 = the goal cell itself
+  std::int64_t max_expansions = 0;   ///< 0 = no limit
+  double max_planning_time = 5.0;    ///< seconds, > 0; kUnlimitedTime or more: no limit
   /// Threads one paper plan may use, 1 or 2: with 2, on maps of 2^20 cells or more, the relaxed
   /// cost-to-go starts on a second thread while the search begins. The cost is the same either
   /// way (the path may be another of the same cost); set 1 when every core already runs a
   /// planner.
   int search_threads = 2;
-  VehicleConfig vehicle;            ///< the truck (kinematic profile)
-  KinematicConfig kinematic;        ///< Hybrid A* settings (kinematic profile)
+  VehicleConfig vehicle;      ///< the truck (kinematic profile)
+  KinematicConfig kinematic;  ///< Hybrid A* settings (kinematic profile)
 
   /// Throws InvalidConfig naming the first bad value.
   void validate() const;

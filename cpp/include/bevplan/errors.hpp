@@ -16,7 +16,8 @@ enum class ErrorCode {
 
 class InvalidInput : public std::invalid_argument {
  public:
-  InvalidInput(ErrorCode code, const std::string& what) : std::invalid_argument(what), code_(code) {}
+  InvalidInput(ErrorCode code, const std::string& what)
+      : std::invalid_argument(what), code_(code) {}
   ErrorCode code() const noexcept { return code_; }
 
  private:

@@ -33,8 +33,8 @@ class ObstacleHeuristic {
 
  private:
   int rows_ = 0, cols_ = 0, block_ = 1;
-  double r_ = 1.0;            ///< fine resolution (m)
-  double cell_m_ = 1.0;       ///< coarse cell side (m)
+  double r_ = 1.0;                   ///< fine resolution (m)
+  double cell_m_ = 1.0;              ///< coarse cell side (m)
   std::vector<unsigned char> free_;  ///< coarse cell has any free fine cell
   std::vector<double> step_cost_;    ///< per metre: 1 + safety floor of the block
   std::vector<double> cost_;         ///< cost-to-go per coarse cell

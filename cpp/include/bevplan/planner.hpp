@@ -10,8 +10,8 @@
 #include "bevplan/config.hpp"
 #include "bevplan/footprint.hpp"
 #include "bevplan/goal.hpp"
-#include "bevplan/kinematic_search.hpp"
 #include "bevplan/grid_view.hpp"
+#include "bevplan/kinematic_search.hpp"
 #include "bevplan/obstacle_heuristic.hpp"
 #include "bevplan/plan_result.hpp"
 #include "bevplan/safety_field.hpp"
@@ -36,7 +36,9 @@ class Planner {
   /// collides, InvalidConfig for a bad goal setting.
   PlanResult plan_pose(const Pose& start, const Goal& goal) const;
   /// The same to a goal pose with the configured tolerances.
-  PlanResult plan_pose(const Pose& start, const Pose& goal) const { return plan_pose(start, Goal(goal)); }
+  PlanResult plan_pose(const Pose& start, const Pose& goal) const {
+    return plan_pose(start, Goal(goal));
+  }
 
   /// The planner's own copy of the map, taken at construction.
   const GridView& grid() const noexcept { return grid_; }

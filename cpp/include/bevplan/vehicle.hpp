@@ -24,9 +24,7 @@ struct VehicleConfig {
   double max_steer_deg = 24.0;  ///< largest front-wheel steering angle
 
   /// R = wheelbase / tan(max steer): the tightest circle the rear axle can drive.
-  double min_turning_radius() const {
-    return wheelbase / std::tan(max_steer_deg * M_PI / 180.0);
-  }
+  double min_turning_radius() const { return wheelbase / std::tan(max_steer_deg * M_PI / 180.0); }
   double max_curvature() const { return 1.0 / min_turning_radius(); }
   /// Throws InvalidConfig naming the first bad value.
   void validate() const;

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -60,7 +61,9 @@ class GridMap:
     def to_cell(self, x: float, y: float) -> tuple[int, int]:
         """The (row, col) of the cell containing map-frame point (x, y); OutOfBoundsError when
         the point is outside the map."""
-        local = self._rotation().T @ (np.array([x, y], dtype=np.float64) - np.array(self.origin[:2]))
+        local = self._rotation().T @ (
+            np.array([x, y], dtype=np.float64) - np.array(self.origin[:2])
+        )
         if not np.all(np.isfinite(local)):
             raise OutOfBoundsError(f"point ({x}, {y}) is not a finite position")
         col = math.floor(local[0] / self.resolution)
@@ -70,20 +73,26 @@ class GridMap:
             raise OutOfBoundsError(
                 f"point ({x:.3f}, {y:.3f}) is outside the {self.shape[1]} x {self.shape[0]}-cell "
                 f"map (lower-left cell centre at ({lo[0]:.3f}, {lo[1]:.3f}), "
-                f"{self.resolution} m cells)")
+                f"{self.resolution} m cells)"
+            )
         return row, col
 
     def grid_to_world_points(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
         """Grid-frame points (x = col * r, y = row * r) to map-frame points, N x 2."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         rows = self.shape[0]
-        local = np.column_stack([pts[:, 0] + 0.5 * self.resolution,
-                                 (rows - 0.5) * self.resolution - pts[:, 1]])
-        return local @ self._rotation().T + np.array(self.origin[:2])
+        local = np.column_stack(
+            [pts[:, 0] + 0.5 * self.resolution, (rows - 0.5) * self.resolution - pts[:, 1]]
+        )
+        return np.asarray(local @ self._rotation().T + np.array(self.origin[:2]), dtype=np.float64)
 
     # --- planning -------------------------------------------------------------------------
-    def plan(self, start: Sequence[float], goal: "Goal | Sequence[float]",
-             config: "PlannerConfig | None" = None) -> "Plan":
+    def plan(
+        self,
+        start: Sequence[float],
+        goal: Goal | Sequence[float],
+        config: PlannerConfig | None = None,
+    ) -> Plan:
         """Plan between map-frame poses (x, y) or (x, y, yaw), or to a :class:`bevplan.Goal`
         whose pose is in the map frame; the returned plan's ``points`` and ``trajectory`` are in
         the map frame. (The grid profiles do not use the yaws.)"""
@@ -95,8 +104,11 @@ class GridMap:
         config = (config or PlannerConfig()).replace(resolution=self.resolution)
         if config.profile == "kinematic":
             planner = Planner(self.occupancy, config)
-            target = (dataclasses.replace(goal, pose=self.to_grid_pose(goal.pose, "goal"))
-                      if isinstance(goal, Goal) else self.to_grid_pose(goal, "goal"))
+            target = (
+                dataclasses.replace(goal, pose=self.to_grid_pose(goal.pose, "goal"))
+                if isinstance(goal, Goal)
+                else self.to_grid_pose(goal, "goal")
+            )
             return to_map_frame(planner.plan_pose(self.to_grid_pose(start, "start"), target), self)
         if isinstance(goal, Goal):
             if goal.approach_length > 0:
@@ -117,17 +129,23 @@ class GridMap:
         self.to_cell(x, y)  # refuses a point outside the map
         local = self._rotation().T @ (np.array([x, y]) - np.array(self.origin[:2]))
         r = self.resolution
-        return (float(local[0] - 0.5 * r), float((self.shape[0] - 0.5) * r - local[1]),
-                float(self.origin[2] - float(values[2])))
-
+        return (
+            float(local[0] - 0.5 * r),
+            float((self.shape[0] - 0.5) * r - local[1]),
+            float(self.origin[2] - float(values[2])),
+        )
 
     def _free_cell(self, pose: Sequence[float], name: str) -> tuple[int, int]:
         x, y = _position(pose, name)
         row, col = self.to_cell(x, y)
         if self.occupancy[row, col]:
-            kind = "unknown" if self.unknown is not None and self.unknown[row, col] else "an obstacle"
-            raise OccupiedError(f"{name} ({x:.3f}, {y:.3f}) lies in cell ({row}, {col}), which is "
-                                f"{kind}" + (" (see unknown_is_free)" if kind == "unknown" else ""))
+            kind = (
+                "unknown" if self.unknown is not None and self.unknown[row, col] else "an obstacle"
+            )
+            raise OccupiedError(
+                f"{name} ({x:.3f}, {y:.3f}) lies in cell ({row}, {col}), which is "
+                f"{kind}" + (" (see unknown_is_free)" if kind == "unknown" else "")
+            )
         return row, col
 
 
@@ -135,7 +153,9 @@ def _position(pose: Sequence[float], name: str) -> tuple[float, float]:
     try:
         values = [float(v) for v in pose]
     except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be (x, y) or (x, y, yaw) numbers, got {pose!r}") from None
+        raise InvalidInputError(
+            f"{name} must be (x, y) or (x, y, yaw) numbers, got {pose!r}"
+        ) from None
     if len(values) not in (2, 3):
         raise InvalidInputError(f"{name} must be (x, y) or (x, y, yaw), got {len(values)} values")
     if not all(math.isfinite(v) for v in values):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+
 from .grid_map import GridMap, MapFormatError
 from .image import read_plain_image
 from .movingai import read_map as read_movingai
@@ -12,8 +13,13 @@ from .ros import read_ros_map
 IMAGE_SUFFIXES = (".png", ".pgm", ".ppm", ".bmp", ".jpg", ".jpeg", ".tif", ".tiff")
 
 
-def load(path: str | Path, *, resolution: float | None = None, unknown_is_free: bool = False,
-         threshold: int = 128) -> GridMap:
+def load(
+    path: str | Path,
+    *,
+    resolution: float | None = None,
+    unknown_is_free: bool = False,
+    threshold: int = 128,
+) -> GridMap:
     """Load a map, choosing the format from the file:
 
     - ``.yaml`` / ``.yml``: ROS map_server (``unknown_is_free`` treats unknown cells as free);
@@ -36,5 +42,8 @@ def load(path: str | Path, *, resolution: float | None = None, unknown_is_free: 
         return read_plain_image(path, resolution, threshold=threshold)
     if path.name.endswith(".map.scen"):
         raise MapFormatError(path, "a scenario list, not a map: use bevplan.maps.read_scenarios")
-    raise MapFormatError(path, f"unknown map format {suffix or '(no extension)'!r}; expected "
-                               ".yaml, .map, .npy or an image")
+    raise MapFormatError(
+        path,
+        f"unknown map format {suffix or '(no extension)'!r}; expected "
+        ".yaml, .map, .npy or an image",
+    )

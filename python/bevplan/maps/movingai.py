@@ -50,7 +50,9 @@ def read_map(path: str | Path, resolution: float = 1.0) -> GridMap:
             body_at = i + 1
             break
         if len(words) != 2:
-            raise MapFormatError(path, f"line {i + 1}: expected a 'key value' header line, got {line!r}")
+            raise MapFormatError(
+                path, f"line {i + 1}: expected a 'key value' header line, got {line!r}"
+            )
         header[words[0]] = words[1]
     if body_at is None:
         raise MapFormatError(path, "no 'map' line ending the header")
@@ -76,7 +78,9 @@ def read_map(path: str | Path, resolution: float = 1.0) -> GridMap:
         chars = set(line)
         bad = chars - PASSABLE - BLOCKED
         if bad:
-            raise MapFormatError(path, f"row {r + 1}: unknown map character(s) {''.join(sorted(bad))!r}")
+            raise MapFormatError(
+                path, f"row {r + 1}: unknown map character(s) {''.join(sorted(bad))!r}"
+            )
         grid[r] = [ch not in PASSABLE for ch in line]
     return GridMap(occupancy=grid, resolution=resolution, source=path)
 

@@ -10,8 +10,9 @@ import numpy as np
 from .grid_map import GridMap, MapFormatError
 
 
-def read_npy(path: str | Path, resolution: float | None,
-             origin: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> GridMap:
+def read_npy(
+    path: str | Path, resolution: float | None, origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
+) -> GridMap:
     """A 2-D boolean or numeric array; pickled objects are refused."""
     path = Path(path)
     if resolution is None:
@@ -23,7 +24,9 @@ def read_npy(path: str | Path, resolution: float | None,
     except FileNotFoundError:
         raise MapFormatError(path, "file not found") from None
     except Exception as exc:  # numpy's header parser raises many kinds on corrupt bytes
-        raise MapFormatError(path, f"not a readable .npy array: {type(exc).__name__}: {exc}") from exc
+        raise MapFormatError(
+            path, f"not a readable .npy array: {type(exc).__name__}: {exc}"
+        ) from exc
     if not isinstance(array, np.ndarray):
         raise MapFormatError(path, "expected a single array, got an archive")
     if array.ndim != 2 or array.size == 0:
@@ -32,5 +35,10 @@ def read_npy(path: str | Path, resolution: float | None,
         raise MapFormatError(path, f"expected a boolean or numeric array, got dtype {array.dtype}")
     if np.issubdtype(array.dtype, np.floating) and not np.isfinite(array).all():
         raise MapFormatError(path, "array holds NaN or infinite values")
-    return GridMap(occupancy=np.ascontiguousarray(array != 0), resolution=float(resolution),
-                   origin=origin, unknown=None, source=path)
+    return GridMap(
+        occupancy=np.ascontiguousarray(array != 0),
+        resolution=float(resolution),
+        origin=origin,
+        unknown=None,
+        source=path,
+    )

@@ -22,7 +22,7 @@ MAX_YAML_BYTES = 1 << 16
 def shown(value: object, limit: int = 60) -> str:
     """A value for an error message, never longer than ``limit`` characters."""
     text = repr(value)
-    return text if len(text) <= limit else text[:limit - 3] + "..."
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def _as_number(value: object) -> float | None:
@@ -82,8 +82,9 @@ def read_yaml(path: Path) -> dict[str, Any]:
     return meta
 
 
-def classify(grey: NDArray[np.integer], negate: bool, occupied_thresh: float,
-             free_thresh: float, mode: str) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+def classify(
+    grey: NDArray[np.integer], negate: bool, occupied_thresh: float, free_thresh: float, mode: str
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
     """map_server's rule: p = (255 - v) / 255 (v / 255 when negated); occupied when
     p > occupied_thresh, free when p < free_thresh, unknown otherwise. ``raw`` mode takes v as
     the occupancy value itself (0-100, 255 unknown). Returns (occupied, unknown)."""
@@ -116,8 +117,10 @@ def read_ros_map(path: str | Path, unknown_is_free: bool = False) -> GridMap:
     free_thresh = _number(path, meta, "free_thresh")
     if not (0.0 <= free_thresh <= occupied_thresh <= 1.0):
         raise MapFormatError(
-            path, f"thresholds must satisfy 0 <= free_thresh <= occupied_thresh <= 1, got "
-                  f"free_thresh {free_thresh}, occupied_thresh {occupied_thresh}")
+            path,
+            f"thresholds must satisfy 0 <= free_thresh <= occupied_thresh <= 1, got "
+            f"free_thresh {free_thresh}, occupied_thresh {occupied_thresh}",
+        )
     negate = meta["negate"]
     if not isinstance(negate, int) or negate not in (0, 1):
         raise MapFormatError(path, f"negate must be 0 or 1, got {shown(negate)}")
@@ -131,6 +134,10 @@ def read_ros_map(path: str | Path, unknown_is_free: bool = False) -> GridMap:
     grey = read_image(image_path, referenced_from=path)
     occupied, unknown = classify(grey, bool(negate), occupied_thresh, free_thresh, mode)
     occupancy = occupied if unknown_is_free else occupied | unknown
-    return GridMap(occupancy=occupancy, resolution=resolution,
-                   origin=(float(values[0]), float(values[1]), float(values[2])),  # type: ignore[arg-type]
-                   unknown=unknown, source=path)
+    return GridMap(
+        occupancy=occupancy,
+        resolution=resolution,
+        origin=(float(values[0]), float(values[1]), float(values[2])),  # type: ignore[arg-type]
+        unknown=unknown,
+        source=path,
+    )

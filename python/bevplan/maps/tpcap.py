@@ -22,8 +22,13 @@ from .grid_map import GridMap, MapFormatError
 
 #: The competition's vehicle: wheelbase, front and rear overhang, width (m); the steering limit
 #: is the 0.7 rad commonly used with these cases (the competition does not publish one).
-TPCAP_VEHICLE = VehicleConfig(length=2.8 + 0.96 + 0.929, width=1.942, wheelbase=2.8,
-                              rear_overhang=0.929, max_steer_deg=math.degrees(0.7))
+TPCAP_VEHICLE = VehicleConfig(
+    length=2.8 + 0.96 + 0.929,
+    width=1.942,
+    wheelbase=2.8,
+    rear_overhang=0.929,
+    max_steer_deg=math.degrees(0.7),
+)
 #: A file larger than this is not a TPCAP case (the published ones are under 8 KB).
 MAX_FILE_BYTES = 1 << 20
 
@@ -45,7 +50,9 @@ class TpcapCase:
         return self.grid_map.resolution / math.sqrt(2.0)
 
 
-def parse_tpcap(path: Path) -> tuple[tuple[float, ...], tuple[float, ...], list[NDArray[np.float64]]]:
+def parse_tpcap(
+    path: Path,
+) -> tuple[tuple[float, ...], tuple[float, ...], list[NDArray[np.float64]]]:
     """Start, goal and polygons of a case file; MapFormatError names what is wrong."""
     try:
         if path.stat().st_size > MAX_FILE_BYTES:
@@ -61,27 +68,30 @@ def parse_tpcap(path: Path) -> tuple[tuple[float, ...], tuple[float, ...], list[
     except ValueError:
         raise MapFormatError(path, "holds a field that is not a number") from None
     if len(values) < 7 or not all(math.isfinite(v) for v in values):
-        raise MapFormatError(path, "expected start x, y, yaw, goal x, y, yaw and a polygon count, "
-                                   "all finite")
+        raise MapFormatError(
+            path, "expected start x, y, yaw, goal x, y, yaw and a polygon count, all finite"
+        )
     count = values[6]
     if count != int(count) or not 0 <= count <= len(values):
         raise MapFormatError(path, f"polygon count {count:g} is not a whole number that fits")
-    counts = values[7:7 + int(count)]
+    counts = values[7 : 7 + int(count)]
     if len(counts) < count or any(c != int(c) or c < 3 for c in counts):
         raise MapFormatError(path, "every polygon needs a whole vertex count of at least 3")
-    vertices = values[7 + int(count):]
+    vertices = values[7 + int(count) :]
     if len(vertices) != 2 * int(sum(counts)):
-        raise MapFormatError(path, f"expected {2 * int(sum(counts))} vertex coordinates, found "
-                                   f"{len(vertices)}")
+        raise MapFormatError(
+            path, f"expected {2 * int(sum(counts))} vertex coordinates, found {len(vertices)}"
+        )
     polygons, at = [], 0
     for c in counts:
-        polygons.append(np.asarray(vertices[at:at + 2 * int(c)], dtype=np.float64).reshape(-1, 2))
+        polygons.append(np.asarray(vertices[at : at + 2 * int(c)], dtype=np.float64).reshape(-1, 2))
         at += 2 * int(c)
     return tuple(values[0:3]), tuple(values[3:6]), polygons
 
 
-def _touched_cells(polygon: NDArray[np.float64], lo: NDArray[np.float64], rows: int,
-                   resolution: float) -> tuple[slice, slice, NDArray[np.bool_]]:
+def _touched_cells(
+    polygon: NDArray[np.float64], lo: NDArray[np.float64], rows: int, resolution: float
+) -> tuple[slice, slice, NDArray[np.bool_]]:
     """The cells of the polygon's bounding box whose squares meet the polygon: centres inside it,
     or squares that an edge crosses (a segment meets a square when it stays inside both of the
     square's slabs for some common stretch)."""
@@ -93,8 +103,11 @@ def _touched_cells(polygon: NDArray[np.float64], lo: NDArray[np.float64], rows: 
     cols_idx, rows_idx = np.meshgrid(np.arange(c0, c1 + 1), np.arange(r0, r1 + 1))
     cx = lo[0] + (cols_idx + 0.5) * r
     cy = lo[1] + (rows - rows_idx - 0.5) * r
-    touched = PolygonPath(polygon).contains_points(
-        np.column_stack([cx.ravel(), cy.ravel()])).reshape(cx.shape)
+    touched = (
+        PolygonPath(polygon)
+        .contains_points(np.column_stack([cx.ravel(), cy.ravel()]))
+        .reshape(cx.shape)
+    )
     for a, b in zip(polygon, np.roll(polygon, -1, axis=0)):
         d = b - a
         t0, t1 = np.zeros(cx.shape), np.ones(cx.shape)
@@ -126,15 +139,27 @@ def load_tpcap(path: str | Path, resolution: float = 0.1, padding: float = 8.0) 
     cols = int(math.ceil((hi[0] - lo[0]) / resolution))
     rows = int(math.ceil((hi[1] - lo[1]) / resolution))
     if rows * cols > MAX_CELLS:
-        raise MapFormatError(path, f"a {cols} x {rows}-cell raster exceeds the planner's limit of "
-                                   f"{MAX_CELLS} cells; use a coarser resolution")
+        raise MapFormatError(
+            path,
+            f"a {cols} x {rows}-cell raster exceeds the planner's limit of "
+            f"{MAX_CELLS} cells; use a coarser resolution",
+        )
     occupancy = np.zeros((rows, cols), dtype=bool)
     for polygon in polygons:
         rs, cs, touched = _touched_cells(polygon, lo, rows, resolution)
         block = occupancy[rs, cs]
-        block |= touched[:block.shape[0], :block.shape[1]]
-    grid_map = GridMap(occupancy=occupancy, resolution=float(resolution),
-                       origin=(float(lo[0]), float(lo[1]), 0.0), unknown=None, source=path)
-    return TpcapCase(grid_map=grid_map, start=(float(start[0]), float(start[1]), float(start[2])),
-                     goal=(float(goal[0]), float(goal[1]), float(goal[2])),
-                     polygons=tuple(polygons), vehicle=TPCAP_VEHICLE)
+        block |= touched[: block.shape[0], : block.shape[1]]
+    grid_map = GridMap(
+        occupancy=occupancy,
+        resolution=float(resolution),
+        origin=(float(lo[0]), float(lo[1]), 0.0),
+        unknown=None,
+        source=path,
+    )
+    return TpcapCase(
+        grid_map=grid_map,
+        start=(float(start[0]), float(start[1]), float(start[2])),
+        goal=(float(goal[0]), float(goal[1]), float(goal[2])),
+        polygons=tuple(polygons),
+        vehicle=TPCAP_VEHICLE,
+    )

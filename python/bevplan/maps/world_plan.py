@@ -14,9 +14,10 @@ if TYPE_CHECKING:
     from .grid_map import GridMap
 
 
-def to_map_frame(plan: "Plan", grid_map: "GridMap") -> "Plan":
+def to_map_frame(plan: Plan, grid_map: GridMap) -> Plan:
     """The same plan with points and trajectory in ``grid_map``'s frame. The grid frame's y axis
-    points down the image, so headings mirror (yaw -> origin_yaw - yaw) and curvature changes sign."""
+    points down the image, so headings mirror (yaw -> origin_yaw - yaw) and curvature changes
+    sign."""
     points = grid_map.grid_to_world_points(plan.points)
     poses = plan.poses
     if len(poses):
@@ -26,6 +27,12 @@ def to_map_frame(plan: "Plan", grid_map: "GridMap") -> "Plan":
     if trajectory is not None:
         xy = grid_map.grid_to_world_points(trajectory.points)
         yaw = np.angle(np.exp(1j * (grid_map.origin[2] - trajectory.yaw)))
-        trajectory = Trajectory(x=xy[:, 0], y=xy[:, 1], yaw=yaw, curvature=-trajectory.curvature,
-                                s=trajectory.s, direction=trajectory.direction)
+        trajectory = Trajectory(
+            x=xy[:, 0],
+            y=xy[:, 1],
+            yaw=yaw,
+            curvature=-trajectory.curvature,
+            s=trajectory.s,
+            direction=trajectory.direction,
+        )
     return dataclasses.replace(plan, points=points, poses=poses, trajectory=trajectory)
