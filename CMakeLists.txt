@@ -42,13 +42,12 @@ add_library(bevplan
   cpp/src/grid_view.cpp
   cpp/src/config.cpp
   cpp/src/safety_field.cpp
-  cpp/src/grid_astar.cpp
   cpp/src/jump_point_search.cpp
   cpp/src/grid_bits.cpp
   cpp/src/paper_search.cpp
   cpp/src/relaxed_cost_to_go.cpp
   cpp/src/planner.cpp
-  cpp/src/status.cpp
+  cpp/src/plan_result.cpp
   cpp/src/footprint.cpp
   cpp/src/curves.cpp
   cpp/src/obstacle_heuristic.cpp

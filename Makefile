@@ -78,9 +78,10 @@ sanitize: system-deps tools
 	  BEVPLAN_SWEEP_COUNT=20 valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite --show-possibly-lost=no $$t --gtest_brief=1 || exit 1; done
 
 ## Linters and formatters: ruff (lint, format check) and mypy (strict) on the Python,
-## clang-format and clang-tidy (.clang-format, .clang-tidy) on the C++.
+## clang-format and clang-tidy (.clang-format, .clang-tidy) on the C++, and no function over
+## 80 lines in the library, the binding or the package (lizard).
 LINT_APT := clang-format clang-tidy
-LINT_PIP := "ruff>=0.6" "mypy>=1.10"
+LINT_PIP := "ruff>=0.6" "mypy>=1.10" "lizard>=1.17"
 CPP_FILES = $(shell git ls-files 'cpp/*.cpp' 'cpp/*.hpp' 'bindings/*.cpp' 'tests/cpp/*.cpp' \
               'tests/cpp/*.hpp' 'examples/cpp/*.cpp' 'benchmarks/cpp/*.cpp')
 PY_DIRS := python tests/python benchmarks
@@ -91,6 +92,7 @@ lint: install
 	$(VENV)/bin/ruff check $(PY_DIRS)
 	$(VENV)/bin/ruff format --check $(PY_DIRS)
 	$(VENV)/bin/mypy
+	$(VENV)/bin/lizard --length 80 --CCN 25 --warnings_only cpp/src bindings python/bevplan
 	clang-format --dry-run --Werror $(CPP_FILES)
 	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release \
 	  -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null

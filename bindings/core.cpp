@@ -115,15 +115,7 @@ py::array field_view(const cv::Mat& mat, const py::object& owner) {
   return std::move(view);
 }
 
-}  // namespace
-
-PYBIND11_MODULE(_core, m) {
-  m.doc() = "bevplan C++ core: safety field and grid searches (private; use the bevplan package)";
-  m.attr("__version__") = BEVPLAN_VERSION;
-  m.attr("MAX_CELLS") = bevplan::kMaxCells;
-  m.attr("MIN_RESOLUTION") = bevplan::kMinResolution;
-  m.attr("MAX_RESOLUTION") = bevplan::kMaxResolution;
-
+void bind_errors_and_enums(py::module_& m) {
   // Exceptions: the base is registered first so that the more specific ones win.
   auto& invalid_input =
       py::register_exception<bevplan::InvalidInput>(m, "InvalidInputError", PyExc_ValueError);
@@ -150,7 +142,9 @@ PYBIND11_MODULE(_core, m) {
       .value("KINEMATIC", bevplan::Profile::Kinematic,
              "Hybrid A* for the truck: footprint, turning radius, optional reverse.")
       .finalize();
+}
 
+void bind_configs(py::module_& m) {
   py::class_<bevplan::VehicleConfig>(m, "VehicleConfig", "The truck's body and steering.")
       .def(py::init<>())
       .def_readwrite("length", &bevplan::VehicleConfig::length)
@@ -183,7 +177,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("collision_step", &bevplan::KinematicConfig::collision_step)
       .def_readwrite("bin_size", &bevplan::KinematicConfig::bin_size)
       .def("validate", &bevplan::KinematicConfig::validate);
+}
 
+void bind_goal_and_results(py::module_& m) {
   py::class_<bevplan::Goal>(m, "Goal",
                             "A goal pose with tolerances and an optional straight approach.")
       .def(py::init<>())
@@ -250,11 +246,19 @@ PYBIND11_MODULE(_core, m) {
                              [](const bevplan::PlanResult& r) { return r.timings.field_s; })
       .def_property_readonly("search_time",
                              [](const bevplan::PlanResult& r) { return r.timings.search_s; });
+}
 
-  py::class_<PyPlanner>(m, "Planner", "A map, its safety field and the searches over it.")
+using PlannerClass = py::class_<PyPlanner>;
+
+void bind_footprint(PlannerClass& planner);
+void bind_views(PlannerClass& planner);
+
+void bind_planner(py::module_& m) {
+  PlannerClass planner(m, "Planner", "A map, its safety field and the searches over it.");
+  planner
       .def(py::init<const py::array&, double, const bevplan::PlannerConfig&>(), py::arg("grid"),
            py::arg("resolution"), py::arg("config"),
-           R"doc(Build a planner over ``grid`` without copying it.
+           R"doc(Build a planner over a copy of ``grid``, taken here.
 
 Parameters
 ----------
@@ -287,7 +291,13 @@ OutOfBoundsError, OccupiedError
 )doc")
       .def(
           "cancel", [](const PyPlanner& p) { p.planner().cancel(); },
-          "Stop every query of this planner running now; they return CANCELLED.")
+          "Stop every query of this planner running now; they return CANCELLED.");
+  bind_footprint(planner);
+  bind_views(planner);
+}
+
+void bind_footprint(PlannerClass& planner) {
+  planner
       .def(
           "footprint_collides",
           [](const PyPlanner& p,
@@ -311,7 +321,11 @@ OutOfBoundsError, OccupiedError
           "footprint_motion_collides", &PyPlanner::motion_collides, py::arg("poses"),
           "For each motion between consecutive (x, y, yaw) rows: does the grown footprint collide?")
       .def_property_readonly("footprint_reach",
-                             [](const PyPlanner& p) { return p.planner().footprint().reach(); })
+                             [](const PyPlanner& p) { return p.planner().footprint().reach(); });
+}
+
+void bind_views(PlannerClass& planner) {
+  planner
       .def_property_readonly(
           "grid",
           [](const py::object& self) {
@@ -339,4 +353,19 @@ OutOfBoundsError, OccupiedError
       .def_property_readonly(
           "field_time", [](const PyPlanner& p) { return p.planner().field_time_s(); },
           "Seconds spent building the safety field.");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "bevplan C++ core: safety field and grid searches (private; use the bevplan package)";
+  m.attr("__version__") = BEVPLAN_VERSION;
+  m.attr("MAX_CELLS") = bevplan::kMaxCells;
+  m.attr("MIN_RESOLUTION") = bevplan::kMinResolution;
+  m.attr("MAX_RESOLUTION") = bevplan::kMaxResolution;
+
+  bind_errors_and_enums(m);
+  bind_configs(m);
+  bind_goal_and_results(m);
+  bind_planner(m);
 }

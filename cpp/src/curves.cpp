@@ -10,6 +10,8 @@
 #include <cmath>
 #include <limits>
 
+#include "angles.hpp"
+
 namespace bevplan {
 
 namespace {
@@ -19,19 +21,8 @@ constexpr double kTwoPi = 2 * M_PI;
 constexpr double kZero = 10 * std::numeric_limits<double>::epsilon();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Angle in (-pi, pi].
-double wrap(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a <= -kPi) a += kTwoPi;
-  if (a > kPi) a -= kTwoPi;
-  return a;
-}
-/// Angle in [0, 2 pi); a hair below 2 pi is 0, so rounding never adds a full loop.
-double wrap_positive(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a < 0) a += kTwoPi;
-  return a > kTwoPi - 1e-10 ? 0.0 : a;
-}
+using detail::wrap_positive;
+constexpr auto wrap = detail::wrap_angle;
 
 void polar(double x, double y, double& r, double& theta) {
   r = std::hypot(x, y);

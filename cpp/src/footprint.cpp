@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "angles.hpp"
 #include "bevplan/curves.hpp"
 
 namespace bevplan {
@@ -67,12 +68,11 @@ FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& fiel
                                    const VehicleConfig& vehicle, double margin)
     : grid_(&grid), field_(&field), vehicle_(vehicle), margin_(margin) {
   const double r = grid.resolution();
-  half_length_cells_ = (vehicle.length / 2 + margin) / r;
-  half_width_cells_ = (vehicle.width / 2 + margin) / r;
-  centre_offset_ = vehicle.length / 2 - vehicle.rear_overhang;
-  const double front = vehicle.length - vehicle.rear_overhang + margin;
-  const double rear = vehicle.rear_overhang + margin;
-  reach_ = std::hypot(std::max(front, rear), vehicle.width / 2 + margin);
+  half_length_cells_ = vehicle.body(margin).half_length() / r;
+  const BodyRectangle grown = vehicle.body(margin);
+  half_width_cells_ = grown.half_width / r;
+  centre_offset_ = grown.centre_offset();
+  reach_ = grown.reach();
 
   const int rows = grid.rows(), cols = grid.cols();
   const std::size_t n = static_cast<std::size_t>(rows) * cols;
@@ -90,8 +90,8 @@ FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& fiel
   }
 
   // Outline of the body (not grown), in the vehicle frame, about kOutlineSpacing apart.
-  const double x0 = -vehicle.rear_overhang, x1 = vehicle.length - vehicle.rear_overhang;
-  const double y0 = -vehicle.width / 2, y1 = vehicle.width / 2;
+  const BodyRectangle body = vehicle.body();
+  const double x0 = -body.rear, x1 = body.front, y0 = -body.half_width, y1 = body.half_width;
   const double corners[5][2] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, {x0, y0}};
   for (int side = 0; side < 4; ++side) {
     const double dx = corners[side + 1][0] - corners[side][0];
@@ -202,7 +202,7 @@ bool FootprintChecker::exact_hit(const Placed& placed, double extra) const {
 }
 
 bool FootprintChecker::motion_collides(const Pose& a, const Pose& b, double extra) const {
-  const double dx = b.x - a.x, dy = b.y - a.y, dyaw = std::remainder(b.yaw - a.yaw, 2 * M_PI);
+  const double dx = b.x - a.x, dy = b.y - a.y, dyaw = detail::wrap_angle(b.yaw - a.yaw);
   const auto pose_at = [&](double t) { return Pose{a.x + t * dx, a.y + t * dy, a.yaw + t * dyaw}; };
   const double rate = std::hypot(dx, dy) + std::abs(dyaw) * (reach_ + extra);
   return motion_hits(*this, pose_at, rate, extra, kMotionResolution);

@@ -1,4 +1,4 @@
-#include "bevplan/grid_bits.hpp"
+#include "grid_bits.hpp"
 
 namespace bevplan {
 

@@ -12,9 +12,9 @@
 #include <cmath>
 #include <limits>
 
-#include "bevplan/grid_bits.hpp"
-#include "bevplan/moves.hpp"
-#include "bevplan/search.hpp"
+#include "grid_bits.hpp"
+#include "moves.hpp"
+#include "search.hpp"
 #include "search_common.hpp"
 
 namespace bevplan {
@@ -147,6 +147,36 @@ unsigned pruned_directions(const GridView& grid, int row, int col, int arrived, 
 
 }  // namespace
 
+namespace {
+
+/// Back from the goal's jump point to the start, filling in the cells of each straight or
+/// diagonal run between jump points.
+void walk_back(JumpPointWorkspace& ws, std::uint32_t goal_state, int cols,
+               const double (&step_m)[2], SearchOutcome& out) {
+  using detail::kClosed;
+  using detail::kNoParent;
+  out.status = Status::Success;
+  for (std::uint32_t at = goal_state;;) {
+    const int dir = ws[at].came_from & ~kClosed;
+    Cell c{static_cast<int>(at / cols), static_cast<int>(at % cols)};
+    if (dir == kNoParent) {
+      out.path.push_back(c);
+      break;
+    }
+    const std::uint32_t parent = ws[at].parent;
+    for (std::uint32_t i = at; i != parent;
+         c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]},
+                       i = static_cast<std::uint32_t>(c.row * cols + c.col)) {
+      out.path.push_back(c);
+      out.cost += step_m[dir & 1];
+    }
+    at = parent;
+  }
+  std::reverse(out.path.begin(), out.path.end());
+}
+
+}  // namespace
+
 SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell start, Cell goal,
                                 double goal_tolerance, const SearchLimits& limits,
                                 JumpPointWorkspace& ws) {
@@ -175,25 +205,7 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
     const int row = static_cast<int>(s / cols);
     const int col = static_cast<int>(s % cols);
     if (scan.at_goal(row, col)) {
-      out.status = Status::Success;
-      // Back through the jump points, filling in the cells of each straight or diagonal run.
-      for (std::uint32_t at = s;;) {
-        const int dir = ws[at].came_from & ~kClosed;
-        Cell c{static_cast<int>(at / cols), static_cast<int>(at % cols)};
-        if (dir == kNoParent) {
-          out.path.push_back(c);
-          break;
-        }
-        const std::uint32_t parent = ws[at].parent;
-        for (std::uint32_t i = at; i != parent;
-             c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]},
-                           i = static_cast<std::uint32_t>(c.row * cols + c.col)) {
-          out.path.push_back(c);
-          out.cost += step_m[dir & 1];
-        }
-        at = parent;
-      }
-      std::reverse(out.path.begin(), out.path.end());
+      walk_back(ws, s, cols, step_m, out);
       out.expansions = limit.expansions();
       return out;
     }

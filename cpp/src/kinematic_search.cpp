@@ -1,4 +1,4 @@
-#include "bevplan/kinematic_search.hpp"
+#include "kinematic_search.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,6 +6,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "angles.hpp"
 #include "search_common.hpp"
 
 namespace bevplan {
@@ -24,7 +25,7 @@ constexpr int kShotCandidates = 3;
 /// Expansions each of the two searches makes in its turn.
 constexpr int kTurn = 16;
 
-double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+constexpr auto wrap = detail::wrap_angle;
 int sign(double v) { return v < 0 ? -1 : 1; }
 
 /// A stretch of constant gear next to a shot: its direction (0: none) and metres driven.
@@ -193,8 +194,7 @@ class Tree {
     const auto row = static_cast<std::int64_t>(std::floor((p.y + half) / bin)) + 1;
     const auto col = static_cast<std::int64_t>(std::floor((p.x + half) / bin)) + 1;
     const int bins = ctx_.k.heading_bins;
-    double t = std::fmod(p.yaw, 2 * M_PI);
-    if (t < 0) t += 2 * M_PI;
+    const double t = detail::wrap_positive(p.yaw);
     const auto heading = static_cast<std::int64_t>(std::lround(t / (2 * M_PI / bins))) % bins;
     return (row * bin_cols_ + col) * bins + heading;
   }

@@ -1,4 +1,4 @@
-#include "bevplan/obstacle_heuristic.hpp"
+#include "obstacle_heuristic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <queue>
 
-#include "bevplan/moves.hpp"
+#include "moves.hpp"
 
 namespace bevplan {
 

@@ -11,8 +11,8 @@
 #include <mutex>
 #include <thread>
 
-#include "bevplan/moves.hpp"
-#include "bevplan/search.hpp"
+#include "moves.hpp"
+#include "search.hpp"
 #include "search_common.hpp"
 
 namespace bevplan::detail {
@@ -107,8 +107,8 @@ class RelaxedCostToGo {
     const auto cols_u = static_cast<std::uint32_t>(grid_.cols());
     if (open_.peek(next) && next > cols_u && next + cols_u + 1 < cells_) {
       // The next cell's neighbours (a record a line: the first of each row of three) and its
-      // distance: scattered over the map, so asked for one expansion ahead. All nine records
-      // measured no faster.
+      // distance: scattered over the map, so asked for one expansion ahead. One line a row
+      // covers the three records of that row.
       for (int dr = -1; dr <= 1; ++dr) __builtin_prefetch(&ws_[next + dr * grid_.cols() - 1]);
       __builtin_prefetch(dist_ + next);
     }

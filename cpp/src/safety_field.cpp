@@ -17,11 +17,10 @@ namespace bevplan {
 namespace {
 
 /// Asks the kernel to back the whole 2 MB pages inside `m` with transparent huge pages (Linux,
-/// where THP is enabled for madvise). The field's buffers are written in full, and a fresh
-/// 16 MB field then takes a few faults of 2 MB pages instead of about 4096 of 4 KB: the EDT into
-/// fresh memory took 5-9 ms less here, as fast as into memory the allocator had faulted in before
-/// (a new planner from Python gains about 2 ms, as its allocator often reuses such memory). Memory
-/// that is already backed, or a system without THP, is left as it is.
+/// where THP is enabled for madvise). The field's buffers are written in full, so a fresh
+/// 16 MB field takes a few faults of 2 MB pages instead of about 4096 of 4 KB, and the EDT
+/// writes into fresh memory as fast as into memory already faulted in. Memory that is already
+/// backed, or a system without THP, is left as it is.
 void advise_huge_pages(const cv::Mat& m) {
 #ifdef MADV_HUGEPAGE
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
@@ -57,7 +56,7 @@ cv::Mat distance_of(const cv::Mat& free_space) {
 /// The largest value of a distance field, reading about a quarter of it. A Euclidean distance
 /// changes by at most one cell from a row to the next, so a row between sampled rows a and b
 /// can beat the best sampled value only if min(max_a + (r - a), max_b + (b - r)) does; only such
-/// rows are read. One minMaxLoc over a 2000 x 2000 field took 2-5 ms in a plan here.
+/// rows are read, where a full minMaxLoc would read every cell.
 double largest_distance(const cv::Mat& distance) {
   constexpr int kStride = 4;
   const int last = distance.rows - 1;

@@ -17,13 +17,14 @@ from ._core import (
     Status,
     __version__,
 )
-from .config import KinematicConfig, PlannerConfig, VehicleConfig
+from .config import BodyRectangle, KinematicConfig, PlannerConfig, Profile, VehicleConfig
 from .goal import Goal
 from .metrics import PathMetrics
 from .planner import Plan, Planner, plan
 from .trajectory import Trajectory
 
 __all__ = [
+    "BodyRectangle",
     "Goal",
     "InvalidConfigError",
     "InvalidInputError",
@@ -35,6 +36,7 @@ __all__ = [
     "Plan",
     "Planner",
     "PlannerConfig",
+    "Profile",
     "Status",
     "Trajectory",
     "VehicleConfig",

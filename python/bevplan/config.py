@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import dataclasses
+import enum
 import math
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from numbers import Integral, Real
 from pathlib import Path
 from typing import Any, TypeVar
+
+import numpy as np
+from numpy.typing import NDArray
 
 from . import _core
 from ._core import InvalidConfigError
@@ -19,17 +23,47 @@ else:  # pragma: no cover - exercised only on Python 3.10
     import tomli as tomllib
 
 _Core = TypeVar("_Core")
-PROFILES = ("astar", "paper", "kinematic")
+# The defaults are the C++ structs' own: each field below reads its default from these.
+_VEHICLE = _core.VehicleConfig()
+_KINEMATIC = _core.KinematicConfig()
+_PLANNER = _core.PlannerConfig()
+
+
+class Profile(str, enum.Enum):
+    """Which search plans: the C++ ``bevplan::Profile``. A profile is also its name, so
+    ``"kinematic"`` works wherever a Profile does."""
+
+    ASTAR = "astar"  # the paper's baseline: jump point search, minimum length
+    PAPER = "paper"  # the paper's (row, col, heading) search
+    KINEMATIC = "kinematic"  # Hybrid A* for the truck
+
+    def __str__(self) -> str:
+        return self.value
+
+    @property
+    def kinematic(self) -> bool:
+        """Plans between poses for the vehicle (else between cells)."""
+        return self is Profile.KINEMATIC
+
+
+PROFILES = tuple(p.value for p in Profile)
 #: Metres per cell the planner accepts (the C++ GridView's rule).
 MIN_RESOLUTION, MAX_RESOLUTION = _core.MIN_RESOLUTION, _core.MAX_RESOLUTION
 #: Metres between trajectory samples, and the largest smoothing factor (square metres).
 MIN_SAMPLE_SPACING, MAX_SAMPLE_SPACING = 1e-3, 10.0
 MAX_SMOOTHING = 1e6
 _CORE_PROFILE = {
-    "astar": _core.Profile.ASTAR,
-    "paper": _core.Profile.PAPER,
-    "kinematic": _core.Profile.KINEMATIC,
+    Profile.ASTAR: _core.Profile.ASTAR,
+    Profile.PAPER: _core.Profile.PAPER,
+    Profile.KINEMATIC: _core.Profile.KINEMATIC,
 }
+
+
+def core_fields(core: Any) -> list[str]:
+    """The fields of a C++ config struct, as the binding exposes them."""
+    return sorted(
+        name for name in dir(type(core)) if isinstance(getattr(type(core), name), property)
+    )
 
 
 def _check_numbers(obj: Any, prefix: str = "") -> None:
@@ -92,6 +126,41 @@ def _from_mapping(cls: Any, values: Mapping[str, Any], prefix: str = "") -> Any:
 
 
 @dataclasses.dataclass(frozen=True)
+class BodyRectangle:
+    """The body as a rectangle in the vehicle frame (x forward from the reference point, y left),
+    as the C++ ``BodyRectangle``: the one description of the vehicle's shape the footprint
+    checks, plots and scenarios use."""
+
+    rear: float
+    front: float
+    half_width: float
+
+    def corners(self, pose: Sequence[float]) -> NDArray[np.float64]:
+        """The corners (closed, 5 x 2) at a reference-point pose (x, y, yaw)."""
+        x, y, yaw = (float(v) for v in pose)
+        local = np.array(
+            [
+                [-self.rear, -self.half_width],
+                [self.front, -self.half_width],
+                [self.front, self.half_width],
+                [-self.rear, self.half_width],
+                [-self.rear, -self.half_width],
+            ]
+        )
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.asarray(local @ np.array([[c, s], [-s, c]]) + np.array([x, y]), dtype=np.float64)
+
+    def distance(self, poses: NDArray[np.float64], point: Sequence[float]) -> NDArray[np.float64]:
+        """For each pose (N x 3), the distance from the rectangle there to ``point`` (x, y)."""
+        c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        dx, dy = point[0] - poses[:, 0], point[1] - poses[:, 1]
+        along, across = c * dx + s * dy, -s * dx + c * dy
+        ex = np.maximum(np.maximum(-self.rear - along, along - self.front), 0.0)
+        ey = np.maximum(np.abs(across) - self.half_width, 0.0)
+        return np.asarray(np.hypot(ex, ey), dtype=np.float64)
+
+
+@dataclasses.dataclass(frozen=True)
 class VehicleConfig:
     """The truck: body and steering. Defaults approximate a 90-100 t rigid-frame haul truck
     (the class of the Caterpillar 777 and Komatsu HD785); use your truck's specification sheet.
@@ -99,11 +168,11 @@ class VehicleConfig:
     The reference point is the rear axle centre; R = wheelbase / tan(max_steer_deg).
     """
 
-    length: float = 10.5
-    width: float = 6.5
-    wheelbase: float = 4.6
-    rear_overhang: float = 2.5
-    max_steer_deg: float = 24.0
+    length: float = _VEHICLE.length
+    width: float = _VEHICLE.width
+    wheelbase: float = _VEHICLE.wheelbase
+    rear_overhang: float = _VEHICLE.rear_overhang
+    max_steer_deg: float = _VEHICLE.max_steer_deg
 
     def __post_init__(self) -> None:
         _check_numbers(self, "vehicle.")
@@ -117,36 +186,45 @@ class VehicleConfig:
     def max_curvature(self) -> float:
         return 1.0 / self.min_turning_radius
 
+    def body(self, margin: float = 0.0) -> BodyRectangle:
+        """The body grown by ``margin`` on every side."""
+        return BodyRectangle(
+            self.rear_overhang + margin,
+            self.length - self.rear_overhang + margin,
+            self.width / 2 + margin,
+        )
+
     def to_core(self) -> _core.VehicleConfig:
         return _copy_fields(self, _core.VehicleConfig(), "vehicle.")
 
 
 @dataclasses.dataclass(frozen=True)
 class KinematicConfig:
-    """Hybrid A* settings of the ``kinematic`` profile (see the C++ ``KinematicConfig``). The
-    settings left None are derived from the vehicle: ``step_length`` (one heading bin at the
-    tightest planning turn), ``bin_size`` (half a step), ``min_segment_length`` (half the
-    wheelbase), ``gear_switch_penalty`` (the wheelbase) and ``analytic_max_length`` (8 planning
-    radii, at least 30 m); :meth:`bevplan.Planner.kinematic_settings` gives the values used."""
+    """Hybrid A* settings of the ``kinematic`` profile (see the C++ ``KinematicConfig``, which
+    defines the defaults). The settings left None are derived from the vehicle: ``step_length``
+    (one heading bin at the tightest planning turn), ``bin_size`` (half a step),
+    ``min_segment_length`` (one step), ``gear_switch_penalty`` (the wheelbase) and
+    ``analytic_max_length`` (8 planning radii, at least 30 m);
+    :meth:`bevplan.Planner.kinematic_settings` gives the values used."""
 
-    heading_bins: int = 72
-    steering_samples: int = 1
-    steer_fraction: float = 0.85
-    step_length: float | None = None
-    bin_size: float | None = None
-    allow_reverse: bool = False
-    reverse_penalty: float = 2.0
-    gear_switch_penalty: float | None = None
-    min_segment_length: float | None = None
-    steer_penalty: float = 0.2
-    steer_change_penalty: float = 0.5
-    safety_weight: float = 1.0
-    footprint_margin: float = 0.1
-    goal_position_tolerance: float = 0.5
-    goal_heading_tolerance_deg: float = 5.0
-    heuristic_weight: float = 2.0
-    analytic_max_length: float | None = None
-    collision_step: float = 0.1
+    heading_bins: int = _KINEMATIC.heading_bins
+    steering_samples: int = _KINEMATIC.steering_samples
+    steer_fraction: float = _KINEMATIC.steer_fraction
+    step_length: float | None = _KINEMATIC.step_length
+    bin_size: float | None = _KINEMATIC.bin_size
+    allow_reverse: bool = _KINEMATIC.allow_reverse
+    reverse_penalty: float = _KINEMATIC.reverse_penalty
+    gear_switch_penalty: float | None = _KINEMATIC.gear_switch_penalty
+    min_segment_length: float | None = _KINEMATIC.min_segment_length
+    steer_penalty: float = _KINEMATIC.steer_penalty
+    steer_change_penalty: float = _KINEMATIC.steer_change_penalty
+    safety_weight: float = _KINEMATIC.safety_weight
+    footprint_margin: float = _KINEMATIC.footprint_margin
+    goal_position_tolerance: float = _KINEMATIC.goal_position_tolerance
+    goal_heading_tolerance_deg: float = _KINEMATIC.goal_heading_tolerance_deg
+    heuristic_weight: float = _KINEMATIC.heuristic_weight
+    analytic_max_length: float | None = _KINEMATIC.analytic_max_length
+    collision_step: float = _KINEMATIC.collision_step
 
     def __post_init__(self) -> None:
         _check_numbers(self, "kinematic.")
@@ -183,26 +261,27 @@ class PlannerConfig:
     kinematic : Hybrid A* settings of the ``kinematic`` profile: :class:`KinematicConfig`.
     """
 
-    profile: str = "paper"
+    profile: Profile = Profile.PAPER
     resolution: float = 0.1
-    alpha: float = 1.0
-    eps: float = 1.0
-    steer_weight: float = 0.5
-    max_steer_diff_deg: float = 45.0
-    goal_tolerance: float = 0.0
-    max_expansions: int = 0
-    max_planning_time: float = 5.0
-    search_threads: int = 2
+    alpha: float = _PLANNER.alpha
+    eps: float = _PLANNER.eps
+    steer_weight: float = _PLANNER.steer_weight
+    max_steer_diff_deg: float = _PLANNER.max_steer_diff_deg
+    goal_tolerance: float = _PLANNER.goal_tolerance
+    max_expansions: int = _PLANNER.max_expansions
+    max_planning_time: float = _PLANNER.max_planning_time
+    search_threads: int = _PLANNER.search_threads
     smoothing: float = 1.0
     sample_spacing: float = 0.1
     vehicle: VehicleConfig = dataclasses.field(default_factory=VehicleConfig)
     kinematic: KinematicConfig = dataclasses.field(default_factory=KinematicConfig)
 
     def __post_init__(self) -> None:
-        if self.profile not in PROFILES:
+        if not isinstance(self.profile, str) or self.profile not in PROFILES:
             raise InvalidConfigError(
-                f"profile must be one of {', '.join(PROFILES)}; got {self.profile!r}"
+                f"profile must be one of {', '.join(PROFILES)}; got {_shown(self.profile)}"
             )
+        object.__setattr__(self, "profile", Profile(self.profile))
         _check_numbers(self)
         if not isinstance(self.vehicle, VehicleConfig):
             raise InvalidConfigError(f"vehicle must be a VehicleConfig, got {self.vehicle!r}")

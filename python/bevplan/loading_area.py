@@ -18,8 +18,9 @@ from numpy.typing import NDArray
 from PIL import Image, ImageDraw
 
 from ._core import InvalidInputError
+from .angles import wrap
 from .arcs import drive_segments
-from .config import KinematicConfig, PlannerConfig, VehicleConfig
+from .config import KinematicConfig, PlannerConfig, Profile, VehicleConfig
 from .goal import Goal
 
 #: Extra clearance (m) the witnesses keep from every obstacle beyond the footprint margin.
@@ -50,7 +51,7 @@ class LoadingArea:
     def config(self, **kinematic: Any) -> PlannerConfig:
         """The planner configuration these areas are made for: the truck, reverse allowed."""
         return PlannerConfig(
-            profile="kinematic",
+            profile=Profile.KINEMATIC,
             resolution=self.resolution,
             vehicle=self.vehicle,
             kinematic=KinematicConfig(allow_reverse=True, **kinematic),
@@ -120,6 +121,105 @@ def loading_area(
     raise RuntimeError(f"could not generate a loading area for seed {seed}")  # pragma: no cover
 
 
+@dataclasses.dataclass
+class _Layout:
+    """Where things go, in a frame with the pocket at x = 0 and the face at y = FACE_Y."""
+
+    pocket: tuple[float, float, float]
+    approach: float
+    dump: tuple[float, float, float]
+    dump_approach: float
+    start: tuple[float, float, float]
+    witness: NDArray[np.float64]
+    dump_witness: NDArray[np.float64]
+    windrow_y: float
+
+
+#: The face's edge in the layout frame (m); the map begins 6 m above it.
+FACE_Y = 12.0
+
+
+def _layout(rng: np.random.Generator, vehicle: VehicleConfig, margin: float) -> _Layout | None:
+    """The two spots and the witness manoeuvres onto them from one start on the lane."""
+    length, rear = vehicle.length, vehicle.rear_overhang
+    turn = vehicle.min_turning_radius / KinematicConfig().steer_fraction * rng.uniform(1.2, 1.5)
+    # The pocket: the truck faces down the map (+y), its rear towards the face at the top.
+    pocket = (0.0, FACE_Y + rng.uniform(1.0, 2.5) + rear + margin, math.pi / 2)
+    approach = rng.uniform(0.8, 1.3) * length
+    side = 1 if rng.random() < 0.5 else -1  # which way the lane runs past the pocket
+    witness, start = _witness(pocket, approach, turn, rng.uniform(20.0, 35.0), side)
+    # The dump spot: across the lane, the truck facing up (-y), its rear towards the windrow.
+    dump_approach = rng.uniform(0.6, 1.0) * length
+    dump = (-side * rng.uniform(1.0, 1.6) * length, start[1] + turn + dump_approach, -math.pi / 2)
+    # Facing the other way, the same turn onto the lane bends the other way.
+    dump_witness, dump_start = _witness(dump, dump_approach, turn, 0.0, -side)
+    # Both manoeuvres start on the lane: the dump one begins where the pocket's does.
+    if abs(dump_start[1] - start[1]) > 1e-6 or abs(float(wrap(dump_start[2] - start[2]))) > 1e-6:
+        raise AssertionError("the two manoeuvres do not meet on the lane")  # pragma: no cover
+    run = (dump_start[0] - start[0]) * math.cos(start[2])
+    if run < 0:
+        return None
+    lead = drive_segments(start, [(0.0, run)], step=0.05)
+    return _Layout(
+        pocket,
+        approach,
+        dump,
+        dump_approach,
+        start,
+        witness,
+        np.vstack([lead, dump_witness[1:]]),
+        dump[1] + rear + margin + rng.uniform(1.0, 2.0),
+    )
+
+
+def _draw(
+    rng: np.random.Generator,
+    layout: _Layout,
+    vehicle: VehicleConfig,
+    margin: float,
+    resolution: float,
+) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """The face, the windrow, the side berms, the shovel and the muck pile, on a map covering
+    everything the manoeuvres reach, 6 m round. Returns the grid and the shift from the layout
+    frame to the grid frame."""
+    everything = np.vstack([layout.witness[:, :2], layout.dump_witness[:, :2]])
+    reach = math.hypot(vehicle.length, vehicle.width)
+    lo = everything.min(axis=0) - reach - 6.0
+    hi = everything.max(axis=0) + reach + 6.0
+    lo[1], hi[1] = FACE_Y - 6.0, max(hi[1], layout.windrow_y + 6.0)
+    shift = -lo
+    cols, rows = (math.ceil(v / resolution) for v in hi - lo)
+    to_px = 1.0 / resolution
+
+    def px(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        return [((x + shift[0]) * to_px, (y + shift[1]) * to_px) for x, y in points]
+
+    image = Image.new("L", (cols, rows), 0)
+    draw = ImageDraw.Draw(image)
+    berm = 1.5 * to_px
+    draw.rectangle([0, 0, cols - 1, (FACE_Y + shift[1]) * to_px], fill=1)  # the face
+    draw.rectangle([0, (layout.windrow_y + shift[1]) * to_px, cols - 1, rows - 1], fill=1)
+    draw.rectangle([0, 0, berm, rows - 1], fill=1)  # side berms
+    draw.rectangle([cols - 1 - berm, 0, cols - 1, rows - 1], fill=1)
+    # The shovel on one side of the pocket, the muck pile on the other, both from the face down,
+    # each a metre or two from the truck's side.
+    half = vehicle.width / 2 + margin
+    depth = rng.uniform(0.9, 1.1) * vehicle.length + rng.uniform(0.3, 0.6) * layout.approach
+    shovel_side = 1 if rng.random() < 0.5 else -1
+    shovel_w = rng.uniform(6.0, 8.0)
+    shovel_x = shovel_side * (half + rng.uniform(1.0, 2.0) + shovel_w / 2)
+    draw.polygon(px(_rectangle((shovel_x, FACE_Y + depth / 2), shovel_w / 2, depth / 2)), fill=1)
+    pile_x = -shovel_side * (half + rng.uniform(1.0, 2.5))
+    pile = [
+        (pile_x, FACE_Y),
+        (pile_x, FACE_Y + depth * rng.uniform(0.6, 1.0)),
+        (pile_x - shovel_side * rng.uniform(6.0, 10.0), FACE_Y + depth * rng.uniform(0.8, 1.3)),
+        (pile_x - shovel_side * 14.0, FACE_Y),
+    ]
+    draw.polygon(px(pile), fill=1)
+    return np.asarray(image, dtype=np.uint8).astype(bool), shift
+
+
 def _try_loading_area(
     rng: np.random.Generator,
     seed: int,
@@ -130,99 +230,36 @@ def _try_loading_area(
 ) -> LoadingArea | None:
     from .planner import Planner
 
-    length, width, rear = vehicle.length, vehicle.width, vehicle.rear_overhang
-    turn = vehicle.min_turning_radius / KinematicConfig().steer_fraction * rng.uniform(1.2, 1.5)
-    # The pocket: the truck faces down the map (+y), its rear towards the face at the top.
-    face_gap, shovel_gap, pile_gap = (
-        rng.uniform(1.0, 2.5),
-        rng.uniform(1.0, 2.0),
-        rng.uniform(1.0, 2.5),
-    )
-    approach = rng.uniform(0.8, 1.3) * length
-    side = 1 if rng.random() < 0.5 else -1  # which way the lane runs past the pocket
-    face_y = 12.0
-    pocket = (0.0, face_y + face_gap + rear + margin, math.pi / 2)
-    witness, start = _witness(pocket, approach, turn, rng.uniform(20.0, 35.0), side)
-    # The dump spot: across the lane, the truck facing up (-y), its rear towards the windrow.
-    lane_y = start[1]
-    dump_x = -side * rng.uniform(1.0, 1.6) * length
-    dump_approach = rng.uniform(0.6, 1.0) * length
-    dump_spot = (dump_x, lane_y + turn + dump_approach, -math.pi / 2)
-    # Facing the other way, the same turn onto the lane bends the other way.
-    dump_witness, dump_start = _witness(dump_spot, dump_approach, turn, 0.0, -side)
-    # Both manoeuvres start on the lane: join the dump one onto the pocket's start.
-    if (
-        abs(dump_start[1] - lane_y) > 1e-6
-        or abs(math.remainder(dump_start[2] - start[2], 2 * math.pi)) > 1e-6
-    ):
-        raise AssertionError("the two manoeuvres do not meet on the lane")  # pragma: no cover
-    run = (dump_start[0] - start[0]) * math.cos(start[2])
-    if run < 0:
+    layout = _layout(rng, vehicle, margin)
+    if layout is None:
         return None
-    lead = drive_segments(start, [(0.0, run)], step=0.05)
-    dump_witness = np.vstack([lead, dump_witness[1:]])
-    windrow_y = dump_spot[1] + rear + margin + rng.uniform(1.0, 2.0)
+    grid, shift = _draw(rng, layout, vehicle, margin, resolution)
 
-    # The map: everything the manoeuvres reach, 6 m round, shifted to positive coordinates.
-    everything = np.vstack([witness[:, :2], dump_witness[:, :2]])
-    reach = math.hypot(length, width)
-    lo = everything.min(axis=0) - reach - 6.0
-    hi = everything.max(axis=0) + reach + 6.0
-    lo[1], hi[1] = face_y - 6.0, max(hi[1], windrow_y + 6.0)
-    shift = -lo
-    cols, rows = (int(math.ceil(v / resolution)) for v in hi - lo)
-    to_px = 1.0 / resolution
+    def moved(pose: tuple[float, float, float]) -> tuple[float, float, float]:
+        return (float(pose[0] + shift[0]), float(pose[1] + shift[1]), float(pose[2]))
 
-    def px(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        return [((x + shift[0]) * to_px, (y + shift[1]) * to_px) for x, y in points]
-
-    image = Image.new("L", (cols, rows), 0)
-    draw = ImageDraw.Draw(image)
-    berm = 1.5
-    draw.rectangle([0, 0, cols - 1, (face_y + shift[1]) * to_px], fill=1)  # the face
-    draw.rectangle([0, (windrow_y + shift[1]) * to_px, cols - 1, rows - 1], fill=1)  # windrow
-    draw.rectangle([0, 0, berm * to_px, rows - 1], fill=1)  # side berms
-    draw.rectangle([cols - 1 - berm * to_px, 0, cols - 1, rows - 1], fill=1)
-    # The shovel on one side of the pocket, the muck pile on the other, both from the face down.
-    half = width / 2 + margin
-    depth = rng.uniform(0.9, 1.1) * length + rng.uniform(0.3, 0.6) * approach
-    shovel_side = 1 if rng.random() < 0.5 else -1
-    shovel_w = rng.uniform(6.0, 8.0)
-    shovel_x = shovel_side * (half + shovel_gap + shovel_w / 2)
-    draw.polygon(px(_rectangle((shovel_x, face_y + depth / 2), shovel_w / 2, depth / 2)), fill=1)
-    pile_x = -shovel_side * (half + pile_gap)
-    pile = [
-        (pile_x, face_y),
-        (pile_x, face_y + depth * rng.uniform(0.6, 1.0)),
-        (pile_x - shovel_side * rng.uniform(6.0, 10.0), face_y + depth * rng.uniform(0.8, 1.3)),
-        (pile_x - shovel_side * 14.0, face_y),
-    ]
-    draw.polygon(px(pile), fill=1)
-    grid = np.asarray(image, dtype=np.uint8).astype(bool)
-    # Keep the obstacles only where they leave the witnesses clear.
-    shifted = [
+    witnesses = [
         np.column_stack([w[:, 0] + shift[0], w[:, 1] + shift[1], w[:, 2]])
-        for w in (witness, dump_witness)
+        for w in (layout.witness, layout.dump_witness)
     ]
-    grid = _scatter_boulders(rng, grid, resolution, shifted, vehicle, margin)
+    grid = _scatter_boulders(rng, grid, resolution, witnesses, vehicle, margin)
     # The certificate: both manoeuvres, as continuous motions, keep the footprint grown by the
     # margin and a further WITNESS_CLEARANCE off every obstacle.
     config = PlannerConfig(
-        profile="kinematic",
+        profile=Profile.KINEMATIC,
         resolution=resolution,
         vehicle=vehicle,
         kinematic=KinematicConfig(footprint_margin=margin + WITNESS_CLEARANCE),
     )
-    if any(Planner(grid, config).trajectory_collides(w).any() for w in shifted):
+    if any(Planner(grid, config).trajectory_collides(w).any() for w in witnesses):
         return None
-    start_pose = (start[0] + shift[0], start[1] + shift[1], start[2])
 
-    def spot(goal: tuple[float, float, float], length_m: float) -> Goal:
+    def spot(goal: tuple[float, float, float], approach: float) -> Goal:
         return Goal(
-            pose=(goal[0] + shift[0], goal[1] + shift[1], goal[2]),
+            pose=moved(goal),
             position_tolerance=0.05,
             heading_tolerance_deg=0.5,
-            approach_length=length_m,
+            approach_length=approach,
             approach_direction=-1,
         )
 
@@ -231,11 +268,11 @@ def _try_loading_area(
         seed=seed,
         grid=grid,
         resolution=resolution,
-        start=start_pose,
-        goal=spot(pocket, approach),
-        dump_goal=spot(dump_spot, dump_approach),
-        witness=shifted[0],
-        dump_witness=shifted[1],
+        start=moved(layout.start),
+        goal=spot(layout.pocket, layout.approach),
+        dump_goal=spot(layout.dump, layout.dump_approach),
+        witness=witnesses[0],
+        dump_witness=witnesses[1],
         vehicle=vehicle,
     )
 
@@ -247,21 +284,8 @@ def _clear_of(
     distance: float,
 ) -> bool:
     """Whether ``centre`` is more than ``distance`` from the body at every witness pose."""
-    for poses in witnesses:
-        c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-        dx, dy = centre[0] - poses[:, 0], centre[1] - poses[:, 1]
-        along, across = c * dx + s * dy, -s * dx + c * dy
-        ex = np.maximum.reduce(
-            [
-                -vehicle.rear_overhang - along,
-                along - (vehicle.length - vehicle.rear_overhang),
-                np.zeros(len(poses)),
-            ]
-        )
-        ey = np.maximum(np.abs(across) - vehicle.width / 2, 0.0)
-        if np.hypot(ex, ey).min() <= distance:
-            return False
-    return True
+    body = vehicle.body()
+    return all(body.distance(poses, centre).min() > distance for poses in witnesses)
 
 
 def _scatter_boulders(

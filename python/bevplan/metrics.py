@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.ndimage import map_coordinates
 
+from .angles import wrap
 from .trajectory import Trajectory
 
 
@@ -59,7 +60,7 @@ def min_clearance(
 ) -> float:
     """Smallest distance (m) to an obstacle along the path: the EDT times the resolution,
     sampled at most resolution/2 apart and bilinearly interpolated between cell centres. The
-    field is read in place (float32, no map-sized copy: that alone took 20 ms at 2000 x 2000)."""
+    field is read in place (float32): a map-sized copy would cost more than the reading."""
     samples = densify(points, resolution / 2.0)
     if len(samples) == 0:
         return math.inf
@@ -80,7 +81,7 @@ def heading_changes(cells: NDArray[np.integer]) -> tuple[float, int]:
         return 0.0, 0
     steps = np.diff(cells, axis=0).astype(np.float64)
     heading = np.arctan2(steps[:, 0], steps[:, 1])
-    change = np.abs(np.angle(np.exp(1j * np.diff(heading))))
+    change = np.abs(wrap(np.diff(heading)))
     change_deg = np.degrees(change)
     return float(change_deg.max()), int(np.count_nonzero(change_deg > 1e-6))
 
@@ -118,7 +119,7 @@ def evaluate(
     raw kinematic ``poses`` and their ``curvatures``, heading changes are those of the poses
     and the count is of steering changes."""
     if poses is not None and curvatures is not None and len(poses) > 1:
-        turns = np.degrees(np.abs(np.angle(np.exp(1j * np.diff(poses[:, 2])))))
+        turns = np.degrees(np.abs(wrap(np.diff(poses[:, 2]))))
         max_change = float(turns.max())
         n_changes = int(np.count_nonzero(np.abs(np.diff(curvatures)) > 1e-9))
     else:

@@ -16,11 +16,11 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._core import InvalidInputError, InvalidMapError, OutOfBoundsError, Status
 from .config import PlannerConfig
-from .drivable import Endpoints, make_drivable
 from .goal import Goal, as_goal, as_pose
 from .metrics import PathMetrics, evaluate
 from .smoothing import smooth_in_free_space
 from .trajectory import Trajectory, arc_length
+from .verified_smoothing import Endpoints, make_drivable
 
 _INT32_MAX = 2**31 - 1
 
@@ -226,7 +226,7 @@ class Planner:
     def plan(self, start: Sequence[float], goal: Sequence[float]) -> Plan:
         """Plan from ``start`` to ``goal``: (row, col) cells for ``astar`` and ``paper``;
         (row, col, yaw) for ``kinematic`` (the cell centre, yaw in radians in the grid frame)."""
-        if self.config.profile != "kinematic":
+        if not self.config.profile.kinematic:
             t0 = time.perf_counter()
             raw = self._interruptible(
                 self._core.plan, as_cell(start, "start"), as_cell(goal, "goal")
@@ -273,7 +273,7 @@ class Planner:
             t1 = time.perf_counter()
             if time.perf_counter() > deadline:
                 finished = _Finished(Status.TIMEOUT, "max_planning_time ran out before smoothing")
-            elif self.config.profile == "kinematic":
+            elif self.config.profile.kinematic:
                 assert start is not None and goal is not None
                 finished = self._drivable(raw, poses, start, goal, deadline)
             else:
@@ -373,7 +373,7 @@ class Planner:
     def _measure(
         self, raw: _core.PlanResult, poses: NDArray[np.float64], trajectory: Trajectory
     ) -> PathMetrics:
-        kinematic = self.config.profile == "kinematic"
+        kinematic = self.config.profile.kinematic
         return evaluate(
             raw.cells,
             raw.points,

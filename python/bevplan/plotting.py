@@ -114,12 +114,7 @@ def draw_field(
 
 def body_outline(pose: Sequence[float], vehicle: VehicleConfig) -> NDArray[np.float64]:
     """Corners (closed, 5 x 2) of the truck's body at a reference-point pose."""
-    x, y, yaw = pose
-    back, front = -vehicle.rear_overhang, vehicle.length - vehicle.rear_overhang
-    half = vehicle.width / 2
-    local = np.array([[back, -half], [front, -half], [front, half], [back, half], [back, -half]])
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.asarray(local @ np.array([[c, s], [-s, c]]) + np.array([x, y]), dtype=np.float64)
+    return vehicle.body().corners(pose)
 
 
 def draw_footprints(

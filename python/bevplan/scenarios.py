@@ -309,8 +309,63 @@ def _try_drivable(
     to_px = 1.0 / resolution
     image, draw = _road_image(size, centre, width, to_px)
 
-    # Rocks: each leaves at least the truck's swept width (wider on bends) plus a metre free.
-    curvature = np.abs(amplitude * k * k * np.sin(k * x + phase))
+    _place_rocks(
+        rng,
+        draw,
+        centre,
+        width,
+        amplitude * k * k * np.abs(np.sin(k * x + phase)),
+        vehicle,
+        margin,
+        extent,
+        to_px,
+    )
+    grid = np.asarray(image, dtype=np.uint8).astype(bool)
+
+    start_x = vehicle.rear_overhang + margin + 4.0
+    goal_x = extent - vehicle.body(margin).front - rng.uniform(4.0, 12.0)
+    yaw = np.arctan2(np.gradient(y), np.gradient(x))
+    along = (x >= start_x) & (x <= goal_x)
+    poses = np.column_stack([x[along], y[along], yaw[along]])
+    planner = Planner(
+        grid,
+        config_type(
+            resolution=resolution,
+            vehicle=vehicle,
+            kinematic=config_type().kinematic.__class__(footprint_margin=margin),
+        ),
+    )
+    if planner.trajectory_collides(poses).any():
+        return None  # the certificate failed: try another draw
+    start_xy, goal_xy = poses[0, :2], poses[-1, :2]
+    return Scenario(
+        name=name,
+        seed=seed,
+        grid=grid,
+        resolution=resolution,
+        start=_cell(start_xy, resolution, size),
+        goal=_cell(goal_xy, resolution, size),
+        centreline=centre,
+        road_width=width,
+        start_yaw=float(poses[0, 2]),
+        goal_yaw=float(poses[-1, 2]),
+    )
+
+
+def _place_rocks(
+    rng: np.random.Generator,
+    draw: ImageDraw.ImageDraw,
+    centre: NDArray[np.float64],
+    width: NDArray[np.float64],
+    curvature: NDArray[np.float64],
+    vehicle: VehicleConfig,
+    margin: float,
+    extent: float,
+    to_px: float,
+) -> None:
+    """Rocks intruding from alternate edges, each leaving at least the truck's swept width
+    (wider on bends) plus a metre free."""
+    x = centre[:, 0]
     front = vehicle.length - vehicle.rear_overhang
     swept = vehicle.width + 2 * margin + front**2 * curvature / 2 + 1.0
     inside = np.flatnonzero((x > 0.25 * extent) & (x < 0.8 * extent))
@@ -327,41 +382,9 @@ def _try_drivable(
         rock_radius = rng.uniform(2.0, 5.0)
         # The rock's offset assumes its outline reaches rock_radius at most (see _star_polygon).
         rock_centre = centre[i] + side * normal * (width[i] / 2 - depth + rock_radius)
-        draw.polygon(
-            [(px * to_px, py * to_px) for px, py in _star_polygon(rng, rock_centre, rock_radius)],
-            fill=1,
-        )
+        outline = _star_polygon(rng, rock_centre, rock_radius)
+        draw.polygon([(px * to_px, py * to_px) for px, py in outline], fill=1)
         side = -side
-    grid = np.asarray(image, dtype=np.uint8).astype(bool)
-
-    start_x = vehicle.rear_overhang + margin + 4.0
-    goal_x = extent - front - margin - rng.uniform(4.0, 12.0)
-    yaw = np.arctan2(np.gradient(y), np.gradient(x))
-    along = (x >= start_x) & (x <= goal_x)
-    poses = np.column_stack([x[along], y[along], yaw[along]])
-    planner = Planner(
-        grid,
-        config_type(
-            resolution=resolution,
-            vehicle=vehicle,
-            kinematic=config_type().kinematic.__class__(footprint_margin=margin),
-        ),
-    )
-    if planner.footprint_collides(poses).any():
-        return None  # the certificate failed: try another draw
-    start_xy, goal_xy = poses[0, :2], poses[-1, :2]
-    return Scenario(
-        name=name,
-        seed=seed,
-        grid=grid,
-        resolution=resolution,
-        start=_cell(start_xy, resolution, size),
-        goal=_cell(goal_xy, resolution, size),
-        centreline=centre,
-        road_width=width,
-        start_yaw=float(poses[0, 2]),
-        goal_yaw=float(poses[-1, 2]),
-    )
 
 
 def pocket(

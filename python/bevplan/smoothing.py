@@ -1,4 +1,6 @@
-"""Cubic B-spline smoothing of a discrete path (the paper's section 2.5), kept in free space."""
+"""Cubic B-spline smoothing (the paper's section 2.5): the fit and its sampling, the schedule of
+smoothing factors tried, and the grid profiles' smoothing kept in free space. The kinematic
+profile's smoothing (verified_smoothing) fits its curves here too."""
 
 from __future__ import annotations
 
@@ -12,9 +14,10 @@ from .trajectory import Trajectory, arc_length, sample_count
 
 #: Each retry divides the smoothing factor by this, before the last try at interpolation (s = 0).
 SHRINK = 4.0
-#: Retries before interpolation.
+#: The grid profiles' retries before interpolation.
 RETRIES = 5
-#: Weight of the first and last point in the fit, relative to 1 for the others.
+#: Weight of the pinned points at either end in the fit, relative to 1 for the others: the
+#: curve's residual there is at most sqrt(s) / END_WEIGHT.
 END_WEIGHT = 1000.0
 #: Longer paths are not fitted (splprep's time grows faster than the number of points): they
 #: are returned resampled, as the path itself.
@@ -45,8 +48,23 @@ def fit_bspline(
     return cast(tuple[Any, ...], tck)
 
 
-def bspline(points: NDArray[np.float64], smoothing: float, spacing: float) -> Trajectory:
-    """B-spline through ``points`` (degree 3, or less for short paths) sampled every ~spacing m."""
+def factors(smoothing: float, retries: int) -> list[float]:
+    """The smoothing factors tried in turn: ``smoothing``, each retry SHRINK times less, then
+    interpolation (0)."""
+    return [*(smoothing / SHRINK**i for i in range(retries + 1) if smoothing > 0), 0.0]
+
+
+def bspline(
+    points: NDArray[np.float64],
+    smoothing: float,
+    spacing: float,
+    pinned: int = 1,
+    end_weight: float = END_WEIGHT,
+    minimum_samples: int = 2,
+) -> Trajectory:
+    """B-spline through ``points`` (degree 3, or less for short paths) sampled every ~spacing m.
+    The first and last ``pinned`` points get ``end_weight``: one pins the ends' positions, two
+    their headings too, while the interior is smoothed."""
     pts = distinct_points(points)
     if len(pts) == 1:
         zero = np.zeros(1)
@@ -54,13 +72,11 @@ def bspline(points: NDArray[np.float64], smoothing: float, spacing: float) -> Tr
             x=pts[:, 0].copy(), y=pts[:, 1].copy(), yaw=zero, curvature=zero.copy(), s=zero.copy()
         )
     degree = min(3, len(pts) - 1)
-    # Heavy weights on the end points pin the curve to the start and goal (residual there is
-    # at most sqrt(s) / END_WEIGHT) while the interior is smoothed.
     weights = np.ones(len(pts))
-    weights[[0, -1]] = END_WEIGHT
+    weights[:pinned] = weights[-pinned:] = end_weight
     tck = fit_bspline([pts[:, 0], pts[:, 1]], weights, smoothing, degree)
     length = float(arc_length(pts[:, 0], pts[:, 1])[-1])
-    u = np.linspace(0.0, 1.0, sample_count(length, spacing))
+    u = np.linspace(0.0, 1.0, sample_count(length, spacing, minimum_samples))
     x, y = (np.asarray(v) for v in splev(u, tck))
     dx, dy = (np.asarray(v) for v in splev(u, tck, der=1))
     if degree >= 2:
@@ -112,10 +128,9 @@ def smooth_in_free_space(
     0.0 (interpolation), or None when even interpolation left free space and the resampled
     discrete path was returned instead.
     """
-    factors = [smoothing / SHRINK**i for i in range(RETRIES + 1)] if smoothing > 0 else []
     if len(distinct_points(points)) > MAX_SPLINE_POINTS:
         return polyline(points, spacing), None
-    for factor in [*factors, 0.0]:
+    for factor in factors(smoothing, RETRIES):
         traj = bspline(points, factor, spacing)
         if samples_free(traj, occupancy, resolution):
             return traj, factor

@@ -1,18 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-foreach(component safety_field grid_astar jump_point_search paper_search planner config curves footprint kinematic_search
-        random_sweep)
+# The library's internals (cpp/src) are tested too: the suites read their headers from there.
+# Plain A* is the reference jump point search is held to; it lives with the tests.
+add_library(bevplan_test_reference STATIC grid_astar.cpp)
+target_include_directories(bevplan_test_reference PUBLIC ${PROJECT_SOURCE_DIR}/cpp/src
+                                                         ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bevplan_test_reference PUBLIC bevplan::bevplan)
+
+foreach(component safety_field grid_astar jump_point_search paper_search planner config curves
+        footprint kinematic_search random_sweep open_list)
   add_executable(test_${component} test_${component}.cpp)
-  target_link_libraries(test_${component} PRIVATE bevplan::bevplan GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_${component} PRIVATE bevplan_test_reference GTest::gtest
+                                                  GTest::gtest_main)
   gtest_discover_tests(test_${component} DISCOVERY_TIMEOUT 30)
 endforeach()
-
-# The open list is private to the library (cpp/src); its test reads the header from there.
-add_executable(test_open_list test_open_list.cpp)
-target_include_directories(test_open_list PRIVATE ${PROJECT_SOURCE_DIR}/cpp/src)
-target_link_libraries(test_open_list PRIVATE bevplan::bevplan GTest::gtest GTest::gtest_main)
-gtest_discover_tests(test_open_list DISCOVERY_TIMEOUT 30)
 
 # The consumer project in examples/cpp, built against the installed package (not under the
 # sanitizers: it links the installed, uninstrumented library).

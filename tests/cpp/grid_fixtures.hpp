@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "bevplan/grid_view.hpp"
-#include "bevplan/moves.hpp"
-#include "bevplan/search.hpp"
+#include "moves.hpp"
+#include "search.hpp"
 
 namespace bevplan::test {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "bevplan/search.hpp"
+#include "grid_astar.hpp"
 #include "grid_fixtures.hpp"
 
 using namespace bevplan;

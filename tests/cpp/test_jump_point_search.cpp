@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "bevplan/search.hpp"
+#include "grid_astar.hpp"
 #include "grid_fixtures.hpp"
 
 using namespace bevplan;

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "bevplan/bevplan.hpp"
-#include "bevplan/kinematic_search.hpp"
+#include "kinematic_search.hpp"
 
 using namespace bevplan;
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "search_common.hpp"
+#include "open_list.hpp"
 
 namespace bevplan {
 namespace {

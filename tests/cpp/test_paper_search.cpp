@@ -6,8 +6,8 @@
 #include <queue>
 #include <random>
 
-#include "bevplan/search.hpp"
 #include "grid_fixtures.hpp"
+#include "search.hpp"
 
 using namespace bevplan;
 using bevplan::test::step_dir;

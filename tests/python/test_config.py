@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from bevplan import InvalidConfigError, PlannerConfig
+from bevplan import InvalidConfigError, KinematicConfig, PlannerConfig, VehicleConfig
 
 
 def test_defaults_are_the_papers() -> None:
@@ -93,3 +93,33 @@ def test_bad_toml_names_file_and_problem(tmp_path: Path, text: str, problem: str
 def test_missing_toml(tmp_path: Path) -> None:
     with pytest.raises(InvalidConfigError, match="cannot read"):
         PlannerConfig.from_toml(tmp_path / "none.toml")
+
+
+@pytest.mark.parametrize(
+    "python_type, core_type",
+    [
+        (PlannerConfig, "PlannerConfig"),
+        (KinematicConfig, "KinematicConfig"),
+        (VehicleConfig, "VehicleConfig"),
+    ],
+)
+def test_every_cpp_field_has_its_python_twin_with_the_same_default(python_type, core_type) -> None:
+    import dataclasses
+
+    from bevplan import _core
+    from bevplan.config import core_fields
+
+    core = getattr(_core, core_type)()
+    python = python_type()
+    names = {f.name for f in dataclasses.fields(python_type)}
+    for name in core_fields(core):
+        assert name in names, f"{core_type}.{name} has no Python twin"
+        if name in ("profile", "vehicle", "kinematic"):
+            continue
+        assert getattr(python, name) == getattr(core, name), name
+    # The Python-only settings are the ones the C++ core does not use.
+    assert names - set(core_fields(core)) <= {"resolution", "smoothing", "sample_spacing"}
+    round_trip = python.to_core()
+    for name in core_fields(core):
+        if name not in ("profile", "vehicle", "kinematic"):
+            assert getattr(round_trip, name) == getattr(core, name), name

@@ -8,7 +8,7 @@ import pytest
 
 import bevplan
 from bevplan import KinematicConfig, PlannerConfig, Status, VehicleConfig, scenarios
-from bevplan.drivable import Endpoints, check, make_drivable, menger_curvature, segments
+from bevplan.verified_smoothing import Endpoints, check, make_drivable, menger_curvature, segments
 from footprint_reference import ReferenceFootprint
 
 N_SCENARIOS = 100

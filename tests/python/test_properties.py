@@ -95,7 +95,7 @@ def test_threads_give_the_serial_results(case) -> None:
     max_examples=max(8, EXAMPLES // 4), deadline=None, suppress_health_check=[HealthCheck.too_slow]
 )
 @given(seed=st.integers(0, 2**32 - 1), rocks=st.integers(0, 12), reverse=st.booleans())
-@example(seed=316, rocks=0, reverse=True)  # splprep stopped short of fp = s (it used to warn)
+@example(seed=316, rocks=0, reverse=True)  # a fit where splprep stops short of fp = s
 def test_kinematic_successes_pass_every_drivability_check(seed, rocks, reverse) -> None:
     from test_kinematic import drivability_problems
 

@@ -7,4 +7,3 @@
 #include "bevplan/plan_result.hpp"
 #include "bevplan/planner.hpp"
 #include "bevplan/safety_field.hpp"
-#include "bevplan/search.hpp"

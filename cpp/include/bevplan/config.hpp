@@ -44,4 +44,21 @@ struct PlannerConfig {
   void validate() const;
 };
 
+/// The values one kinematic search runs with: the configuration with every unset setting
+/// derived from the vehicle and the map's resolution.
+struct KinematicSettings {
+  double radius = 0.0;           ///< tightest turn the search drives: R / steer_fraction (m)
+  double step = 0.0;             ///< primitive arc length (m)
+  double bin_size = 0.0;         ///< side of a state bin (m)
+  double min_segment = 0.0;      ///< metres between changes of gear
+  double gear_penalty = 0.0;     ///< cost of a change of gear
+  double shot_max_length = 0.0;  ///< longest analytic shot (m)
+  bool reverse = false;          ///< reverse allowed
+  int heading_bins = 0;
+  double margin = 0.0;           ///< footprint margin (m)
+  std::string describe() const;  ///< the limits in words, for messages
+};
+
+KinematicSettings derive_settings(const PlannerConfig& config, double resolution);
+
 }  // namespace bevplan

@@ -1,5 +1,6 @@
 #pragma once
 // The truck: a car-like (bicycle-model) vehicle with a rectangular body, and its pose.
+#include <algorithm>
 #include <cmath>
 
 namespace bevplan {
@@ -10,6 +11,23 @@ struct Pose {
   double x = 0.0;
   double y = 0.0;
   double yaw = 0.0;
+};
+
+/// The body as a rectangle in the vehicle frame (x forward from the reference point, y left),
+/// grown by a margin: the one description of the vehicle's shape that the footprint checks, the
+/// heuristics, the plots and the scenarios use.
+struct BodyRectangle {
+  double rear = 0.0;        ///< reference point to the rear edge (m)
+  double front = 0.0;       ///< reference point to the front edge (m)
+  double half_width = 0.0;  ///< centre line to either side (m)
+
+  double half_length() const { return 0.5 * (rear + front); }
+  /// Reference point to the rectangle's centre, along the heading (m).
+  double centre_offset() const { return 0.5 * (front - rear); }
+  /// Largest distance from the reference point to a point of the rectangle.
+  double reach() const { return std::hypot(std::max(front, rear), half_width); }
+  /// Largest disc round the reference point inside the rectangle.
+  double inradius() const { return std::min({half_width, rear, front}); }
 };
 
 /// Body and steering of the vehicle. The defaults approximate a 90-100 t rigid-frame haul
@@ -26,6 +44,10 @@ struct VehicleConfig {
   /// R = wheelbase / tan(max steer): the tightest circle the rear axle can drive.
   double min_turning_radius() const { return wheelbase / std::tan(max_steer_deg * M_PI / 180.0); }
   double max_curvature() const { return 1.0 / min_turning_radius(); }
+  /// The body grown by `margin` on every side.
+  BodyRectangle body(double margin = 0.0) const {
+    return {rear_overhang + margin, length - rear_overhang + margin, width / 2 + margin};
+  }
   /// Throws InvalidConfig naming the first bad value.
   void validate() const;
 };

@@ -102,7 +102,7 @@ class GridMap:
         from .world_plan import to_map_frame
 
         config = (config or PlannerConfig()).replace(resolution=self.resolution)
-        if config.profile == "kinematic":
+        if config.profile.kinematic:
             planner = Planner(self.occupancy, config)
             target = (
                 dataclasses.replace(goal, pose=self.to_grid_pose(goal.pose, "goal"))

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..angles import wrap
 from ..trajectory import Trajectory
 
 if TYPE_CHECKING:
@@ -22,11 +23,11 @@ def to_map_frame(plan: Plan, grid_map: GridMap) -> Plan:
     poses = plan.poses
     if len(poses):
         xy = grid_map.grid_to_world_points(poses[:, :2])
-        poses = np.column_stack([xy, np.angle(np.exp(1j * (grid_map.origin[2] - poses[:, 2])))])
+        poses = np.column_stack([xy, wrap(grid_map.origin[2] - poses[:, 2])])
     trajectory = plan.trajectory
     if trajectory is not None:
         xy = grid_map.grid_to_world_points(trajectory.points)
-        yaw = np.angle(np.exp(1j * (grid_map.origin[2] - trajectory.yaw)))
+        yaw = wrap(grid_map.origin[2] - trajectory.yaw)
         trajectory = Trajectory(
             x=xy[:, 0],
             y=xy[:, 1],

@@ -7,7 +7,7 @@
 
 #include "bevplan/grid_view.hpp"
 #include "bevplan/safety_field.hpp"
-#include "bevplan/search.hpp"
+#include "search.hpp"
 
 namespace bevplan {
 

@@ -1,10 +1,10 @@
-// Plain 8-connected A* on (row, col): the paper's baseline.
+// Plain 8-connected A* on (row, col): the paper's baseline, and the tests' reference.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "bevplan/moves.hpp"
-#include "bevplan/search.hpp"
+#include "grid_astar.hpp"
+#include "moves.hpp"
 #include "search_common.hpp"
 
 namespace bevplan {

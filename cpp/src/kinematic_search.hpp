@@ -13,27 +13,10 @@
 #include "bevplan/curves.hpp"
 #include "bevplan/footprint.hpp"
 #include "bevplan/goal.hpp"
-#include "bevplan/obstacle_heuristic.hpp"
-#include "bevplan/search.hpp"
+#include "obstacle_heuristic.hpp"
+#include "search.hpp"
 
 namespace bevplan {
-
-/// The values one kinematic search runs with: the configuration with every unset setting
-/// derived from the vehicle and the map's resolution.
-struct KinematicSettings {
-  double radius = 0.0;           ///< tightest turn the search drives: R / steer_fraction (m)
-  double step = 0.0;             ///< primitive arc length (m)
-  double bin_size = 0.0;         ///< side of a state bin (m)
-  double min_segment = 0.0;      ///< metres between changes of gear
-  double gear_penalty = 0.0;     ///< cost of a change of gear
-  double shot_max_length = 0.0;  ///< longest analytic shot (m)
-  bool reverse = false;          ///< reverse allowed
-  int heading_bins = 0;
-  double margin = 0.0;           ///< footprint margin (m)
-  std::string describe() const;  ///< the limits in words, for messages
-};
-
-KinematicSettings derive_settings(const PlannerConfig& config, double resolution);
 
 /// A goal with its tolerances resolved from the configuration.
 struct ResolvedGoal {

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "bevplan/config.hpp"
-#include "bevplan/grid_bits.hpp"
 #include "bevplan/grid_view.hpp"
 #include "bevplan/plan_result.hpp"
 #include "bevplan/safety_field.hpp"
+#include "grid_bits.hpp"
 
 namespace bevplan {
 
@@ -96,7 +96,7 @@ class NodeTable {
     Node& n = nodes_[cell];
     // Write before reading (volatile keeps the order): the first access to a page the table
     // has not used yet then faults once, for a writable page, instead of once for the shared
-    // zero page and again to copy it on the first write (1.6 against 2.6 us a page here).
+    // zero page and again to copy it on the first write.
     static_cast<volatile std::uint8_t&>(n.fault_in) = 0;
     if (static_cast<const volatile std::uint16_t&>(n.stamp) != query_) {
       n = Node::fresh();
@@ -200,25 +200,9 @@ struct PaperWorkspace : NodeTable<PaperNode> {
   }
 };
 
-/// A cell of plain A* (grid_astar).
-struct GridNode {
-  float g;                 ///< best cost so far
-  std::uint16_t stamp;     ///< the query that last touched the cell
-  std::uint8_t came_from;  ///< move into the cell; flags in the high bits
-  std::uint8_t fault_in;   ///< see NodeTable::touch
-  static GridNode fresh() { return {std::numeric_limits<float>::infinity(), 0, 8, 0}; }
-};
-using GridWorkspace = NodeTable<GridNode>;
-
-/// 8-connected A* without corner cutting; step cost = step length in metres. Expands every cell
-/// it settles: the plain reference for jump_point_search.
-SearchOutcome grid_astar(const GridView& grid, Cell start, Cell goal, double goal_tolerance,
-                         const SearchLimits& limits, GridWorkspace& ws);
-
-/// The `astar` profile's search: the same problem and optimal length as grid_astar, solved by
-/// jump point search (expansions count the jump points expanded). The path may be a different
-/// one of equal length.
-/// `bits` must be GridBits(grid).
+/// The `astar` profile's search: the same problem and optimal length as plain 8-connected A*
+/// (the tests' grid_astar), solved by jump point search (expansions count the jump points
+/// expanded). The path may be a different one of equal length. `bits` must be GridBits(grid).
 SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell start, Cell goal,
                                 double goal_tolerance, const SearchLimits& limits,
                                 JumpPointWorkspace& ws);

@@ -12,10 +12,10 @@ from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import splev
 
-from .smoothing import fit_bspline
-from .trajectory import Trajectory, arc_length, sample_count
+from .angles import wrap
+from .smoothing import bspline, factors
+from .trajectory import Trajectory, arc_length
 
 #: Largest gap between checked samples (m), as the footprint definition requires.
 CHECK_SPACING = 0.1
@@ -23,8 +23,9 @@ CHECK_SPACING = 0.1
 SAMPLE_SPACING = 0.08
 #: Relative slack on the curvature limit (numerical noise of the samples).
 CURVATURE_SLACK = 1e-4
-SHRINK = 4.0
+#: Smoothing factors tried before interpolation (see smoothing.factors).
 RETRIES = 4
+#: Weight of the two pinned points at either end of a stretch (smoothing.bspline).
 END_WEIGHT = 1.0e4
 
 Collides = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
@@ -44,10 +45,6 @@ class Endpoints:
 
 #: Slack (m) on the straightness and length of the approach: numerical noise of the samples.
 APPROACH_SLACK = 1e-6
-
-
-def wrap(angle: NDArray[np.float64] | float) -> NDArray[np.float64]:
-    return np.angle(np.exp(1j * np.asarray(angle)))
 
 
 def menger_curvature(x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -145,21 +142,21 @@ def check(
 def _smooth_segment(
     x: NDArray[np.float64], y: NDArray[np.float64], direction: int, smoothing: float
 ) -> Trajectory | None:
-    """One forward or reverse stretch as a pinned cubic B-spline; None when too short."""
+    """One forward or reverse stretch as a cubic B-spline whose two end points on either side
+    are pinned (end positions and headings kept); None when too short."""
     keep = np.concatenate([[True], np.hypot(np.diff(x), np.diff(y)) > 1e-9])
     x, y = x[keep], y[keep]
     if len(x) < 6:
         return None
-    # The first two and last two points are pinned: end positions and end headings are kept.
-    weights = np.ones(len(x))
-    weights[[0, 1, -2, -1]] = END_WEIGHT
-    tck = fit_bspline([x, y], weights, smoothing, 3)
-    length = float(arc_length(x, y)[-1])
-    u = np.linspace(0.0, 1.0, sample_count(length, SAMPLE_SPACING, minimum=4))
-    px, py = (np.asarray(v) for v in splev(u, tck))
-    dx, dy = (np.asarray(v) for v in splev(u, tck, der=1))
-    ddx, ddy = (np.asarray(v) for v in splev(u, tck, der=2))
-    geometric = Trajectory.from_samples(px, py, dx, dy, ddx, ddy)
+    geometric = bspline(
+        np.column_stack([x, y]),
+        smoothing,
+        SAMPLE_SPACING,
+        pinned=2,
+        end_weight=END_WEIGHT,
+        minimum_samples=4,
+    )
+    px = geometric.x
     if direction > 0:
         return dataclasses.replace(geometric, direction=np.ones(len(px), dtype=np.int8))
     # Reversing: the body faces against the direction of travel, and the steering curvature
@@ -241,8 +238,7 @@ def make_drivable(
     """The smoothest verified trajectory: the configured factor, smaller ones, interpolation,
     then the raw kinematic path (feasible by construction, and verified too)."""
     attempts: list[str] = []
-    factors = [smoothing / SHRINK**i for i in range(RETRIES + 1)] if smoothing > 0 else []
-    for factor in [*factors, 0.0]:
+    for factor in factors(smoothing, RETRIES):
         if time.perf_counter() > deadline:
             return DrivableResult(None, None, "none", attempts, timed_out=True)
         candidate = smooth(raw, factor, goal.approach_length)
