@@ -53,6 +53,7 @@ add_library(bevplan
   cpp/src/obstacle_heuristic.cpp
   cpp/src/kinematic_search.cpp
   cpp/src/goal.cpp
+  cpp/src/speed_profile.cpp
 )
 add_library(bevplan::bevplan ALIAS bevplan)
 target_compile_features(bevplan PUBLIC cxx_std_17)

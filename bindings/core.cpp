@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "bevplan/bevplan.hpp"
 
@@ -152,6 +154,13 @@ void bind_configs(py::module_& m) {
       .def_readwrite("wheelbase", &bevplan::VehicleConfig::wheelbase)
       .def_readwrite("rear_overhang", &bevplan::VehicleConfig::rear_overhang)
       .def_readwrite("max_steer_deg", &bevplan::VehicleConfig::max_steer_deg)
+      .def_readwrite("max_speed", &bevplan::VehicleConfig::max_speed)
+      .def_readwrite("max_reverse_speed", &bevplan::VehicleConfig::max_reverse_speed)
+      .def_readwrite("max_acceleration", &bevplan::VehicleConfig::max_acceleration)
+      .def_readwrite("max_deceleration", &bevplan::VehicleConfig::max_deceleration)
+      .def_readwrite("max_lateral_acceleration", &bevplan::VehicleConfig::max_lateral_acceleration)
+      .def_readwrite("max_steering_rate_deg", &bevplan::VehicleConfig::max_steering_rate_deg)
+      .def_readwrite("gear_change_time", &bevplan::VehicleConfig::gear_change_time)
       .def("min_turning_radius", &bevplan::VehicleConfig::min_turning_radius)
       .def("validate", &bevplan::VehicleConfig::validate);
 
@@ -175,11 +184,58 @@ void bind_configs(py::module_& m) {
       .def_readwrite("heuristic_weight", &bevplan::KinematicConfig::heuristic_weight)
       .def_readwrite("analytic_max_length", &bevplan::KinematicConfig::analytic_max_length)
       .def_readwrite("collision_step", &bevplan::KinematicConfig::collision_step)
+      .def_readwrite("stop_penalty", &bevplan::KinematicConfig::stop_penalty)
       .def_readwrite("bin_size", &bevplan::KinematicConfig::bin_size)
       .def("validate", &bevplan::KinematicConfig::validate);
 }
 
+/// time_parameterize over numpy arrays: N x 3 poses and N directions in; the timed samples
+/// (poses, directions, t, v, steering, the input index of each) and the totals out.
+py::tuple time_parameterize(
+    const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
+    const py::array_t<int, py::array::c_style | py::array::forcecast>& directions,
+    const bevplan::VehicleConfig& vehicle, double stop_to_steer_above) {
+  if (poses.ndim() != 2 || poses.shape(1) != 3 || directions.ndim() != 1 ||
+      directions.shape(0) != poses.shape(0))
+    throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidConfig,
+                                "time_parameterize needs N x 3 poses and N directions");
+  vehicle.validate();
+  std::vector<bevplan::PathSample> path(static_cast<std::size_t>(poses.shape(0)));
+  auto p = poses.unchecked<2>();
+  auto d = directions.unchecked<1>();
+  for (py::ssize_t i = 0; i < poses.shape(0); ++i)
+    path[static_cast<std::size_t>(i)] = {{p(i, 0), p(i, 1), p(i, 2)}, d(i) < 0 ? -1 : 1, 0.0};
+  bevplan::SpeedProfile profile;
+  {
+    py::gil_scoped_release release;
+    profile = bevplan::time_parameterize(path, vehicle, {stop_to_steer_above});
+  }
+  const auto n = static_cast<py::ssize_t>(profile.samples.size());
+  py::array_t<double> out_poses({n, py::ssize_t{3}});
+  py::array_t<int> out_dir(n), source(n);
+  py::array_t<double> t(n), v(n), steering(n);
+  auto op = out_poses.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const bevplan::TimedSample& s = profile.samples[static_cast<std::size_t>(i)];
+    op(i, 0) = s.pose.x;
+    op(i, 1) = s.pose.y;
+    op(i, 2) = s.pose.yaw;
+    out_dir.mutable_at(i) = s.direction;
+    t.mutable_at(i) = s.t;
+    v.mutable_at(i) = s.v;
+    steering.mutable_at(i) = s.steering;
+    source.mutable_at(i) = static_cast<int>(s.source);
+  }
+  return py::make_tuple(out_poses, out_dir, t, v, steering, source, profile.execution_time,
+                        profile.stops);
+}
+
 void bind_goal_and_results(py::module_& m) {
+  m.def("time_parameterize", &time_parameterize, py::arg("poses"), py::arg("directions"),
+        py::arg("vehicle"),
+        py::arg("stop_to_steer_above") = std::numeric_limits<double>::infinity(),
+        "The trajectory in time under the vehicle's limits: (poses, directions, t, v, steering, "
+        "source index, execution time, stops).");
   py::class_<bevplan::Goal>(m, "Goal",
                             "A goal pose with tolerances and an optional straight approach.")
       .def(py::init<>())
@@ -242,6 +298,9 @@ void bind_goal_and_results(py::module_& m) {
       .def_readonly("directions", &bevplan::PlanResult::directions)
       .def_readonly("curvatures", &bevplan::PlanResult::curvatures)
       .def_readonly("analytic", &bevplan::PlanResult::analytic)
+      .def_property_readonly("execution_time",
+                             [](const bevplan::PlanResult& r) { return r.profile.execution_time; })
+      .def_property_readonly("stops", [](const bevplan::PlanResult& r) { return r.profile.stops; })
       .def_property_readonly("field_time",
                              [](const bevplan::PlanResult& r) { return r.timings.field_s; })
       .def_property_readonly("search_time",

@@ -58,8 +58,8 @@ void PlannerConfig::validate() const {
 }
 
 void VehicleConfig::validate() const {
-  require(std::isfinite(length) && length > 0.0, "vehicle.length", length, "finite and > 0 m");
-  require(std::isfinite(width) && width > 0.0, "vehicle.width", width, "finite and > 0 m");
+  require(length > 0.0 && length <= 1e3, "vehicle.length", length, "in (0, 1000] m");
+  require(width > 0.0 && width <= 1e3, "vehicle.width", width, "in (0, 1000] m");
   require(std::isfinite(wheelbase) && wheelbase > 0.0 && wheelbase <= length, "vehicle.wheelbase",
           wheelbase, "finite, > 0 and at most the length");
   require(
@@ -67,6 +67,15 @@ void VehicleConfig::validate() const {
       "vehicle.rear_overhang", rear_overhang, ">= 0 with rear_overhang + wheelbase <= length");
   require(std::isfinite(max_steer_deg) && max_steer_deg > 0.0 && max_steer_deg < 80.0,
           "vehicle.max_steer_deg", max_steer_deg, "in (0, 80) degrees");
+  for (const auto& [name, value] : {std::pair{"vehicle.max_speed", max_speed},
+                                    {"vehicle.max_reverse_speed", max_reverse_speed},
+                                    {"vehicle.max_acceleration", max_acceleration},
+                                    {"vehicle.max_deceleration", max_deceleration},
+                                    {"vehicle.max_lateral_acceleration", max_lateral_acceleration},
+                                    {"vehicle.max_steering_rate_deg", max_steering_rate_deg}})
+    require(value >= 1e-3 && value <= 1e3, name, value, "in [0.001, 1000]");
+  require(gear_change_time >= 0.0 && gear_change_time <= 1e3, "vehicle.gear_change_time",
+          gear_change_time, "in [0, 1000] s");
 }
 
 void KinematicConfig::validate() const {
@@ -83,7 +92,8 @@ void KinematicConfig::validate() const {
         {"kinematic.safety_weight", safety_weight},
         {"kinematic.footprint_margin", footprint_margin},
         {"kinematic.goal_position_tolerance", goal_position_tolerance},
-        {"kinematic.goal_heading_tolerance_deg", goal_heading_tolerance_deg}})
+        {"kinematic.goal_heading_tolerance_deg", goal_heading_tolerance_deg},
+        {"kinematic.stop_penalty", stop_penalty}})
     require(value >= 0.0 && value <= kMaxWeight, name, value, "in [0, 1e6]");
   for (const auto& [name, value] : {std::pair{"kinematic.gear_switch_penalty", gear_switch_penalty},
                                     {"kinematic.min_segment_length", min_segment_length}})

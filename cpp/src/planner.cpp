@@ -63,7 +63,8 @@ PlanResult grid_result(SearchOutcome&& outcome, double resolution) {
   return result;
 }
 
-PlanResult kinematic_result(KinematicOutcome&& outcome, double resolution) {
+PlanResult kinematic_result(KinematicOutcome&& outcome, double resolution,
+                            const VehicleConfig& vehicle) {
   PlanResult result;
   result.status = outcome.status;
   result.message = std::move(outcome.message);
@@ -89,6 +90,7 @@ PlanResult kinematic_result(KinematicOutcome&& outcome, double resolution) {
   result.cells.resize(static_cast<Eigen::Index>(cells.size()), 2);
   for (std::size_t i = 0; i < cells.size(); ++i)
     result.cells.row(static_cast<Eigen::Index>(i)) << cells[i].row, cells[i].col;
+  if (result.ok()) result.profile = time_parameterize(outcome.samples, vehicle);
   return result;
 }
 
@@ -247,7 +249,7 @@ PlanResult Planner::plan_pose(const Pose& start, const Goal& goal) const {
     outcome =
         kinematic_search(s.grid, s.checker(), s.heuristics, s.config, start, resolved, limits);
   }
-  PlanResult result = kinematic_result(std::move(outcome), s.grid.resolution());
+  PlanResult result = kinematic_result(std::move(outcome), s.grid.resolution(), s.config.vehicle);
   result.timings = {s.field_time_s, seconds_since(t0)};
   return cancelled_or(std::move(result), limits);
 }

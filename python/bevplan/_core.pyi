@@ -33,6 +33,13 @@ class VehicleConfig:
     wheelbase: float
     rear_overhang: float
     max_steer_deg: float
+    max_speed: float
+    max_reverse_speed: float
+    max_acceleration: float
+    max_deceleration: float
+    max_lateral_acceleration: float
+    max_steering_rate_deg: float
+    gear_change_time: float
     def __init__(self) -> None: ...
     def min_turning_radius(self) -> float: ...
     def validate(self) -> None: ...
@@ -56,6 +63,7 @@ class KinematicConfig:
     heuristic_weight: float
     analytic_max_length: float | None
     collision_step: float
+    stop_penalty: float
     def __init__(self) -> None: ...
     def validate(self) -> None: ...
 
@@ -117,6 +125,10 @@ class PlanResult:
     @property
     def analytic(self) -> bool: ...
     @property
+    def execution_time(self) -> float: ...
+    @property
+    def stops(self) -> int: ...
+    @property
     def field_time(self) -> float: ...
     @property
     def search_time(self) -> float: ...
@@ -143,3 +155,18 @@ class Planner:
     def field_time(self) -> float: ...
 
 def derive_settings(config: PlannerConfig, resolution: float) -> KinematicSettings: ...
+def time_parameterize(
+    poses: NDArray[np.float64],
+    directions: NDArray[np.int32],
+    vehicle: VehicleConfig,
+    stop_to_steer_above: float = ...,
+) -> tuple[
+    NDArray[np.float64],
+    NDArray[np.int32],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.int32],
+    float,
+    int,
+]: ...

@@ -82,8 +82,11 @@ def _pocket_demo(out: Path) -> int:
         f"{area.resolution} m; reverse into the pocket ({area.goal.approach_length:.1f} m "
         f"straight) and to the dump edge ({area.dump_goal.approach_length:.1f} m straight)\n"
     )
-    print("| spot | status | trajectory | length (m) | cusps | end error (m) | time (ms) |")
-    print("|---|---|---|---|---|---|---|")
+    print(
+        "| spot | status | trajectory | length (m) | cusps | stops | driven in (s) "
+        "| end error (m) | planned in (ms) |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|")
     for (name, plan), goal in zip(plans.items(), (area.goal, area.dump_goal)):
         traj = plan.trajectory
         error = (
@@ -94,6 +97,7 @@ def _pocket_demo(out: Path) -> int:
         print(
             f"| {name} | {plan.status.name} | {plan.trajectory_source} | "
             f"{traj.length if traj else math.nan:.2f} | {traj.cusps if traj else '-'} | "
+            f"{traj.stops if traj else '-'} | {plan.execution_time:.1f} | "
             f"{error:.4f} | {1e3 * plan.timings['total']:.1f} |"
         )
     figure = manoeuvre_figure(
@@ -190,14 +194,15 @@ def _plan(args: argparse.Namespace) -> int:
     if args.plot:
         from .plotting import map_figure
 
-        map_figure(grid_map, plan, args.plot)
+        map_figure(grid_map, plan, args.plot, config.vehicle)
     if not args.json:
         m = plan.metrics
         assert m is not None
         print(
             f"{plan.status.name}: {len(plan.trajectory or [])} samples, length {m.length:.2f} m, "
             f"min clearance {m.min_clearance:.2f} m, cost {plan.cost:.3f}, "
-            f"{1e3 * plan.timings['total']:.1f} ms"
+            f"driven in {m.execution_time:.1f} s with {m.stops} stops, "
+            f"planned in {1e3 * plan.timings['total']:.1f} ms"
         )
     return EXIT_OK
 

@@ -165,7 +165,11 @@ class VehicleConfig:
     """The truck: body and steering. Defaults approximate a 90-100 t rigid-frame haul truck
     (the class of the Caterpillar 777 and Komatsu HD785); use your truck's specification sheet.
 
-    The reference point is the rear axle centre; R = wheelbase / tan(max_steer_deg).
+    The reference point is the rear axle centre; R = wheelbase / tan(max_steer_deg). How it
+    may drive: ``max_speed`` and ``max_reverse_speed`` (m/s), ``max_acceleration`` and
+    ``max_deceleration`` (m/s²), ``max_lateral_acceleration`` (v²|κ|, m/s²),
+    ``max_steering_rate_deg`` (deg/s of the front-wheel angle) and ``gear_change_time`` (s
+    standing to change gear); the defaults are a loaded truck's in a loading area.
     """
 
     length: float = _VEHICLE.length
@@ -173,6 +177,13 @@ class VehicleConfig:
     wheelbase: float = _VEHICLE.wheelbase
     rear_overhang: float = _VEHICLE.rear_overhang
     max_steer_deg: float = _VEHICLE.max_steer_deg
+    max_speed: float = _VEHICLE.max_speed
+    max_reverse_speed: float = _VEHICLE.max_reverse_speed
+    max_acceleration: float = _VEHICLE.max_acceleration
+    max_deceleration: float = _VEHICLE.max_deceleration
+    max_lateral_acceleration: float = _VEHICLE.max_lateral_acceleration
+    max_steering_rate_deg: float = _VEHICLE.max_steering_rate_deg
+    gear_change_time: float = _VEHICLE.gear_change_time
 
     def __post_init__(self) -> None:
         _check_numbers(self, "vehicle.")
@@ -225,6 +236,7 @@ class KinematicConfig:
     heuristic_weight: float = _KINEMATIC.heuristic_weight
     analytic_max_length: float | None = _KINEMATIC.analytic_max_length
     collision_step: float = _KINEMATIC.collision_step
+    stop_penalty: float = _KINEMATIC.stop_penalty
 
     def __post_init__(self) -> None:
         _check_numbers(self, "kinematic.")

@@ -8,9 +8,13 @@ import math
 from pathlib import Path
 from typing import Any
 
-from .planner import Plan
+import numpy as np
+from numpy.typing import NDArray
 
-COLUMNS = ("x", "y", "yaw", "curvature", "s", "direction")
+from .planner import Plan
+from .trajectory import Trajectory
+
+COLUMNS = ("x", "y", "yaw", "curvature", "s", "direction", "t", "v", "steering")
 
 
 def _clean(value: Any) -> Any:
@@ -39,13 +43,14 @@ def summary(plan: Plan) -> dict[str, Any]:
 def to_json(plan: Plan, include_trajectory: bool = True) -> dict[str, Any]:
     data = summary(plan)
     if include_trajectory and plan.trajectory is not None:
-        data["trajectory"] = {c: getattr(plan.trajectory, c).tolist() for c in COLUMNS}
+        data["trajectory"] = {c: column(plan.trajectory, c).tolist() for c in COLUMNS}
     return data
 
 
 def write_trajectory(plan: Plan, path: str | Path) -> Path:
     """``.json``: the summary with the trajectory columns; ``.csv``: one row per sample
-    (x, y, yaw, curvature, s, direction) after ``# key: value`` lines with the metrics."""
+    (x, y, yaw, curvature, s, direction, t, v, steering) after ``# key: value`` lines with the
+    metrics."""
     path = Path(path)
     if plan.trajectory is None:
         raise ValueError("the plan has no trajectory to write")
@@ -58,6 +63,20 @@ def write_trajectory(plan: Plan, path: str | Path) -> Path:
             handle.write(f"# {key}: {value}\n")
         writer = csv.writer(handle)
         writer.writerow(COLUMNS)
-        for row in plan.trajectory.as_array():
-            writer.writerow([f"{v:.6f}" for v in row[:5]] + [str(int(row[5]))])
+        columns = [column(plan.trajectory, c) for c in COLUMNS]
+        for row in zip(*columns):
+            writer.writerow(
+                [
+                    str(int(v)) if name == "direction" else f"{v:.6f}"
+                    for name, v in zip(COLUMNS, row)
+                ]
+            )
     return path
+
+
+def column(trajectory: Trajectory, name: str) -> NDArray[np.float64]:
+    """One column of the trajectory (nan where it is not timed)."""
+    value = getattr(trajectory, name)
+    return (
+        np.full(len(trajectory), np.nan) if value is None else np.asarray(value, dtype=np.float64)
+    )

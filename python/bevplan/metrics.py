@@ -31,6 +31,9 @@ class PathMetrics:
     curvature_limit: float
     max_curvature_rate: float
     cusps: int
+    execution_time: float = math.nan  # s, under the vehicle's limits
+    stops: int = 0  # stops inside the trajectory
+    execution_cost: float = math.nan  # execution_time + stop_penalty x stops (s)
 
     def to_dict(self) -> dict[str, float | int]:
         return dataclasses.asdict(self)
@@ -113,6 +116,7 @@ def evaluate(
     curvature_limit: float,
     poses: NDArray[np.float64] | None = None,
     curvatures: NDArray[np.float64] | None = None,
+    stop_penalty: float = 10.0,
 ) -> PathMetrics:
     """All measures of a plan; the footprint ones are of the configured vehicle driven along
     the trajectory (for the grid profiles they show whether a truck could follow it). With the
@@ -140,4 +144,7 @@ def evaluate(
         curvature_limit=curvature_limit,
         max_curvature_rate=max_curvature_rate(trajectory),
         cusps=trajectory.cusps,
+        execution_time=trajectory.execution_time,
+        stops=trajectory.stops,
+        execution_cost=trajectory.execution_time + stop_penalty * trajectory.stops,
     )

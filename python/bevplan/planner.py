@@ -19,6 +19,7 @@ from .config import PlannerConfig
 from .goal import Goal, as_goal, as_pose
 from .metrics import PathMetrics, evaluate
 from .smoothing import smooth_in_free_space
+from .timing import timed
 from .trajectory import Trajectory, arc_length
 from .verified_smoothing import Endpoints, make_drivable
 
@@ -36,6 +37,8 @@ class Plan:
     ``expansions`` the states expanded (for ``astar``, the jump points).
     ``trajectory_source`` says what the trajectory is: "smoothed", "raw" (the kinematic path
     itself, after every smoothing failed verification; ``smoothing_attempts`` says why) or "none".
+    ``raw_path`` is the kinematic path as the search found it (its arcs and straights, with
+    directions and curvatures; untimed), None for the grid profiles and without a path.
     On a non-success ``message`` says why and trajectory and metrics are None.
     """
 
@@ -53,10 +56,16 @@ class Plan:
     poses: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros((0, 3)))
     trajectory_source: str = "none"
     smoothing_attempts: tuple[str, ...] = ()
+    raw_path: Trajectory | None = None
 
     @property
     def ok(self) -> bool:
         return self.status is Status.SUCCESS
+
+    @property
+    def execution_time(self) -> float:
+        """Seconds the vehicle takes to drive the trajectory under its limits (nan without one)."""
+        return self.trajectory.execution_time if self.trajectory is not None else math.nan
 
 
 def as_grid(grid: ArrayLike) -> NDArray[np.uint8]:
@@ -268,14 +277,19 @@ class Planner:
         deadline = t0 + self.config.max_planning_time
         timings = {"field": raw.field_time, "search": raw.search_time, "smoothing": 0.0}
         poses = np.asarray(raw.poses, dtype=np.float64).reshape(-1, 3)
+        raw_path = (
+            _raw_path(raw, poses)
+            if self.config.profile.kinematic and raw.status is Status.SUCCESS
+            else None
+        )
         finished = _Finished(raw.status, raw.message)
         if raw.status is Status.SUCCESS:
             t1 = time.perf_counter()
             if time.perf_counter() > deadline:
                 finished = _Finished(Status.TIMEOUT, "max_planning_time ran out before smoothing")
             elif self.config.profile.kinematic:
-                assert start is not None and goal is not None
-                finished = self._drivable(raw, poses, start, goal, deadline)
+                assert start is not None and goal is not None and raw_path is not None
+                finished = self._drivable(raw_path, start, goal, deadline)
             else:
                 finished = self._smoothed(raw)
             timings["smoothing"] = time.perf_counter() - t1
@@ -283,7 +297,9 @@ class Planner:
         if finished.status is Status.SUCCESS and time.perf_counter() > deadline:
             finished = _Finished(Status.TIMEOUT, "max_planning_time ran out while smoothing")
         if finished.status is Status.SUCCESS and finished.trajectory is not None:
-            metrics = self._measure(raw, poses, finished.trajectory)
+            trajectory = timed(finished.trajectory, self.config.vehicle)
+            finished = dataclasses.replace(finished, trajectory=trajectory)
+            metrics = self._measure(raw, poses, trajectory)
         timings["total"] = time.perf_counter() - t0 + raw.field_time
         ok = finished.status is Status.SUCCESS
         return Plan(
@@ -301,26 +317,18 @@ class Planner:
             poses=poses,
             trajectory_source=finished.source if ok else "none",
             smoothing_attempts=finished.attempts,
+            raw_path=raw_path,
         )
 
     def _drivable(
         self,
-        raw: _core.PlanResult,
-        poses: NDArray[np.float64],
+        raw_path: Trajectory,
         start: tuple[float, float, float],
         goal: Goal,
         deadline: float,
     ) -> _Finished:
         """The kinematic path smoothed as far as verification allows (else the raw path)."""
         config = self.config
-        raw_traj = Trajectory(
-            x=poses[:, 0].copy(),
-            y=poses[:, 1].copy(),
-            yaw=poses[:, 2].copy(),
-            curvature=np.asarray(raw.curvatures, dtype=np.float64),
-            s=arc_length(poses[:, 0], poses[:, 1]),
-            direction=np.asarray(raw.directions, dtype=np.int8),
-        )
         k = config.kinematic
         tolerance = (
             k.goal_position_tolerance
@@ -333,7 +341,7 @@ class Planner:
             else goal.heading_tolerance_deg
         )
         result = make_drivable(
-            raw_traj,
+            raw_path,
             config.smoothing,
             self.trajectory_collides,
             config.vehicle.max_curvature,
@@ -385,7 +393,19 @@ class Planner:
             self.config.vehicle.max_curvature,
             poses=poses if kinematic else None,
             curvatures=np.asarray(raw.curvatures) if kinematic else None,
+            stop_penalty=self.config.kinematic.stop_penalty,
         )
+
+
+def _raw_path(raw: _core.PlanResult, poses: NDArray[np.float64]) -> Trajectory:
+    return Trajectory(
+        x=poses[:, 0].copy(),
+        y=poses[:, 1].copy(),
+        yaw=poses[:, 2].copy(),
+        curvature=np.asarray(raw.curvatures, dtype=np.float64),
+        s=arc_length(poses[:, 0], poses[:, 1]),
+        direction=np.asarray(raw.directions, dtype=np.int8),
+    )
 
 
 @dataclasses.dataclass(frozen=True)

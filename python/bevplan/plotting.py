@@ -76,7 +76,8 @@ def _extent(shape: tuple[int, ...], resolution: float) -> tuple[float, float, fl
 def _save(fig: Figure, path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
+    if fig.get_layout_engine() is None:
+        fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -218,9 +219,52 @@ def field_figure(panel: Panel, resolution: float, path: str | Path) -> Path:
     return _save(fig, path)
 
 
-def map_figure(grid_map: GridMap, plan: Plan, path: str | Path) -> Path:
-    """A loaded map in its own frame (origin pose applied) with the planned trajectory."""
-    fig, ax = plt.subplots(figsize=(8, 8))
+def map_and_profile_axes(width: float) -> tuple[Figure, Axes, tuple[Axes, Axes, Axes]]:
+    """A figure with the map on the left and speed, curvature and steering over time stacked
+    on the right."""
+    fig = plt.figure(figsize=(width + 6, 8), layout="constrained")
+    grid = fig.add_gridspec(3, 2, width_ratios=(width, 6))
+    speed = fig.add_subplot(grid[0, 1])
+    curvature = fig.add_subplot(grid[1, 1], sharex=speed)
+    steering = fig.add_subplot(grid[2, 1], sharex=speed)
+    return fig, fig.add_subplot(grid[:, 0]), (speed, curvature, steering)
+
+
+def draw_profile(
+    axes: tuple[Axes, Axes, Axes], label: str, plan: Plan, vehicle: VehicleConfig
+) -> None:
+    """Speed (signed: negative in reverse), curvature and steering angle over time, with the
+    vehicle's limits dashed."""
+    traj = plan.trajectory
+    if traj is None or traj.t is None or traj.v is None or traj.steering is None:
+        return
+    speed, curvature, steering = axes
+    lines = speed.plot(
+        traj.t, traj.v * traj.direction, lw=1.5, label=f"{label}: {traj.t[-1]:.0f} s"
+    )
+    colour = lines[0].get_color()
+    curvature.plot(traj.t, traj.curvature, lw=1.2, color=colour)
+    steering.plot(traj.t, np.degrees(traj.steering), lw=1.2, color=colour)
+    for ax, limit in (
+        (speed, (vehicle.max_speed, -vehicle.max_reverse_speed)),
+        (curvature, (vehicle.max_curvature, -vehicle.max_curvature)),
+        (steering, (vehicle.max_steer_deg, -vehicle.max_steer_deg)),
+    ):
+        for value in limit:
+            ax.axhline(value, color="grey", lw=0.8, ls="--")
+    speed.set_ylabel("speed (m/s)")
+    curvature.set_ylabel("curvature (1/m)")
+    steering.set_ylabel("steering (deg)")
+    steering.set_xlabel("time (s)")
+    speed.legend(loc="upper right", fontsize=8)
+    speed.set_title("Speed profile (the vehicle's limits dashed)")
+
+
+def map_figure(grid_map: GridMap, plan: Plan, path: str | Path, vehicle: VehicleConfig) -> Path:
+    """A loaded map in its own frame (origin pose applied) with the planned trajectory, and its
+    speed, curvature and steering over time beside it."""
+    fig, ax, profile_axes = map_and_profile_axes(8)
+    draw_profile(profile_axes, plan.profile, plan, vehicle)
     rows, cols = grid_map.shape
     r = grid_map.resolution
     shade = np.where(grid_map.occupancy, 0.0, 1.0)
@@ -296,8 +340,11 @@ def manoeuvre_figure(
     title: str,
 ) -> Path:
     """Spotting manoeuvres: each plan with the truck's outline every 3 m (forward blue, reverse
-    orange), its cusps marked, and the goal's outline in bold."""
-    fig, ax = plt.subplots(figsize=(9, 8))
+    orange), its cusps marked, and the goal's outline in bold; beside the map, each plan's
+    speed, curvature and steering over time."""
+    fig, ax, profile_axes = map_and_profile_axes(9)
+    for name, plan in plans.items():
+        draw_profile(profile_axes, name, plan, vehicle)
     ax.imshow(~grid, cmap="gray", extent=_extent(grid.shape, resolution), interpolation="nearest")
     for name, plan in plans.items():
         traj = plan.trajectory

@@ -19,7 +19,9 @@ class Trajectory:
 
     ``yaw`` is the vehicle heading (rad; the tangent, turned by pi while reversing),
     ``curvature`` the signed steering curvature (1/m), ``s`` the distance travelled (m) from the
-    first sample and ``direction`` +1 forward / -1 reverse.
+    first sample and ``direction`` +1 forward / -1 reverse. A timed trajectory (every plan's)
+    also has ``t`` (s from the start), ``v`` (m/s along the direction of travel) and
+    ``steering`` (the front-wheel angle, rad); a stop is a repeated pose with ``t`` increasing.
     """
 
     x: FloatArray
@@ -28,10 +30,26 @@ class Trajectory:
     curvature: FloatArray
     s: FloatArray
     direction: NDArray[np.int8] = dataclasses.field(default=None)  # type: ignore[arg-type]  # set below
+    t: FloatArray | None = None
+    v: FloatArray | None = None
+    steering: FloatArray | None = None
 
     def __post_init__(self) -> None:
         if self.direction is None:
             object.__setattr__(self, "direction", np.ones(len(self.x), dtype=np.int8))
+
+    @property
+    def execution_time(self) -> float:
+        """Seconds from the first sample to the last (nan when not timed)."""
+        return float(self.t[-1]) if self.t is not None and len(self.t) else math.nan
+
+    @property
+    def stops(self) -> int:
+        """Stops inside the trajectory: consecutive samples at one pose, standing (not the ends)."""
+        if self.t is None or len(self) < 2:
+            return 0
+        still = (np.diff(self.x) == 0) & (np.diff(self.y) == 0) & (np.diff(self.t) > 0)
+        return int(np.count_nonzero(still))
 
     def __len__(self) -> int:
         return int(self.x.shape[0])

@@ -61,7 +61,10 @@ def test_csv_json_and_plot(tmp_path: Path, capsys) -> None:
     text = (tmp_path / "t.csv").read_text().splitlines()
     assert any(line.startswith("# min_clearance:") for line in text)
     rows = list(csv.reader(line for line in text if not line.startswith("#")))
-    assert rows[0] == ["x", "y", "yaw", "curvature", "s", "direction"] and len(rows) > 50
+    header = ["x", "y", "yaw", "curvature", "s", "direction", "t", "v", "steering"]
+    assert rows[0] == header and len(rows) > 50
+    t = [float(row[6]) for row in rows[1:]]
+    assert t[0] == 0.0 and all(b >= a for a, b in zip(t, t[1:])) and t[-1] > 0
     assert (tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"
     assert main(["plan", *common, "--profile", "astar", "--out", str(tmp_path / "t.json")]) == 0
     data = json.loads((tmp_path / "t.json").read_text())

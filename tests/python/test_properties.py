@@ -98,6 +98,7 @@ def test_threads_give_the_serial_results(case) -> None:
 @example(seed=316, rocks=0, reverse=True)  # a fit where splprep stops short of fp = s
 def test_kinematic_successes_pass_every_drivability_check(seed, rocks, reverse) -> None:
     from test_kinematic import drivability_problems
+    from timing_reference import timing_problems
 
     rng = np.random.default_rng(seed)
     grid = np.zeros((300, 300), dtype=bool)  # 60 m x 60 m at 0.2 m
@@ -120,5 +121,6 @@ def test_kinematic_successes_pass_every_drivability_check(seed, rocks, reverse) 
     plan = planner.plan_pose(start, goal)
     if plan.ok:
         assert drivability_problems(planner, plan, start, goal) == []
+        assert timing_problems(plan.trajectory, config.vehicle) == []
     else:
         assert plan.status in (Status.NO_PATH, Status.TIMEOUT) and plan.message

@@ -12,6 +12,7 @@ from bevplan import Goal, KinematicConfig, PlannerConfig
 from bevplan.maps import MapFormatError, load_tpcap
 from conftest import DATA
 from footprint_reference import ReferenceFootprint
+from timing_reference import timing_problems
 
 CASES = sorted((DATA / "tpcap").glob("Case*.csv"), key=lambda p: int(p.stem[4:]))
 
@@ -145,5 +146,6 @@ def test_nine_of_ten_cases_verified_with_defaults_from_the_vehicle() -> None:
         assert not reference.trajectory_collides(grid_poses), path.name
         assert math.hypot(traj.x[-1] - case.goal[0], traj.y[-1] - case.goal[1]) <= 0.5 + 1e-9
         assert math.hypot(traj.x[0] - case.start[0], traj.y[0] - case.start[1]) <= 1e-6
+        assert timing_problems(traj, case.vehicle) == [], path.name
         solved.append(path.name)
     assert len(solved) >= 9, solved

@@ -7,3 +7,4 @@
 #include "bevplan/plan_result.hpp"
 #include "bevplan/planner.hpp"
 #include "bevplan/safety_field.hpp"
+#include "bevplan/speed_profile.hpp"

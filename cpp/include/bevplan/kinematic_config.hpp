@@ -31,6 +31,8 @@ struct KinematicConfig {
   std::optional<double> analytic_max_length;  ///< longest Dubins / Reeds-Shepp shot tried (m);
                                               ///< unset: 8 turning radii, at least 30 m
   double collision_step = 0.1;  ///< largest gap (m) between samples of the returned path
+  double stop_penalty = 10.0;   ///< seconds a stop inside a manoeuvre counts for in its
+                                ///< execution cost (execution time + stop_penalty x stops)
 
   /// Throws InvalidConfig naming the first bad value.
   void validate() const;

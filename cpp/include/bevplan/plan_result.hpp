@@ -1,8 +1,10 @@
 #pragma once
 // What a planning query returns.
 #include <Eigen/Core>
+
 #include <cstdint>
 #include <string>
+#include "bevplan/speed_profile.hpp"
 
 namespace bevplan {
 
@@ -31,9 +33,12 @@ struct PlanResult {
   CellMatrix cells;     ///< N x 2 (row, col), start first
   PointMatrix points;   ///< N x 2 (x, y) in metres: x = col * r, y = row * r
   PoseMatrix poses;     ///< kinematic: M x 3 (x, y, yaw) samples of the raw path, <= 0.1 m apart
-  Eigen::VectorXi directions;   ///< kinematic: +1 forward / -1 reverse per pose
-  Eigen::VectorXd curvatures;   ///< kinematic: curvature (1/m) of the motion arriving at each pose
-  bool analytic = false;        ///< kinematic: the path ends with a Dubins / Reeds-Shepp shot
+  Eigen::VectorXi directions;  ///< kinematic: +1 forward / -1 reverse per pose
+  Eigen::VectorXd curvatures;  ///< kinematic: curvature (1/m) of the motion arriving at each pose
+  bool analytic = false;       ///< kinematic: the path ends with a Dubins / Reeds-Shepp shot
+  /// kinematic: the raw path in time under the vehicle's limits (stops repeat a pose), and
+  /// what it takes: profile.execution_time, profile.stops.
+  SpeedProfile profile;
   double cost = 0.0;            ///< total path cost (metres of length plus penalties)
   std::int64_t expansions = 0;  ///< states expanded (astar: the jump points expanded)
   Timings timings;

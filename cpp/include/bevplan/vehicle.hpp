@@ -40,6 +40,14 @@ struct VehicleConfig {
   double wheelbase = 4.6;       ///< front to rear axle (m)
   double rear_overhang = 2.5;   ///< rear axle (the reference point) to the rear bumper (m)
   double max_steer_deg = 24.0;  ///< largest front-wheel steering angle
+  // How the loaded truck may drive a trajectory (the limits of a mining spotting benchmark).
+  double max_speed = 4.0;                 ///< forward (m/s)
+  double max_reverse_speed = 2.0;         ///< reverse (m/s)
+  double max_acceleration = 0.5;          ///< m/s²
+  double max_deceleration = 0.7;          ///< braking, m/s²
+  double max_lateral_acceleration = 1.0;  ///< v² |κ| at most this (m/s²)
+  double max_steering_rate_deg = 5.0;     ///< of the front-wheel angle, deg/s, moving or standing
+  double gear_change_time = 2.0;  ///< standing still to change between forward and reverse (s)
 
   /// R = wheelbase / tan(max steer): the tightest circle the rear axle can drive.
   double min_turning_radius() const { return wheelbase / std::tan(max_steer_deg * M_PI / 180.0); }

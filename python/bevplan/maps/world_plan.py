@@ -17,8 +17,8 @@ if TYPE_CHECKING:
 
 def to_map_frame(plan: Plan, grid_map: GridMap) -> Plan:
     """The same plan with points and trajectory in ``grid_map``'s frame. The grid frame's y axis
-    points down the image, so headings mirror (yaw -> origin_yaw - yaw) and curvature changes
-    sign."""
+    points down the image, so headings mirror (yaw -> origin_yaw - yaw) and curvature and
+    steering change sign; times and speeds stay as they are."""
     points = grid_map.grid_to_world_points(plan.points)
     poses = plan.poses
     if len(poses):
@@ -35,5 +35,8 @@ def to_map_frame(plan: Plan, grid_map: GridMap) -> Plan:
             curvature=-trajectory.curvature,
             s=trajectory.s,
             direction=trajectory.direction,
+            t=trajectory.t,
+            v=trajectory.v,
+            steering=None if trajectory.steering is None else -trajectory.steering,
         )
     return dataclasses.replace(plan, points=points, poses=poses, trajectory=trajectory)

@@ -1,0 +1,51 @@
+#pragma once
+// When the truck is where along a path: the time parameterisation of a trajectory under the
+// vehicle's speed, acceleration, lateral-acceleration and steering-rate limits.
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "bevplan/curves.hpp"
+#include "bevplan/vehicle.hpp"
+
+namespace bevplan {
+
+/// A sample of a timed trajectory.
+struct TimedSample {
+  Pose pose;
+  int direction = 1;       ///< +1 forward, -1 reverse: the gear engaged here
+  double t = 0.0;          ///< seconds from the start
+  double v = 0.0;          ///< speed along the direction of travel (m/s), >= 0
+  double steering = 0.0;   ///< front-wheel angle (rad), atan(wheelbase * curvature)
+  std::size_t source = 0;  ///< the path sample it is (a stop repeats it; a midpoint added to a
+                           ///< one-interval stretch is that interval's end)
+};
+
+/// A trajectory in time. Between consecutive samples the acceleration is constant, so each
+/// interval's length is (v_i + v_i+1) / 2 * dt; a stop is a repeated pose with t increasing at
+/// v = 0. The curvature of a sample is read from the headings on either side of it.
+struct SpeedProfile {
+  std::vector<TimedSample> samples;
+  double execution_time = 0.0;  ///< t of the last sample (s)
+  int stops = 0;                ///< stops inside the trajectory (gear changes, steering in
+                                ///< place), not its ends
+};
+
+struct SpeedProfileOptions {
+  /// Stand still to turn the wheels at every sample where the wheel angle of the interval after
+  /// it differs from that of the interval before by more than this many radians. The default never
+  /// stops for steering: the truck slows down enough for the steering rate instead (a curvature
+  /// jump then costs a crawl, not a stop).
+  double stop_to_steer_above = std::numeric_limits<double>::infinity();
+};
+
+/// Times `path` (samples of one motion, at most a few decimetres apart) for `vehicle`: it
+/// starts and ends at rest; each sample's speed is the highest the limits allow, found by a
+/// forward (acceleration) and a backward (braking) pass. A change of direction happens at rest,
+/// standing gear_change_time (longer if the wheels need more to turn); where the steering must
+/// change quickly the truck slows down enough for the steering rate (or, as options say, stops
+/// to steer in place).
+SpeedProfile time_parameterize(const std::vector<PathSample>& path, const VehicleConfig& vehicle,
+                               const SpeedProfileOptions& options = {});
+
+}  // namespace bevplan
