@@ -21,14 +21,19 @@ from pathlib import Path
 import numpy as np
 
 import bevplan
-from bevplan import Goal, KinematicConfig, PlannerConfig, scenarios
+from bevplan import Goal, KinematicConfig, PlannerConfig, Trajectory, scenarios
 from bevplan.maps import load_tpcap
+from bevplan.timing import timed
+from bevplan.trajectory import arc_length
 
 DATA = Path(
     os.environ.get("BEVPLAN_SHARED_DATA", Path(__file__).resolve().parents[2] / "shared" / "data")
 )
 #: Every query's budget, for both planners: a replanning cycle's worth.
 BUDGET = 1.0
+#: A jump in the wheel angle above this is driven by stopping to steer in place: how a
+#: path whose curvature jumps is driven when nothing plans for the steering rate.
+JUMP = math.radians(1.0)
 
 
 @dataclasses.dataclass
@@ -38,6 +43,10 @@ class Outcome:
     seconds: list[float] = dataclasses.field(default_factory=list)
     length: float = math.nan
     cusps: int | None = None
+    execution_time: float = math.nan  # s, driven under the vehicle's limits
+    stops: int | None = None
+    cost: float = math.nan  # J = execution_time + stop_penalty x stops
+    cost_stopping: float = math.nan  # J of the search's path, stopping at every curvature jump
     note: str = ""
 
     @property
@@ -69,6 +78,19 @@ def cusps_of(poses: np.ndarray) -> int:
     return int(np.count_nonzero(np.diff(sign) != 0))
 
 
+def execution(out: Outcome, driven: Trajectory, stop_penalty: float) -> None:
+    out.execution_time, out.stops = driven.execution_time, driven.stops
+    out.cost = driven.execution_time + stop_penalty * driven.stops
+
+
+def directions_of(poses: np.ndarray) -> np.ndarray:
+    """+1 where a pose is reached moving along its heading, -1 against it."""
+    step = np.diff(poses[:, :2], axis=0)
+    along = step[:, 0] * np.cos(poses[1:, 2]) + step[:, 1] * np.sin(poses[1:, 2])
+    sign = np.where(along < 0, -1, 1).astype(np.int8)
+    return np.concatenate([sign[:1], sign])
+
+
 def run_bevplan(q: Query, repeats: int, reuse: bool) -> Outcome:
     """One-shot (a planner per query, as ``GridMap.plan`` does) or a reused planner."""
     out = Outcome()
@@ -83,6 +105,11 @@ def run_bevplan(q: Query, repeats: int, reuse: bool) -> Outcome:
         traj = p.trajectory
         out.verified = not checker.trajectory_collides(traj.poses).any()
         out.length, out.cusps = traj.length, traj.cusps
+        stop_penalty = q.config.kinematic.stop_penalty
+        execution(out, traj, stop_penalty)
+        if p.raw_path is not None:
+            stopping = timed(p.raw_path, q.config.vehicle, stop_to_steer_above=JUMP)
+            out.cost_stopping = stopping.execution_time + stop_penalty * stopping.stops
     else:
         out.note = p.status.name
     return out
@@ -119,7 +146,7 @@ def run_ompl(q: Query, repeats: int) -> Outcome:
         for state, (x, y, yaw) in ((start, q.start), (goal, q.goal.pose)):
             state.setX(x)
             state.setY(y)
-            state.setYaw(yaw)
+            state.setYaw((yaw + math.pi) % (2 * math.pi) - math.pi)  # SO(2) bounds: [-pi, pi)
         setup.setStartAndGoalStates(start, goal)
         setup.setPlanner(og.RRTConnect(info))
         solved = setup.solve(BUDGET)
@@ -134,6 +161,15 @@ def run_ompl(q: Query, repeats: int) -> Outcome:
         out.verified = not checker.trajectory_collides(poses).any()
         out.length = float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum())
         out.cusps = cusps_of(poses)
+        path = Trajectory(
+            x=poses[:, 0],
+            y=poses[:, 1],
+            yaw=poses[:, 2],
+            curvature=np.zeros(len(poses)),
+            s=arc_length(poses[:, 0], poses[:, 1]),
+            direction=directions_of(poses),
+        )
+        execution(out, timed(path, v), q.config.kinematic.stop_penalty)
     else:
         out.note = "no exact solution"
     return out
@@ -199,6 +235,40 @@ def summary_rows(name: str, results: list[Outcome]) -> str:
     )
 
 
+def median_of(values: list[float]) -> float:
+    values = [x for x in values if not math.isnan(x)]
+    return statistics.median(values) if values else math.nan
+
+
+def driving_rows(queries: list[Query], ours: list[Outcome], ompl: list[Outcome]) -> list[str]:
+    """What driving each trajectory takes under the vehicle's limits, and its cost J."""
+    lines = [
+        "| query | bevplan: driven (s) | stops | cusps | J (s) | J, stopping at every "
+        "curvature jump (s) | OMPL: driven (s) | stops | J (s) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+
+    def num(x: float) -> str:
+        return "-" if math.isnan(x) else f"{x:.1f}"
+
+    for i, q in enumerate(queries):
+        b, o = ours[i], ompl[i] if ompl else Outcome()
+        lines.append(
+            f"| {q.name} | {num(b.execution_time)} | {b.stops if b.stops is not None else '-'} | "
+            f"{b.cusps if b.cusps is not None else '-'} | {num(b.cost)} | "
+            f"{num(b.cost_stopping)} | {num(o.execution_time)} | "
+            f"{o.stops if o.stops is not None else '-'} | {num(o.cost)} |"
+        )
+    lines.append(
+        f"| median | {num(median_of([b.execution_time for b in ours]))} | | | "
+        f"{num(median_of([b.cost for b in ours]))} | "
+        f"{num(median_of([b.cost_stopping for b in ours]))} | "
+        f"{num(median_of([o.execution_time for o in ompl]))} | | "
+        f"{num(median_of([o.cost for o in ompl]))} |"
+    )
+    return lines
+
+
 def cell(o: Outcome) -> str:
     """One planner's columns of a query row: time (spread), verified, length, cusps."""
     cusps = o.cusps if o.cusps is not None else "-"
@@ -238,6 +308,7 @@ def section(title: str, queries: list[Query], repeats: int, with_ompl: bool) -> 
             f"| {q.name} | {cell(b)} | "
             + (f"{cell(o)} | {ratio:.2f} |" if ompl else "- | - | - | - | - |")
         )
+    lines += ["", *driving_rows(queries, one_shot, ompl)]
     return "\n".join(lines) + "\n"
 
 
@@ -266,6 +337,15 @@ def main() -> int:
         "rule as its (pointwise) validity checker and the vehicle's full-lock radius; it "
         "cannot express a straight approach, so on the loading areas it plans to the goal "
         "pose alone.",
+        "",
+        "Driving: each trajectory timed under the vehicle's limits (bevplan's own speed "
+        "profile, `bevplan.timing.timed`): speed caps, acceleration, braking, lateral "
+        "acceleration, the steering rate (moving or standing) and a stand of gear_change_time "
+        "at every cusp; J = driven time + stop_penalty x stops (gear changes included). "
+        '"Stopping at every curvature jump" drives the search\'s own arcs and straights with a '
+        f"stand to steer wherever the wheel angle jumps by more than {math.degrees(JUMP):.0f} "
+        "degree, as a controller that cannot crawl through a jump would; bevplan's trajectory is "
+        "the smoothed one, driven slowing down for the steering rate instead of stopping.",
         "",
     ]
     text.append(

@@ -508,6 +508,7 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
     }
   }
   out.status = Status::NoPath;
+  out.exhausted = true;
   out.message =
       "no drivable path found: the searches from the start and back from the goal "
       "expanded every reachable bin under these limits: " +

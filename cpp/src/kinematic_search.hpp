@@ -31,7 +31,8 @@ struct KinematicOutcome {
   std::vector<PathSample> samples;  ///< the raw path, at most collision_step apart
   double cost = 0.0;
   std::int64_t expansions = 0;
-  bool analytic = false;  ///< the path reaches its target by a Dubins / Reeds-Shepp shot
+  bool analytic = false;   ///< the path reaches its target by a Dubins / Reeds-Shepp shot
+  bool exhausted = false;  ///< NoPath after both trees expanded every bin they reached
 };
 
 /// The obstacle-aware heuristics of the two searches: cost-to-go to the goal and to the start.

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -102,8 +103,9 @@ struct Planner::State {
   std::vector<std::uint8_t> cells;  // the snapshot, rows contiguous
   GridView grid;                    // views cells
   PlannerConfig config;
-  SafetyField field;
-  GridBits bits;  // astar only: the free cells as bit lines for jump point search
+  std::once_flag field_once;
+  SafetyField field_;  // through field(): astar builds it only when asked
+  GridBits bits;       // astar only: the free cells as bit lines for jump point search
   double field_time_s = 0.0;
   std::atomic<std::uint64_t> cancel_epoch{0};
   std::mutex workspace_mutex;
@@ -118,10 +120,15 @@ struct Planner::State {
         grid(cells, view.rows(), view.cols(), view.resolution()),
         config(cfg) {}
 
+  const SafetyField& field() {
+    std::call_once(field_once, [this] { field_ = SafetyField(grid, config.alpha, config.eps); });
+    return field_;
+  }
+
   const FootprintChecker& checker() {
     // Its per-row obstacle tables cost 8 bytes a cell: the grid profiles build it only if asked.
     std::call_once(footprint_once, [this] {
-      footprint = std::make_unique<FootprintChecker>(grid, field, config.vehicle,
+      footprint = std::make_unique<FootprintChecker>(grid, field(), config.vehicle,
                                                      config.kinematic.footprint_margin);
     });
     return *footprint;
@@ -159,6 +166,33 @@ struct Planner::State {
     return Cell{static_cast<int>(row), static_cast<int>(col)};
   }
 
+  /// A search that expanded every bin it reached may still have missed a path: a bin keeps
+  /// only its cheapest pose, which in a narrow passage can be one that cannot go on. Unless
+  /// the primitive length was set, one more pass with primitives (and so bins and the
+  /// shortest run between gear changes) half as long searches what the first pruned, within
+  /// what is left of the same budget.
+  KinematicOutcome finer_pass(KinematicOutcome first, const Pose& start, const ResolvedGoal& goal,
+                              SearchLimits limits) {
+    if (config.kinematic.step_length) return first;
+    const double step = derive_settings(config, grid.resolution()).step;
+    PlannerConfig finer = config;
+    finer.kinematic.step_length = std::max(0.5 * step, 1.5 * M_SQRT2 * grid.resolution());
+    if (*finer.kinematic.step_length >= step) return first;
+    if (limits.max_expansions > 0) {
+      if (first.expansions >= limits.max_expansions) return first;
+      limits.max_expansions -= first.expansions;
+    }
+    KinematicOutcome second =
+        kinematic_search(grid, checker(), heuristics, finer, start, goal, limits);
+    second.expansions += first.expansions;
+    if (second.exhausted) {
+      char metres[32];
+      std::snprintf(metres, sizeof metres, "%.2f", step);
+      second.message += std::string(" (so did a first pass with primitives of ") + metres + " m)";
+    }
+    return second;
+  }
+
   void check_pose(const Pose& pose, const char* name) {
     check_endpoint(cell_of(pose, name), name);
     if (checker().collides(pose))
@@ -173,10 +207,11 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
   State& s = *state_;
   s.config.validate();
   const auto t0 = Clock::now();
-  // Built for every profile: the paper search pays it, and clearance metrics read it.
-  s.field = SafetyField(s.grid, s.config.alpha, s.config.eps);
-  // The map set-up of the other profiles counts in the field time too.
-  if (s.config.profile == Profile::AStar) s.bits = GridBits(s.grid);
+  // Jump point search reads only the bit lines; the others search with the field.
+  if (s.config.profile == Profile::AStar)
+    s.bits = GridBits(s.grid);
+  else
+    s.field();
   if (s.config.profile == Profile::Kinematic) {
     s.checker();
     // Coarse blocks of about half a metre: fine enough for a truck-sized body.
@@ -184,7 +219,7 @@ Planner::Planner(const GridView& grid, const PlannerConfig& config)
     // Every point of the body, the rear axle centre included, lies at least this far inside it.
     const double inradius = s.config.vehicle.body().inradius();
     s.heuristics.to_goal = ObstacleHeuristic(
-        s.grid, s.field, block, s.config.alpha, s.config.eps, s.config.kinematic.safety_weight,
+        s.grid, s.field(), block, s.config.alpha, s.config.eps, s.config.kinematic.safety_weight,
         inradius + s.config.kinematic.footprint_margin, inradius);
     s.heuristics.to_start = s.heuristics.to_goal;
   }
@@ -195,7 +230,7 @@ Planner::~Planner() = default;
 
 const GridView& Planner::grid() const noexcept { return state_->grid; }
 const PlannerConfig& Planner::config() const noexcept { return state_->config; }
-const SafetyField& Planner::field() const noexcept { return state_->field; }
+const SafetyField& Planner::field() const { return state_->field(); }
 double Planner::field_time_s() const noexcept { return state_->field_time_s; }
 const FootprintChecker& Planner::footprint() const { return state_->checker(); }
 void Planner::cancel() const noexcept { state_->cancel_epoch.fetch_add(1); }
@@ -215,10 +250,11 @@ PlanResult Planner::plan(Cell start, Cell goal) const {
   SearchOutcome outcome;
   {
     const std::lock_guard<std::mutex> lock(s.workspace_mutex);
-    outcome = s.config.profile == Profile::AStar
-                  ? jump_point_search(s.grid, s.bits, start, goal, s.config.goal_tolerance, limits,
-                                      s.jump_workspace)
-                  : paper_search(s.grid, s.field, s.config, start, goal, limits, s.paper_workspace);
+    outcome =
+        s.config.profile == Profile::AStar
+            ? jump_point_search(s.grid, s.bits, start, goal, s.config.goal_tolerance, limits,
+                                s.jump_workspace)
+            : paper_search(s.grid, s.field(), s.config, start, goal, limits, s.paper_workspace);
   }
   PlanResult result = grid_result(std::move(outcome), s.grid.resolution());
   result.timings = {s.field_time_s, seconds_since(t0)};
@@ -248,6 +284,7 @@ PlanResult Planner::plan_pose(const Pose& start, const Goal& goal) const {
     const std::lock_guard<std::mutex> lock(s.workspace_mutex);
     outcome =
         kinematic_search(s.grid, s.checker(), s.heuristics, s.config, start, resolved, limits);
+    if (outcome.exhausted) outcome = s.finer_pass(std::move(outcome), start, resolved, limits);
   }
   PlanResult result = kinematic_result(std::move(outcome), s.grid.resolution(), s.config.vehicle);
   result.timings = {s.field_time_s, seconds_since(t0)};

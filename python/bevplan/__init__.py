@@ -20,7 +20,8 @@ from ._core import (
 from .config import BodyRectangle, KinematicConfig, PlannerConfig, Profile, VehicleConfig
 from .goal import Goal
 from .metrics import PathMetrics
-from .planner import Plan, Planner, plan
+from .plan import Plan
+from .planner import Planner, plan
 from .trajectory import Trajectory
 
 __all__ = [

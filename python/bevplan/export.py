@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .planner import Plan
+from .plan import Plan
 from .trajectory import Trajectory
 
 COLUMNS = ("x", "y", "yaw", "curvature", "s", "direction", "t", "v", "steering")

@@ -18,54 +18,13 @@ from ._core import InvalidInputError, InvalidMapError, OutOfBoundsError, Status
 from .config import PlannerConfig
 from .goal import Goal, as_goal, as_pose
 from .metrics import PathMetrics, evaluate
+from .plan import Derived, Finished, Plan
 from .smoothing import smooth_in_free_space
 from .timing import timed
 from .trajectory import Trajectory, arc_length
 from .verified_smoothing import Endpoints, make_drivable
 
 _INT32_MAX = 2**31 - 1
-
-
-@dataclasses.dataclass(frozen=True)
-class Plan:
-    """Result of one query.
-
-    ``cells`` (N x 2 int, row/col) and ``points`` (N x 2 m) are the discrete search path (for
-    ``kinematic``: the cells and points of the raw path's samples); ``poses`` the raw kinematic
-    path (M x 3, x/y/yaw, empty for the grid profiles); ``trajectory`` the samples handed to the
-    vehicle; ``timings`` in seconds with keys ``field``, ``search``, ``smoothing`` and ``total``;
-    ``expansions`` the states expanded (for ``astar``, the jump points).
-    ``trajectory_source`` says what the trajectory is: "smoothed", "raw" (the kinematic path
-    itself, after every smoothing failed verification; ``smoothing_attempts`` says why) or "none".
-    ``raw_path`` is the kinematic path as the search found it (its arcs and straights, with
-    directions and curvatures; untimed), None for the grid profiles and without a path.
-    On a non-success ``message`` says why and trajectory and metrics are None.
-    """
-
-    status: Status
-    message: str
-    profile: str
-    cells: NDArray[np.int32]
-    points: NDArray[np.float64]
-    cost: float
-    expansions: int
-    timings: dict[str, float]
-    trajectory: Trajectory | None
-    smoothing_factor: float | None
-    metrics: PathMetrics | None
-    poses: NDArray[np.float64] = dataclasses.field(default_factory=lambda: np.zeros((0, 3)))
-    trajectory_source: str = "none"
-    smoothing_attempts: tuple[str, ...] = ()
-    raw_path: Trajectory | None = None
-
-    @property
-    def ok(self) -> bool:
-        return self.status is Status.SUCCESS
-
-    @property
-    def execution_time(self) -> float:
-        """Seconds the vehicle takes to drive the trajectory under its limits (nan without one)."""
-        return self.trajectory.execution_time if self.trajectory is not None else math.nan
 
 
 def as_grid(grid: ArrayLike) -> NDArray[np.uint8]:
@@ -272,36 +231,28 @@ class Planner:
         start: tuple[float, float, float] | None = None,
         goal: Goal | None = None,
     ) -> Plan:
-        """The raw result smoothed (for ``kinematic``: verified too) and measured, all within
-        the query's budget: a stage that starts after it ran out ends the query as TIMEOUT."""
-        deadline = t0 + self.config.max_planning_time
+        """The search's result as a Plan. The kinematic trajectory is smoothed, verified and
+        timed here, within the query's budget (a stage that starts after it ran out ends the
+        query as TIMEOUT); the grid profiles' smoothing and every profile's metrics are made
+        when first read."""
         timings = {"field": raw.field_time, "search": raw.search_time, "smoothing": 0.0}
         poses = np.asarray(raw.poses, dtype=np.float64).reshape(-1, 3)
-        raw_path = (
-            _raw_path(raw, poses)
-            if self.config.profile.kinematic and raw.status is Status.SUCCESS
-            else None
-        )
-        finished = _Finished(raw.status, raw.message)
-        if raw.status is Status.SUCCESS:
-            t1 = time.perf_counter()
-            if time.perf_counter() > deadline:
-                finished = _Finished(Status.TIMEOUT, "max_planning_time ran out before smoothing")
-            elif self.config.profile.kinematic:
-                assert start is not None and goal is not None and raw_path is not None
-                finished = self._drivable(raw_path, start, goal, deadline)
-            else:
-                finished = self._smoothed(raw)
-            timings["smoothing"] = time.perf_counter() - t1
-        metrics: PathMetrics | None = None
-        if finished.status is Status.SUCCESS and time.perf_counter() > deadline:
-            finished = _Finished(Status.TIMEOUT, "max_planning_time ran out while smoothing")
-        if finished.status is Status.SUCCESS and finished.trajectory is not None:
-            trajectory = timed(finished.trajectory, self.config.vehicle)
-            finished = dataclasses.replace(finished, trajectory=trajectory)
-            metrics = self._measure(raw, poses, trajectory)
+        kinematic = self.config.profile.kinematic
+        ok = raw.status is Status.SUCCESS
+        raw_path = _raw_path(raw, poses) if kinematic and ok else None
+
+        def measure(trajectory: Trajectory) -> PathMetrics:
+            return self._measure(raw, poses, trajectory)
+
+        finished = Finished(raw.status, raw.message)
+        derived = Derived.ready(finished, measure)
+        if ok and kinematic:
+            assert start is not None and goal is not None and raw_path is not None
+            finished = self._verified(raw_path, start, goal, t0, timings)
+            derived = Derived.ready(finished, measure)
+        elif ok:
+            derived = Derived(lambda: self._smoothed(raw, timings), measure)
         timings["total"] = time.perf_counter() - t0 + raw.field_time
-        ok = finished.status is Status.SUCCESS
         return Plan(
             status=finished.status,
             message=finished.message,
@@ -311,13 +262,32 @@ class Planner:
             cost=float(raw.cost),
             expansions=int(raw.expansions),
             timings=timings,
-            trajectory=finished.trajectory if ok else None,
-            smoothing_factor=finished.factor,
-            metrics=metrics,
             poses=poses,
-            trajectory_source=finished.source if ok else "none",
-            smoothing_attempts=finished.attempts,
             raw_path=raw_path,
+            derived=derived,
+        )
+
+    def _verified(
+        self,
+        raw_path: Trajectory,
+        start: tuple[float, float, float],
+        goal: Goal,
+        t0: float,
+        timings: dict[str, float],
+    ) -> Finished:
+        """The kinematic path made drivable and timed, within the query's budget."""
+        deadline = t0 + self.config.max_planning_time
+        if time.perf_counter() > deadline:
+            return Finished(Status.TIMEOUT, "max_planning_time ran out before smoothing")
+        t1 = time.perf_counter()
+        finished = self._drivable(raw_path, start, goal, deadline)
+        timings["smoothing"] = time.perf_counter() - t1
+        if finished.status is not Status.SUCCESS or finished.trajectory is None:
+            return finished
+        if time.perf_counter() > deadline:
+            return Finished(Status.TIMEOUT, "max_planning_time ran out while smoothing")
+        return dataclasses.replace(
+            finished, trajectory=timed(finished.trajectory, self.config.vehicle)
         )
 
     def _drivable(
@@ -326,7 +296,7 @@ class Planner:
         start: tuple[float, float, float],
         goal: Goal,
         deadline: float,
-    ) -> _Finished:
+    ) -> Finished:
         """The kinematic path smoothed as far as verification allows (else the raw path)."""
         config = self.config
         k = config.kinematic
@@ -357,24 +327,33 @@ class Planner:
         )
         attempts = tuple(result.attempts)
         if result.timed_out:
-            return _Finished(
+            return Finished(
                 Status.TIMEOUT,
                 "max_planning_time ran out while verifying the smoothed trajectory",
                 attempts=attempts,
             )
         if result.trajectory is None:  # pragma: no cover - the raw path is feasible by construction
-            return _Finished(Status.NO_PATH, "; ".join(attempts), attempts=attempts)
-        return _Finished(
+            return Finished(Status.NO_PATH, "; ".join(attempts), attempts=attempts)
+        return Finished(
             Status.SUCCESS, "", result.trajectory, result.smoothing_factor, result.source, attempts
         )
 
-    def _smoothed(self, raw: _core.PlanResult) -> _Finished:
-        """The grid path as a B-spline kept in free space (else the path itself, resampled)."""
+    def _smoothed(self, raw: _core.PlanResult, timings: dict[str, float]) -> Finished:
+        """The grid path as a B-spline kept in free space (else the path itself, resampled),
+        timed; its retries end when max_planning_time has passed since it began."""
         config = self.config
+        t1 = time.perf_counter()
         trajectory, factor = smooth_in_free_space(
-            raw.points, self._occupancy, config.resolution, config.smoothing, config.sample_spacing
+            raw.points,
+            self._occupancy,
+            config.resolution,
+            config.smoothing,
+            config.sample_spacing,
+            deadline=t1 + config.max_planning_time,
         )
-        return _Finished(
+        trajectory = timed(trajectory, config.vehicle)
+        timings["smoothing"] = time.perf_counter() - t1
+        return Finished(
             Status.SUCCESS, "", trajectory, factor, "smoothed" if factor is not None else "raw"
         )
 
@@ -406,18 +385,6 @@ def _raw_path(raw: _core.PlanResult, poses: NDArray[np.float64]) -> Trajectory:
         s=arc_length(poses[:, 0], poses[:, 1]),
         direction=np.asarray(raw.directions, dtype=np.int8),
     )
-
-
-@dataclasses.dataclass(frozen=True)
-class _Finished:
-    """What the stages after the search made of a result."""
-
-    status: Status
-    message: str
-    trajectory: Trajectory | None = None
-    factor: float | None = None
-    source: str = "none"
-    attempts: tuple[str, ...] = ()
 
 
 def plan(

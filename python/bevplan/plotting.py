@@ -18,7 +18,8 @@ from matplotlib.figure import Figure
 from matplotlib.transforms import Affine2D
 from numpy.typing import NDArray
 
-from .planner import Plan, Planner
+from .plan import Plan
+from .planner import Planner
 
 if TYPE_CHECKING:
     from .config import VehicleConfig

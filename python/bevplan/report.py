@@ -8,7 +8,8 @@ from collections.abc import Callable, Sequence
 
 from ._core import InvalidInputError
 from .config import PROFILES, PlannerConfig
-from .planner import Plan, Planner
+from .plan import Plan
+from .planner import Planner
 from .scenarios import Scenario
 
 DEFAULT_PROFILES = PROFILES

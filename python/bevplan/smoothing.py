@@ -4,6 +4,8 @@ profile's smoothing (verified_smoothing) fits its curves here too."""
 
 from __future__ import annotations
 
+import math
+import time
 from typing import Any, cast
 
 import numpy as np
@@ -121,16 +123,20 @@ def smooth_in_free_space(
     resolution: float,
     smoothing: float,
     spacing: float,
+    deadline: float = math.inf,
 ) -> tuple[Trajectory, float | None]:
     """Smooth as much as ``smoothing`` allows while every sample stays in a free cell.
 
     Returns the trajectory and the smoothing factor used: the configured one, a smaller one,
-    0.0 (interpolation), or None when even interpolation left free space and the resampled
-    discrete path was returned instead.
+    0.0 (interpolation), or None when even interpolation left free space, or ``deadline``
+    (time.perf_counter) passed before a fit was found, and the resampled discrete path was
+    returned instead.
     """
     if len(distinct_points(points)) > MAX_SPLINE_POINTS:
         return polyline(points, spacing), None
     for factor in factors(smoothing, RETRIES):
+        if time.perf_counter() > deadline:
+            break
         traj = bspline(points, factor, spacing)
         if samples_free(traj, occupancy, resolution):
             return traj, factor

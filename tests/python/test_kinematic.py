@@ -145,7 +145,23 @@ def test_reverse_out_of_a_dead_end() -> None:
     assert (plan.trajectory.direction == -1).any()
     assert drivability_problems(planner, plan, start, goal) == []
     forward_only = bevplan.Planner(dead_end(), config.replace(kinematic=KinematicConfig()))
-    assert forward_only.plan_pose(start, goal).status is not Status.SUCCESS
+    stuck = forward_only.plan_pose(start, goal)
+    assert stuck.status is Status.NO_PATH
+    # Both passes said what they searched under: the finer one's limits, the first one's step.
+    assert "primitives of 0.53 m" in stuck.message
+    assert "a first pass with primitives of 1.06 m" in stuck.message
+
+
+def test_200_m_roads_are_driven_where_bins_prune_a_narrow_passage() -> None:
+    # On seed 0 the first pass's bins prune the one pose that passes a narrow stretch; the finer
+    # pass drives it.
+    for seed in range(3):
+        s = scenarios.drivable(seed, size=2000)
+        planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
+        plan = planner.plan(s.start_pose, s.goal_pose)
+        assert plan.ok, (seed, plan.message)
+        found = drivability_problems(planner, plan, grid_pose(s, "start"), grid_pose(s, "goal"))
+        assert found == [], (seed, found)
 
 
 def yard_and_dead_end() -> np.ndarray:

@@ -59,3 +59,26 @@ def test_planner_object_reuses_its_field() -> None:
     np.testing.assert_array_equal(again.cells, first.cells)
     assert planner.distance.shape == (20, 30)
     assert planner.distance[0, 15] == 0.0
+
+
+def test_a_grid_plan_smooths_and_measures_only_when_read() -> None:
+    planner = bevplan.Planner(wall_map(), PlannerConfig(profile="astar"))
+    result = planner.plan((2, 2), (2, 27))
+    assert result.ok and result.timings["smoothing"] == 0.0
+    del planner  # the plan keeps what it needs to finish
+    trajectory = result.trajectory
+    assert trajectory is not None and result.timings["smoothing"] > 0.0
+    assert result.trajectory is trajectory  # made once
+    assert result.metrics is result.metrics
+    eager = bevplan.plan(wall_map(), (2, 2), (2, 27), PlannerConfig(profile="astar"))
+    np.testing.assert_array_equal(eager.trajectory.poses, trajectory.poses)
+    assert eager.metrics == result.metrics
+
+
+def test_threads_reading_one_plan_see_one_trajectory() -> None:
+    import concurrent.futures
+
+    result = bevplan.plan(wall_map(), (2, 2), (2, 27))
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        seen = list(pool.map(lambda _: (result.trajectory, result.metrics), range(16)))
+    assert all(t is seen[0][0] and m is seen[0][1] for t, m in seen)

@@ -75,3 +75,13 @@ def test_plans_report_the_factor_and_stay_free() -> None:
     cols = np.rint(traj.x / 0.1).astype(int)
     assert not grid[rows, cols].any()
     assert result.smoothing_factor is None or result.smoothing_factor <= 50.0
+
+
+def test_smoothing_whose_deadline_has_passed_returns_the_path_itself() -> None:
+    grid = np.zeros((20, 30), dtype=np.uint8)
+    points = np.array([[0.2, 0.2], [1.0, 0.6], [2.0, 0.6], [2.8, 1.4]])
+    trajectory, factor = smooth_in_free_space(points, grid, 0.1, 1.0, 0.05, deadline=0.0)
+    assert factor is None
+    np.testing.assert_allclose(trajectory.points[[0, -1]], points[[0, -1]])
+    _, factor = smooth_in_free_space(points, grid, 0.1, 1.0, 0.05)
+    assert factor is not None

@@ -15,6 +15,7 @@ from footprint_reference import ReferenceFootprint
 from timing_reference import timing_problems
 
 CASES = sorted((DATA / "tpcap").glob("Case*.csv"), key=lambda p: int(p.stem[4:]))
+pytestmark = pytest.mark.usefixtures("shared_data")  # every test reads the shared cases
 
 
 def test_the_shared_cases_are_there(shared_data: Path) -> None:

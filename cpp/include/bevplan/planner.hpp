@@ -14,7 +14,9 @@ namespace bevplan {
 class Planner {
  public:
   /// Validates the config, copies the grid (every query then sees the map as it was here, however
-  /// the caller's buffer changes) and builds the safety field. Throws InvalidConfig or InvalidMap.
+  /// the caller's buffer changes) and builds what its profile searches with: the safety field
+  /// (paper, kinematic), the bit lines of the free cells (astar). Throws InvalidConfig or
+  /// InvalidMap.
   explicit Planner(const GridView& grid, const PlannerConfig& config = {});
   ~Planner();
   Planner(const Planner&) = delete;
@@ -42,11 +44,13 @@ class Planner {
   /// The planner's own copy of the map, taken at construction.
   const GridView& grid() const noexcept;
   const PlannerConfig& config() const noexcept;
-  const SafetyField& field() const noexcept;
+  /// The safety field (built on first use for astar, which does not search with it).
+  const SafetyField& field() const;
   /// The footprint checker of the vehicle (built on first use for the grid profiles).
   const FootprintChecker& footprint() const;
   /// The settings the kinematic search runs with (the unset ones derived from the vehicle).
   KinematicSettings kinematic_settings() const;
+  /// Seconds the constructor spent on the map (field, tables, heuristic set-up).
   double field_time_s() const noexcept;
 
  private:

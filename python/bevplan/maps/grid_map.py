@@ -17,7 +17,7 @@ from .._core import InvalidInputError, OccupiedError, OutOfBoundsError
 if TYPE_CHECKING:
     from ..config import PlannerConfig
     from ..goal import Goal
-    from ..planner import Plan
+    from ..plan import Plan
 
 
 class MapFormatError(InvalidInputError):

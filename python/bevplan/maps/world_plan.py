@@ -11,27 +11,26 @@ from ..angles import wrap
 from ..trajectory import Trajectory
 
 if TYPE_CHECKING:
-    from ..planner import Plan
+    from ..plan import Plan
     from .grid_map import GridMap
 
 
 def to_map_frame(plan: Plan, grid_map: GridMap) -> Plan:
-    """The same plan with points and trajectory in ``grid_map``'s frame. The grid frame's y axis
-    points down the image, so headings mirror (yaw -> origin_yaw - yaw) and curvature and
-    steering change sign; times and speeds stay as they are."""
+    """The same plan with points, poses and trajectories in ``grid_map``'s frame. The grid
+    frame's y axis points down the image, so headings mirror (yaw -> origin_yaw - yaw) and
+    curvature and steering change sign; times and speeds stay as they are."""
     points = grid_map.grid_to_world_points(plan.points)
     poses = plan.poses
     if len(poses):
         xy = grid_map.grid_to_world_points(poses[:, :2])
         poses = np.column_stack([xy, wrap(grid_map.origin[2] - poses[:, 2])])
-    trajectory = plan.trajectory
-    if trajectory is not None:
+
+    def to_frame(trajectory: Trajectory) -> Trajectory:
         xy = grid_map.grid_to_world_points(trajectory.points)
-        yaw = wrap(grid_map.origin[2] - trajectory.yaw)
-        trajectory = Trajectory(
+        return Trajectory(
             x=xy[:, 0],
             y=xy[:, 1],
-            yaw=yaw,
+            yaw=wrap(grid_map.origin[2] - trajectory.yaw),
             curvature=-trajectory.curvature,
             s=trajectory.s,
             direction=trajectory.direction,
@@ -39,4 +38,11 @@ def to_map_frame(plan: Plan, grid_map: GridMap) -> Plan:
             v=trajectory.v,
             steering=None if trajectory.steering is None else -trajectory.steering,
         )
-    return dataclasses.replace(plan, points=points, poses=poses, trajectory=trajectory)
+
+    return dataclasses.replace(
+        plan,
+        points=points,
+        poses=poses,
+        raw_path=None if plan.raw_path is None else to_frame(plan.raw_path),
+        derived=plan.derived.mapped(to_frame),
+    )

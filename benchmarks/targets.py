@@ -1,0 +1,334 @@
+"""The performance targets, measured as a user calls the public API, one row per target with
+the figure measured, the spread over repeats, and whether it is met (or by how much it is
+missed). Writes a dated markdown report.
+
+    python benchmarks/targets.py --out docs/benchmarks/targets.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import dataclasses
+import datetime
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+import bevplan
+from bevplan import PlannerConfig, scenarios
+from bevplan.maps import read_movingai, read_scenarios
+
+sys.path.insert(0, str(Path(__file__).parent))
+from paper_python import paper_astar
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = Path(os.environ.get("BEVPLAN_SHARED_DATA", REPO.parent / "shared" / "data"))
+MOVINGAI = ["Berlin_0_256", "Paris_0_512", "den520d", "maze512-8-0", "random512-10-0"]
+
+
+@dataclasses.dataclass
+class Row:
+    target: str
+    measured: str
+    spread: str
+    met: bool
+    note: str = ""
+
+    def line(self) -> str:
+        verdict = "met" if self.met else "**missed**"
+        return f"| {self.target} | {self.measured} | {self.spread} | {verdict} | {self.note} |"
+
+
+def timed_call(fn: Callable[[], object]) -> float:
+    t = time.perf_counter()
+    fn()
+    return time.perf_counter() - t
+
+
+def median_of_runs(fn: Callable[[], object], repeats: int) -> tuple[float, float, float]:
+    """Median, fastest and slowest of `repeats` timed calls."""
+    times = [timed_call(fn) for _ in range(repeats)]
+    return statistics.median(times), min(times), max(times)
+
+
+def movingai_queries(per_map: int) -> list[tuple[str, np.ndarray, tuple, tuple]]:
+    out = []
+    for name in MOVINGAI:
+        grid = read_movingai(DATA / "movingai" / f"{name}.map").occupancy
+        entries = read_scenarios(DATA / "movingai" / f"{name}.map.scen")
+        # The longer queries of each map: where the search, not the call's overhead, is timed.
+        for e in entries[-per_map:]:
+            out.append((name, grid, e.start, e.goal))
+    for size in (1000, 2000):
+        s = scenarios.generate(0, size=size)
+        out.append((f"haul road {size}²", s.grid, s.start, s.goal))
+    return out
+
+
+def astar_rows(repeats: int, per_map: int) -> list[Row]:
+    import pyastar2d
+
+    path_only, with_all = [], []
+    for _name, grid, start, goal in movingai_queries(per_map):
+        weights = np.where(grid, np.inf, 1.0).astype(np.float32)
+        config = PlannerConfig(profile="astar", resolution=1.0)
+        peer = median_of_runs(
+            lambda: pyastar2d.astar_path(weights, start, goal, allow_diagonal=True), repeats
+        )[0]
+        ours = median_of_runs(lambda: bevplan.plan(grid, start, goal, config).cells, repeats)[0]
+
+        def everything() -> None:
+            p = bevplan.plan(grid, start, goal, config)
+            _ = (p.cells, p.trajectory, p.metrics)
+
+        full = median_of_runs(everything, repeats)[0]
+        path_only.append(ours / peer)
+        with_all.append(full / peer)
+    spread = lambda r: f"{min(r):.2f}-{max(r):.2f} over {len(r)} queries"
+    return [
+        Row(
+            "`astar` one-shot `bevplan.plan(...).cells` / pyastar2d one call ≤ 1.0x",
+            f"{statistics.median(path_only):.2f}x",
+            spread(path_only),
+            statistics.median(path_only) <= 1.0,
+            "the call smooths the path and measures it whether or not they are read",
+        ),
+        Row(
+            "`astar` with `.trajectory` and `.metrics` read / pyastar2d ≤ 2x",
+            f"{statistics.median(with_all):.2f}x",
+            spread(with_all),
+            statistics.median(with_all) <= 2.0,
+        ),
+    ]
+
+
+def paper_rows(repeats: int) -> list[Row]:
+    sizes = (400, 1000, 2000, 4000)
+    medians, spreads = {}, {}
+    for size in sizes:
+        s = scenarios.generate(0, size=size)
+        bevplan.plan(s.grid, s.start, s.goal)  # warm-up
+        m, lo, hi = median_of_runs(lambda: bevplan.plan(s.grid, s.start, s.goal), repeats)
+        medians[size], spreads[size] = m, f"{1e3 * lo:.0f}-{1e3 * hi:.0f} ms"
+    cells = np.log([float(n * n) for n in sizes])
+    exponent = float(np.polyfit(cells, np.log([medians[n] for n in sizes]), 1)[0])
+    s = scenarios.generate(0, size=400)
+    python_time = timed_call(lambda: paper_astar(s.grid, s.start, s.goal, resolution=s.resolution))
+    speedup = python_time / medians[400]
+    return [
+        Row(
+            "`paper` one-shot `bevplan.plan` at 2000² ≤ 100 ms (moonshot 60)",
+            f"{1e3 * medians[2000]:.0f} ms",
+            spreads[2000],
+            medians[2000] <= 0.1,
+        ),
+        Row(
+            "`paper` one-shot at 4000² ≤ 400 ms",
+            f"{1e3 * medians[4000]:.0f} ms",
+            spreads[4000],
+            medians[4000] <= 0.4,
+        ),
+        Row(
+            "`paper` growth exponent in cells (400²-4000²) ≤ 1.1",
+            f"{exponent:.2f}",
+            ", ".join(f"{n}²: {1e3 * medians[n]:.0f} ms" for n in sizes),
+            exponent <= 1.1,
+        ),
+        Row(
+            "`paper` whole call ≥ 100x the pure-Python algorithm (400²)",
+            f"{speedup:.0f}x",
+            f"pure Python {python_time:.1f} s (one run)",
+            speedup >= 100,
+        ),
+    ]
+
+
+def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
+    rows = []
+    for size, count, median_target, p95_target in (
+        (1000, count_100, 0.012, 0.030),
+        (2000, count_200, 0.040, 0.100),
+    ):
+        times, smoothed, verified, ok = [], 0, 0, 0
+        config = PlannerConfig(profile="kinematic")
+        for seed in range(count):
+            s = scenarios.drivable(seed, size=size)
+            t = time.perf_counter()
+            planner = bevplan.Planner(s.grid, config)
+            plan = planner.plan(s.start_pose, s.goal_pose)
+            times.append(time.perf_counter() - t)
+            if plan.ok and plan.trajectory is not None:
+                ok += 1
+                smoothed += plan.trajectory_source == "smoothed"
+                verified += not planner.trajectory_collides(plan.trajectory.poses).any()
+        median, p95 = statistics.median(times), float(np.percentile(times, 95))
+        road = f"{size // 10} m roads"
+        rows += [
+            Row(
+                f"`kinematic` one-shot (Planner + plan) on {road}: median ≤ "
+                f"{1e3 * median_target:.0f} ms, p95 ≤ {1e3 * p95_target:.0f} ms",
+                f"{1e3 * median:.1f} / {1e3 * p95:.1f} ms",
+                f"{1e3 * min(times):.0f}-{1e3 * max(times):.0f} ms over {count} roads",
+                median <= median_target and p95 <= p95_target,
+            ),
+            Row(
+                f"`kinematic` on {road}: every success verified between samples"
+                + (", ≥ 95 % smoothed" if size == 2000 else ""),
+                f"{ok}/{count} succeed, {verified}/{ok} verified, {smoothed}/{ok} smoothed",
+                "",
+                verified == ok and (size != 2000 or smoothed >= 0.95 * ok),
+            ),
+        ]
+    return rows
+
+
+def thread_rows(plans: int) -> list[Row]:
+    rows = []
+    for profile in ("astar", "paper", "kinematic"):
+        for size in (400, 1000):
+            count = plans if size == 400 else max(8, plans // 4)
+            if profile == "kinematic":
+                # 100 m roads both: a truck-sized road needs more than 40 m.
+                s = scenarios.drivable(0, size=size, resolution=100.0 / size)
+                config = PlannerConfig(profile="kinematic", resolution=s.resolution)
+                planners = [bevplan.Planner(s.grid, config) for _ in range(2)]
+                work = lambda i: planners[i % 2].plan(s.start_pose, s.goal_pose).ok
+            else:
+                g = scenarios.generate(1, size=size)
+                config = PlannerConfig(profile=profile, resolution=g.resolution)
+                planners = [bevplan.Planner(g.grid, config) for _ in range(2)]
+                work = lambda i: planners[i % 2].plan(g.start, g.goal).ok
+
+            def throughput(threads: int) -> float:
+                t = time.perf_counter()
+                with concurrent.futures.ThreadPoolExecutor(threads) as pool:
+                    assert all(pool.map(work, range(count)))
+                return count / (time.perf_counter() - t)
+
+            throughput(2)  # warm-up
+            ratios = []
+            for _ in range(3):  # alternating, so drift weighs on both alike
+                one = throughput(1)
+                ratios.append(throughput(2) / one)
+            ratio = statistics.median(ratios)
+            rows.append(
+                Row(
+                    f"`{profile}` at {size}²: two threads ≥ 1.8x one thread's plans per second",
+                    f"{ratio:.2f}x",
+                    f"{min(ratios):.2f}-{max(ratios):.2f}",
+                    ratio >= 1.8,
+                    "scipy's B-spline and the numpy metrics hold the GIL" if ratio < 1.8 else "",
+                )
+            )
+    return rows
+
+
+MEMORY_PROBE = """
+import json, sys
+import numpy as np
+import bevplan
+from bevplan import PlannerConfig
+
+def status_kb(key):
+    for line in open("/proc/self/status"):
+        if line.startswith(key):
+            return int(line.split()[1])
+
+grid = np.load(sys.argv[1])
+profile = sys.argv[2]
+numbers = [float(x) for x in sys.argv[3:]]
+with open("/proc/self/clear_refs", "w") as f:
+    f.write("5")  # reset the peak resident set: measure the planner and the plan only
+before = status_kb("VmRSS")
+planner = bevplan.Planner(grid, PlannerConfig(profile=profile, resolution=0.1))
+if profile == "kinematic":
+    row, col, yaw, grow, gcol, gyaw = numbers
+    plan = planner.plan((int(row), int(col), yaw), (int(grow), int(gcol), gyaw))
+else:
+    plan = planner.plan(tuple(map(int, numbers[:2])), tuple(map(int, numbers[2:])))
+print(json.dumps({"bytes": (status_kb("VmHWM") - before) * 1024, "ok": plan.ok}))
+"""
+
+
+def memory_rows() -> list[Row]:
+    rows = []
+    size = 4000
+    for profile in ("astar", "paper", "kinematic"):
+        if profile == "kinematic":
+            s = scenarios.drivable(0, size=size)
+            ends = [*s.start_pose, *s.goal_pose]
+        else:
+            g = scenarios.generate(0, size=size)
+            s = g
+            ends = [*g.start, *g.goal]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "grid.npy"
+            np.save(path, s.grid)
+            args = [sys.executable, "-c", MEMORY_PROBE, str(path), profile, *map(str, ends)]
+            run = subprocess.run(args, capture_output=True, text=True, check=True)
+            result = json.loads(run.stdout)
+        per_cell = result["bytes"] / (size * size)
+        rows.append(
+            Row(
+                f"`{profile}` peak memory at {size}² ≤ 64 bytes a cell",
+                f"{per_cell:.0f} B/cell",
+                "one fresh process" + ("" if result["ok"] else ", the plan failed"),
+                per_cell <= 64,
+            )
+        )
+    return rows
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", default="docs/benchmarks/targets.md")
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--per-map", type=int, default=4, help="MovingAI queries per map")
+    args = parser.parse_args()
+    sections = [
+        ("astar", lambda: astar_rows(args.repeats, args.per_map)),
+        ("paper", lambda: paper_rows(args.repeats)),
+        ("kinematic", lambda: kinematic_rows(20, 8)),
+        ("threads", lambda: thread_rows(40)),
+        ("memory", memory_rows),
+    ]
+    rows: list[Row] = []
+    for name, run in sections:
+        print(f"{name} ...", file=sys.stderr, flush=True)
+        section = run()
+        print("\n".join(r.line() for r in section), file=sys.stderr, flush=True)
+        rows += section
+    met = sum(r.met for r in rows)
+    text = [
+        f"# Performance targets ({datetime.date.today().isoformat()})",
+        "",
+        "Written by `benchmarks/targets.py` (`make bench`) on this machine "
+        f"({os.cpu_count()} cores, shared). Each figure is the public API timed as a user calls "
+        f"it, the median of {args.repeats} runs unless said; the spread is fastest-slowest. "
+        f"{met} of {len(rows)} targets met. Where the time goes: "
+        "[stages.md](stages.md).",
+        "",
+        "| target | measured | spread | verdict | why |",
+        "|---|---|---|---|---|",
+        *(r.line() for r in rows),
+        "",
+    ]
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(text))
+    print("\n".join(text))
+    print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
