@@ -274,6 +274,7 @@ before = status_kb("VmRSS")
 t0 = time.perf_counter()
 planner = bevplan.Planner(grid, PlannerConfig(resolution=0.1))
 plan = planner.plan(start, goal)
+_ = (plan.trajectory, plan.metrics)  # made when first read
 total = time.perf_counter() - t0
 peak = status_kb("VmHWM")
 stages = sum(plan.timings[k] for k in ("field", "search", "smoothing"))
@@ -289,7 +290,7 @@ def warm_stages(s, repeats: int) -> float:
     def once() -> float:
         planner = bevplan.Planner(s.grid, PlannerConfig(resolution=s.resolution))
         plan = planner.plan(s.start, s.goal)
-        assert plan.ok, plan.message
+        assert plan.ok and plan.trajectory is not None, plan.message  # smoothed when read
         return sum(plan.timings[k] for k in ("field", "search", "smoothing"))
 
     once()  # warm-up: the first run in a process also pays for its allocator and thread pool
@@ -372,7 +373,8 @@ def section_threads(queries: int) -> list[str]:
         ]
 
         def whole(i: int) -> bool:
-            return planners[i % 2].plan(s.start, s.goal).ok
+            plan = planners[i % 2].plan(s.start, s.goal)
+            return plan.trajectory is not None and plan.metrics is not None
 
         def core(i: int) -> bool:
             return planners[i % 2]._core.plan(s.start, s.goal).status == bevplan.Status.SUCCESS

@@ -17,23 +17,28 @@ from bevplan import PlannerConfig, scenarios
 
 
 def time_stages(size: int, profile: str, repeats: int) -> dict[str, float]:
+    """Medians (ms) of each stage as a user meets it: the planner's set-up, the search (the
+    call), then the smoothing and the metrics, each made when first read."""
     scenario = scenarios.generate(0, size=size)
     config = PlannerConfig(profile=profile, resolution=scenario.resolution, max_planning_time=30.0)
-    field, search, smooth, expansions = [], [], [], 0
+    field, search, smooth, measure, expansions = [], [], [], [], 0
     for _ in range(repeats):
-        t0 = time.perf_counter()
         planner = bevplan.Planner(scenario.grid, config)
         field.append(planner.field_time)
         plan = planner.plan(scenario.start, scenario.goal)
         assert plan.ok, plan.message
         search.append(plan.timings["search"])
+        assert plan.trajectory is not None
         smooth.append(plan.timings["smoothing"])
+        t = time.perf_counter()
+        assert plan.metrics is not None
+        measure.append(time.perf_counter() - t)
         expansions = plan.expansions
-        del t0
     return {
         "field": statistics.median(field) * 1e3,
         "search": statistics.median(search) * 1e3,
         "smoothing": statistics.median(smooth) * 1e3,
+        "metrics": statistics.median(measure) * 1e3,
         "expansions": expansions,
     }
 
@@ -51,18 +56,21 @@ def main() -> None:
         "bevplan "
         f"{bevplan.__version__}, haul-road scenario seed 0, medians of "
         f"{args.repeats} runs in ms, a new planner per run in one process; the search "
-        "includes the binding, smoothing is the Python B-spline.",
+        "includes the binding, smoothing is the Python B-spline (and the speed profile), "
+        "made when the trajectory is first read, metrics when they are first read. `astar` "
+        'sets up only the bit lines of the free cells (its "field" column); the metrics '
+        "build the safety field and the footprint tables when they need them.",
         "",
-        "| map | profile | field | search | smoothing | total | expansions |",
-        "|---|---|---|---|---|---|---|",
+        "| map | profile | set-up (field) | search | smoothing | metrics | total | expansions |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for size in args.sizes:
         for profile in ("astar", "paper"):
             t = time_stages(size, profile, args.repeats)
-            total = t["field"] + t["search"] + t["smoothing"]
+            total = t["field"] + t["search"] + t["smoothing"] + t["metrics"]
             lines.append(
                 f"| {size}² | {profile} | {t['field']:.1f} | {t['search']:.1f} | "
-                f"{t['smoothing']:.1f} | {total:.1f} | {t['expansions']} |"
+                f"{t['smoothing']:.1f} | {t['metrics']:.1f} | {total:.1f} | {t['expansions']} |"
             )
             print(lines[-1], flush=True)
     out = Path(args.out)

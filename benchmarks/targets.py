@@ -201,12 +201,16 @@ def thread_rows(plans: int) -> list[Row]:
                 s = scenarios.drivable(0, size=size, resolution=100.0 / size)
                 config = PlannerConfig(profile="kinematic", resolution=s.resolution)
                 planners = [bevplan.Planner(s.grid, config) for _ in range(2)]
-                work = lambda i: planners[i % 2].plan(s.start_pose, s.goal_pose).ok
+                query = lambda i: planners[i % 2].plan(s.start_pose, s.goal_pose)
             else:
                 g = scenarios.generate(1, size=size)
                 config = PlannerConfig(profile=profile, resolution=g.resolution)
                 planners = [bevplan.Planner(g.grid, config) for _ in range(2)]
-                work = lambda i: planners[i % 2].plan(g.start, g.goal).ok
+                query = lambda i: planners[i % 2].plan(g.start, g.goal)
+
+            def work(i: int) -> bool:
+                plan = query(i)  # the whole result read, as a user reads it
+                return plan.trajectory is not None and plan.metrics is not None
 
             def throughput(threads: int) -> float:
                 t = time.perf_counter()

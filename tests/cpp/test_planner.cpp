@@ -145,3 +145,26 @@ TEST(Planner, ThePlannerKeepsItsOwnCopyOfTheMap) {
   EXPECT_EQ(result.cells.rows(), 20);  // straight through, as the map was
   EXPECT_FALSE(planner.grid().occupied(5, 10));
 }
+
+TEST(Planner, AnExhaustedKinematicSearchTriesOnceMoreWithShorterPrimitives) {
+  // A corridor closed at its east end: forward only, the truck cannot turn round to the goal
+  // behind it, so both passes expand everything they reach.
+  const int rows = 150, cols = 400;  // 80 m x 30 m at 0.2 m
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(rows) * cols, 0);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      if (r <= 50 || r >= 100 || c >= 350) cells[static_cast<std::size_t>(r) * cols + c] = 1;
+  PlannerConfig config;
+  config.profile = Profile::Kinematic;
+  const Planner planner(GridView(cells, rows, cols, 0.2), config);
+  const PlanResult stuck = planner.plan_pose({40.0, 15.0, 0.0}, Pose{15.0, 15.0, 0.0});
+  EXPECT_EQ(stuck.status, Status::NoPath);
+  EXPECT_NE(stuck.message.find("primitives of 0.53 m"), std::string::npos) << stuck.message;
+  EXPECT_NE(stuck.message.find("a first pass with primitives of 1.06 m"), std::string::npos);
+  // A primitive length that was set is kept: one pass.
+  config.kinematic.step_length = 1.0;
+  const Planner set(GridView(cells, rows, cols, 0.2), config);
+  const PlanResult once = set.plan_pose({40.0, 15.0, 0.0}, Pose{15.0, 15.0, 0.0});
+  EXPECT_EQ(once.status, Status::NoPath);
+  EXPECT_EQ(once.message.find("first pass"), std::string::npos);
+}
