@@ -100,13 +100,15 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
             f"{statistics.median(path_only):.2f}x",
             spread(path_only),
             statistics.median(path_only) <= 1.0,
-            "the call smooths the path and measures it whether or not they are read",
+            "no safety field, no smoothing, no metrics until they are read",
         ),
         Row(
             "`astar` with `.trajectory` and `.metrics` read / pyastar2d ≤ 2x",
             f"{statistics.median(with_all):.2f}x",
             spread(with_all),
             statistics.median(with_all) <= 2.0,
+            "the B-spline through every cell of the path (scipy) and the metrics' safety field "
+            "and footprint tables; pyastar2d returns the cells alone",
         ),
     ]
 
@@ -130,12 +132,14 @@ def paper_rows(repeats: int) -> list[Row]:
             f"{1e3 * medians[2000]:.0f} ms",
             spreads[2000],
             medians[2000] <= 0.1,
+            "the search and the field alone take longer here (stages.md)",
         ),
         Row(
             "`paper` one-shot at 4000² ≤ 400 ms",
             f"{1e3 * medians[4000]:.0f} ms",
             spreads[4000],
             medians[4000] <= 0.4,
+            "as at 2000²",
         ),
         Row(
             "`paper` growth exponent in cells (400²-4000²) ≤ 1.1",
@@ -179,6 +183,8 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
                 f"{1e3 * median:.1f} / {1e3 * p95:.1f} ms",
                 f"{1e3 * min(times):.0f}-{1e3 * max(times):.0f} ms over {count} roads",
                 median <= median_target and p95 <= p95_target,
+                "the Python smoothing and verification (splprep over every 0.1 m sample, up "
+                "to six fits) and the footprint checks of long analytic shots in the search",
             ),
             Row(
                 f"`kinematic` on {road}: every success verified between samples"
@@ -186,6 +192,10 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
                 f"{ok}/{count} succeed, {verified}/{ok} verified, {smoothed}/{ok} smoothed",
                 "",
                 verified == ok and (size != 2000 or smoothed >= 0.95 * ok),
+                "FITPACK's spline overshoots the curvature limit on the search's arcs and "
+                "straights, not monotonically in s: the raw path is returned instead"
+                if size == 2000 and smoothed < 0.95 * ok
+                else "",
             ),
         ]
     return rows
@@ -259,6 +269,7 @@ if profile == "kinematic":
     plan = planner.plan((int(row), int(col), yaw), (int(grow), int(gcol), gyaw))
 else:
     plan = planner.plan(tuple(map(int, numbers[:2])), tuple(map(int, numbers[2:])))
+_ = (plan.trajectory, plan.metrics)  # made when first read: counted too
 print(json.dumps({"bytes": (status_kb("VmHWM") - before) * 1024, "ok": plan.ok}))
 """
 
@@ -283,7 +294,8 @@ def memory_rows() -> list[Row]:
         per_cell = result["bytes"] / (size * size)
         rows.append(
             Row(
-                f"`{profile}` peak memory at {size}² ≤ 64 bytes a cell",
+                f"`{profile}` peak memory at {size}² ≤ 64 bytes a cell (plan, trajectory and "
+                "metrics)",
                 f"{per_cell:.0f} B/cell",
                 "one fresh process" + ("" if result["ok"] else ", the plan failed"),
                 per_cell <= 64,

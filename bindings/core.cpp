@@ -377,6 +377,20 @@ void bind_footprint(PlannerClass& planner) {
           "For each (x, y, yaw) row: metres from the grown body to the nearest obstacle cell "
           "centre.")
       .def(
+          "footprint_min_clearance",
+          [](const PyPlanner& p,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) {
+            const auto& fp = p.planner().footprint();
+            std::vector<bevplan::Pose> all;
+            p.per_pose<bool>(poses, [&](const bevplan::Pose& q) {
+              all.push_back(q);
+              return true;
+            });
+            const py::gil_scoped_release release;
+            return fp.min_clearance(all);
+          },
+          py::arg("poses"), "The smallest footprint_clearance over the (x, y, yaw) rows.")
+      .def(
           "footprint_motion_collides", &PyPlanner::motion_collides, py::arg("poses"),
           "For each motion between consecutive (x, y, yaw) rows: does the grown footprint collide?")
       .def_property_readonly("footprint_reach",

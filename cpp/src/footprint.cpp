@@ -288,6 +288,16 @@ double FootprintChecker::clearance(const Pose& pose, double extra, double cap) c
   return std::sqrt(best) * r;
 }
 
+double FootprintChecker::min_clearance(const std::vector<Pose>& poses) const {
+  double best = kInf;
+  for (const Pose& pose : poses) {
+    if (best <= 0.0) break;
+    if (std::isfinite(best) && surely_free(pose, best)) continue;
+    best = std::min(best, clearance(pose, 0.0, best));
+  }
+  return best;
+}
+
 double FootprintChecker::approximate_clearance(const Pose& pose) const {
   const double r = grid_->resolution();
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);

@@ -111,7 +111,7 @@ def evaluate(
     trajectory: Trajectory,
     distance: NDArray[np.float32],
     resolution: float,
-    footprint_clearance: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+    footprint_min_clearance: Callable[[NDArray[np.float64]], float],
     footprint_collides: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
     curvature_limit: float,
     poses: NDArray[np.float64] | None = None,
@@ -130,7 +130,7 @@ def evaluate(
         max_change, n_changes = heading_changes(cells)
     poses = trajectory.poses
     collisions = int(footprint_collides(poses).sum()) if len(poses) else 0
-    body = float(footprint_clearance(poses).min()) if len(poses) else math.inf
+    body = float(footprint_min_clearance(poses)) if len(poses) else math.inf
     return PathMetrics(
         length=trajectory.length,
         min_clearance=min_clearance(trajectory.points, distance, resolution),

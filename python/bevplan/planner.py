@@ -127,6 +127,11 @@ class Planner:
         footprint margin to the nearest obstacle cell centre (0 when it collides)."""
         return self._core.footprint_clearance(as_poses(poses))
 
+    def footprint_min_clearance(self, poses: ArrayLike) -> float:
+        """The smallest footprint_clearance over the poses (+inf for none), found without the
+        exact distance of every pose."""
+        return self._core.footprint_min_clearance(as_poses(poses))
+
     def footprint_motion_collides(self, poses: ArrayLike) -> NDArray[np.bool_]:
         """For each motion between consecutive grid-frame poses (x, y and yaw interpolated
         linearly, the shorter way round): does the grown body cover an obstacle cell centre or
@@ -367,7 +372,7 @@ class Planner:
             trajectory,
             self.distance,
             self.config.resolution,
-            self.footprint_clearance,
+            self.footprint_min_clearance,
             self.trajectory_collides,
             self.config.vehicle.max_curvature,
             poses=poses if kinematic else None,

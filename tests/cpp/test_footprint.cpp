@@ -180,6 +180,25 @@ TEST(Footprint, ClearanceMatchesBruteForceOnRandomPoses) {
   EXPECT_GT(positive, 200);
 }
 
+TEST(Footprint, MinClearanceIsTheSmallestOfTheClearances) {
+  std::mt19937 rng(11);
+  const RockField map(rng);
+  const GridView grid = map.view();
+  const SafetyField field(grid, 1.0, 1.0);
+  const FootprintChecker checker(grid, field, car(), 0.1);
+  std::uniform_real_distribution<double> x(0.5, 11.5), y(0.5, 8.5), yaw(-M_PI, M_PI);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Pose> poses(1 + trial % 40);
+    double expected = std::numeric_limits<double>::infinity();
+    for (Pose& p : poses) {
+      p = {x(rng), y(rng), yaw(rng)};
+      expected = std::min(expected, checker.clearance(p));
+    }
+    ASSERT_NEAR(checker.min_clearance(poses), expected, 1e-9) << trial;
+  }
+  EXPECT_EQ(checker.min_clearance({}), std::numeric_limits<double>::infinity());
+}
+
 TEST(Footprint, MotionChecksCatchWhatDenseSamplingFinds) {
   // A motion is reported free only if no pose of it collides; reported colliding only if some
   // pose of it comes within kMotionResolution of colliding. Checked against 2,000 samples each.

@@ -49,6 +49,9 @@ class FootprintChecker {
   /// `cap` is reported as `cap` (less work).
   double clearance(const Pose& pose, double extra = 0.0,
                    double cap = std::numeric_limits<double>::infinity()) const;
+  /// The smallest clearance() over `poses` (+inf for none): each pose is only asked whether it
+  /// comes nearer than the best so far, which the EDT shortcut answers for most.
+  double min_clearance(const std::vector<Pose>& poses) const;
   /// The EDT shortcut alone: true when the body grown by margin + `extra` is certainly free.
   bool surely_free(const Pose& pose, double extra) const;
   /// A fast estimate of the distance (m) from the body outline (not grown) to the nearest
