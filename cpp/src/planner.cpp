@@ -185,10 +185,17 @@ struct Planner::State {
     KinematicOutcome second =
         kinematic_search(grid, checker(), heuristics, finer, start, goal, limits);
     second.expansions += first.expansions;
+    char metres[32];
     if (second.exhausted) {
-      char metres[32];
       std::snprintf(metres, sizeof metres, "%.2f", step);
       second.message += std::string(" (so did a first pass with primitives of ") + metres + " m)";
+    } else if (second.status == Status::Timeout) {
+      // The first pass's answer stands; why the finer one did not finish is said.
+      std::snprintf(metres, sizeof metres, "%.2f", *finer.kinematic.step_length);
+      first.message += std::string("; a finer pass with primitives of ") + metres +
+                       " m stopped: " + second.message;
+      first.expansions = second.expansions;
+      return first;
     }
     return second;
   }

@@ -161,6 +161,20 @@ TEST(Planner, AnExhaustedKinematicSearchTriesOnceMoreWithShorterPrimitives) {
   EXPECT_EQ(stuck.status, Status::NoPath);
   EXPECT_NE(stuck.message.find("primitives of 0.53 m"), std::string::npos) << stuck.message;
   EXPECT_NE(stuck.message.find("a first pass with primitives of 1.06 m"), std::string::npos);
+  // A finer pass stopped by a limit leaves the first pass's answer, and says so.
+  PlannerConfig one_pass = config;
+  one_pass.kinematic.step_length = planner.kinematic_settings().step;
+  const std::int64_t first = Planner(GridView(cells, rows, cols, 0.2), one_pass)
+                                 .plan_pose({40.0, 15.0, 0.0}, Pose{15.0, 15.0, 0.0})
+                                 .expansions;
+  PlannerConfig limited = config;
+  limited.max_expansions = first + 5;
+  const PlanResult cut = Planner(GridView(cells, rows, cols, 0.2), limited)
+                             .plan_pose({40.0, 15.0, 0.0}, Pose{15.0, 15.0, 0.0});
+  EXPECT_EQ(cut.status, Status::NoPath);
+  EXPECT_EQ(cut.expansions, first + 5);
+  EXPECT_NE(cut.message.find("a finer pass with primitives of 0.53 m stopped: "), std::string::npos)
+      << cut.message;
   // A primitive length that was set is kept: one pass.
   config.kinematic.step_length = 1.0;
   const Planner set(GridView(cells, rows, cols, 0.2), config);
