@@ -7,8 +7,6 @@ repeats measured in the same run, so the ratios hold on a shared, noisy machine.
 from __future__ import annotations
 
 import argparse
-import concurrent.futures
-import json
 import math
 import os
 import statistics
@@ -24,6 +22,7 @@ from bevplan import PlannerConfig, scenarios
 from bevplan.maps import read_movingai, read_scenarios
 
 sys.path.insert(0, str(Path(__file__).parent))
+from measuring import fresh_process_plan, thread_ratios, write_report
 from paper_python import paper_astar
 
 REPO = Path(__file__).resolve().parents[1]
@@ -255,34 +254,6 @@ def section_kinematic(count: int) -> list[str]:
     return lines
 
 
-MEMORY_PROBE = """
-import json, sys, time
-import numpy as np
-import bevplan
-from bevplan import PlannerConfig
-
-def status_kb(key):
-    for line in open("/proc/self/status"):
-        if line.startswith(key):
-            return int(line.split()[1])
-
-grid = np.load(sys.argv[1])
-start, goal = tuple(map(int, sys.argv[2:4])), tuple(map(int, sys.argv[4:6]))
-with open("/proc/self/clear_refs", "w") as f:
-    f.write("5")  # reset the peak resident set: measure the plan only
-before = status_kb("VmRSS")
-t0 = time.perf_counter()
-planner = bevplan.Planner(grid, PlannerConfig(resolution=0.1))
-plan = planner.plan(start, goal)
-_ = (plan.trajectory, plan.metrics)  # made when first read
-total = time.perf_counter() - t0
-peak = status_kb("VmHWM")
-stages = sum(plan.timings[k] for k in ("field", "search", "smoothing"))
-result = {"total": total, "stages": stages, "bytes": (peak - before) * 1024, "ok": plan.ok}
-print(json.dumps(result))
-"""
-
-
 def warm_stages(s, repeats: int) -> float:
     """Median of field + search + smoothing in this (warm) process, a new planner each run: what
     a replanner that receives a new map every cycle sees."""
@@ -300,19 +271,10 @@ def warm_stages(s, repeats: int) -> float:
 def section_scale(repeats: int) -> list[str]:
     sizes = (400, 1000, 2000, 4000)
     rows = []
-    import tempfile
-
     for size in sizes:
         s = scenarios.generate(0, size=size)
         warm = warm_stages(s, 5 * repeats)
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / "grid.npy"
-            np.save(path, s.grid)
-            args = [sys.executable, "-c", MEMORY_PROBE, str(path), *map(str, (*s.start, *s.goal))]
-            runs = [
-                json.loads(subprocess.run(args, capture_output=True, text=True, check=True).stdout)
-                for _ in range(repeats)
-            ]
+        runs = [fresh_process_plan(s.grid, "paper", 0.1, s.start, s.goal) for _ in range(repeats)]
         rows.append(
             (
                 size,
@@ -379,21 +341,8 @@ def section_threads(queries: int) -> list[str]:
         def core(i: int) -> bool:
             return planners[i % 2]._core.plan(s.start, s.goal).status == bevplan.Status.SUCCESS
 
-        def throughput(work, threads: int) -> float:
-            t0 = time.perf_counter()
-            with concurrent.futures.ThreadPoolExecutor(threads) as pool:
-                assert all(pool.map(work, range(count)))
-            return count / (time.perf_counter() - t0)
-
         def ratio(work) -> tuple[float, float, float]:
-            throughput(work, 2)  # warm-up
-            # One and two threads alternate, three times each (medians): drift on the shared
-            # machine then weighs on both alike.
-            ones, twos = [], []
-            for _ in range(3):
-                ones.append(throughput(work, 1))
-                twos.append(throughput(work, 2))
-            one, two = statistics.median(ones), statistics.median(twos)
+            one, two, _ = thread_ratios(work, count)
             return one, two, two / one
 
         one, two, whole_ratio = ratio(whole)
@@ -436,10 +385,7 @@ def main() -> None:
     for name, run in SECTIONS.items():
         if not args.only or name in args.only:
             lines += run(args)
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(lines) + "\n")
-    print(f"\nwrote {out}")
+    write_report(args.out, lines)
 
 
 if __name__ == "__main__":

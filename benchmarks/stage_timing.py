@@ -1,4 +1,4 @@
-"""Times each stage (safety field, search, smoothing) of both profiles on haul-road scenarios.
+"""Times each stage (set-up, search, smoothing, metrics) of both grid profiles on haul roads.
 
 Run: ``make bench`` or ``.venv/bin/python benchmarks/stage_timing.py [--sizes 400 1000 2000]``.
 Figures are medians over ``--repeats`` runs in one process, so ratios between columns are fair
@@ -9,11 +9,15 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import time
 from pathlib import Path
 
 import bevplan
 from bevplan import PlannerConfig, scenarios
+
+sys.path.insert(0, str(Path(__file__).parent))
+from measuring import write_report
 
 
 def time_stages(size: int, profile: str, repeats: int) -> dict[str, float]:
@@ -73,10 +77,7 @@ def main() -> None:
                 f"{t['smoothing']:.1f} | {t['metrics']:.1f} | {total:.1f} | {t['expansions']} |"
             )
             print(lines[-1], flush=True)
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(lines) + "\n")
-    print(f"wrote {out}")
+    write_report(args.out, lines)
 
 
 if __name__ == "__main__":

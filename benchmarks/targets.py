@@ -8,15 +8,11 @@ missed). Writes a dated markdown report.
 from __future__ import annotations
 
 import argparse
-import concurrent.futures
 import dataclasses
 import datetime
-import json
 import os
 import statistics
-import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -28,6 +24,7 @@ from bevplan import PlannerConfig, scenarios
 from bevplan.maps import read_movingai, read_scenarios
 
 sys.path.insert(0, str(Path(__file__).parent))
+from measuring import fresh_process_plan, thread_ratios, write_report
 from paper_python import paper_astar
 
 REPO = Path(__file__).resolve().parents[1]
@@ -222,17 +219,7 @@ def thread_rows(plans: int) -> list[Row]:
                 plan = query(i)  # the whole result read, as a user reads it
                 return plan.trajectory is not None and plan.metrics is not None
 
-            def throughput(threads: int) -> float:
-                t = time.perf_counter()
-                with concurrent.futures.ThreadPoolExecutor(threads) as pool:
-                    assert all(pool.map(work, range(count)))
-                return count / (time.perf_counter() - t)
-
-            throughput(2)  # warm-up
-            ratios = []
-            for _ in range(3):  # alternating, so drift weighs on both alike
-                one = throughput(1)
-                ratios.append(throughput(2) / one)
+            _, _, ratios = thread_ratios(work, count)
             ratio = statistics.median(ratios)
             rows.append(
                 Row(
@@ -246,51 +233,17 @@ def thread_rows(plans: int) -> list[Row]:
     return rows
 
 
-MEMORY_PROBE = """
-import json, sys
-import numpy as np
-import bevplan
-from bevplan import PlannerConfig
-
-def status_kb(key):
-    for line in open("/proc/self/status"):
-        if line.startswith(key):
-            return int(line.split()[1])
-
-grid = np.load(sys.argv[1])
-profile = sys.argv[2]
-numbers = [float(x) for x in sys.argv[3:]]
-with open("/proc/self/clear_refs", "w") as f:
-    f.write("5")  # reset the peak resident set: measure the planner and the plan only
-before = status_kb("VmRSS")
-planner = bevplan.Planner(grid, PlannerConfig(profile=profile, resolution=0.1))
-if profile == "kinematic":
-    row, col, yaw, grow, gcol, gyaw = numbers
-    plan = planner.plan((int(row), int(col), yaw), (int(grow), int(gcol), gyaw))
-else:
-    plan = planner.plan(tuple(map(int, numbers[:2])), tuple(map(int, numbers[2:])))
-_ = (plan.trajectory, plan.metrics)  # made when first read: counted too
-print(json.dumps({"bytes": (status_kb("VmHWM") - before) * 1024, "ok": plan.ok}))
-"""
-
-
 def memory_rows() -> list[Row]:
     rows = []
     size = 4000
     for profile in ("astar", "paper", "kinematic"):
         if profile == "kinematic":
-            s = scenarios.drivable(0, size=size)
-            ends = [*s.start_pose, *s.goal_pose]
+            road = scenarios.drivable(0, size=size)
+            grid, start, goal = road.grid, road.start_pose, road.goal_pose
         else:
-            g = scenarios.generate(0, size=size)
-            s = g
-            ends = [*g.start, *g.goal]
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / "grid.npy"
-            np.save(path, s.grid)
-            args = [sys.executable, "-c", MEMORY_PROBE, str(path), profile, *map(str, ends)]
-            run = subprocess.run(args, capture_output=True, text=True, check=True)
-            result = json.loads(run.stdout)
+            s = scenarios.generate(0, size=size)
+            grid, start, goal = s.grid, s.start, s.goal
+        result = fresh_process_plan(grid, profile, 0.1, start, goal)
         per_cell = result["bytes"] / (size * size)
         rows.append(
             Row(
@@ -338,11 +291,7 @@ def main() -> int:
         *(r.line() for r in rows),
         "",
     ]
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(text))
-    print("\n".join(text))
-    print(f"wrote {out}", file=sys.stderr)
+    write_report(args.out, text)
     return 0
 
 

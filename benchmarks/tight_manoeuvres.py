@@ -26,6 +26,9 @@ from bevplan.maps import load_tpcap
 from bevplan.timing import timed
 from bevplan.trajectory import arc_length
 
+sys.path.insert(0, str(Path(__file__).parent))
+from measuring import write_report
+
 DATA = Path(
     os.environ.get("BEVPLAN_SHARED_DATA", Path(__file__).resolve().parents[2] / "shared" / "data")
 )
@@ -70,25 +73,25 @@ class Query:
     config: PlannerConfig
 
 
-def cusps_of(poses: np.ndarray) -> int:
-    """Changes of direction along a pose sequence (motion against the heading is reverse)."""
-    step = np.diff(poses[:, :2], axis=0)
-    along = step[:, 0] * np.cos(poses[1:, 2]) + step[:, 1] * np.sin(poses[1:, 2])
-    sign = np.sign(along[np.abs(along) > 1e-9])
-    return int(np.count_nonzero(np.diff(sign) != 0))
-
-
 def execution(out: Outcome, driven: Trajectory, stop_penalty: float) -> None:
     out.execution_time, out.stops = driven.execution_time, driven.stops
     out.cost = driven.execution_time + stop_penalty * driven.stops
 
 
 def directions_of(poses: np.ndarray) -> np.ndarray:
-    """+1 where a pose is reached moving along its heading, -1 against it."""
+    """+1 where a pose is reached moving along its heading, -1 against it; a pose reached
+    without moving keeps the direction before it."""
     step = np.diff(poses[:, :2], axis=0)
     along = step[:, 0] * np.cos(poses[1:, 2]) + step[:, 1] * np.sin(poses[1:, 2])
-    sign = np.where(along < 0, -1, 1).astype(np.int8)
-    return np.concatenate([sign[:1], sign])
+    sign = np.sign(np.where(np.abs(along) > 1e-9, along, 0.0))
+    moving = np.flatnonzero(sign)
+    if len(moving) == 0:
+        return np.ones(len(poses), dtype=np.int8)
+    # Each step takes the sign of the last moving step at or before it (the first moving
+    # step's for those before it).
+    last = np.maximum.accumulate(np.where(sign != 0, np.arange(len(sign)), -1))
+    filled = sign[np.where(last < 0, moving[0], last)].astype(np.int8)
+    return np.concatenate([filled[:1], filled])
 
 
 def run_bevplan(q: Query, repeats: int, reuse: bool) -> Outcome:
@@ -160,7 +163,6 @@ def run_ompl(q: Query, repeats: int) -> Outcome:
     if exact:
         out.verified = not checker.trajectory_collides(poses).any()
         out.length = float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum())
-        out.cusps = cusps_of(poses)
         path = Trajectory(
             x=poses[:, 0],
             y=poses[:, 1],
@@ -169,6 +171,7 @@ def run_ompl(q: Query, repeats: int) -> Outcome:
             s=arc_length(poses[:, 0], poses[:, 1]),
             direction=directions_of(poses),
         )
+        out.cusps = path.cusps
         execution(out, timed(path, v), q.config.kinematic.stop_penalty)
     else:
         out.note = "no exact solution"
@@ -365,11 +368,7 @@ def main() -> int:
             with_ompl,
         )
     )
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(text))
-    print("\n".join(text))
-    print(f"wrote {out}", file=sys.stderr)
+    write_report(args.out, text)
     return 0
 
 

@@ -185,15 +185,17 @@ struct Planner::State {
     KinematicOutcome second =
         kinematic_search(grid, checker(), heuristics, finer, start, goal, limits);
     second.expansions += first.expansions;
-    char metres[32];
+    const auto metres = [](double m) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.2f m", m);
+      return std::string(text);
+    };
     if (second.exhausted) {
-      std::snprintf(metres, sizeof metres, "%.2f", step);
-      second.message += std::string(" (so did a first pass with primitives of ") + metres + " m)";
+      second.message += " (so did a first pass with primitives of " + metres(step) + ")";
     } else if (second.status == Status::Timeout) {
       // The first pass's answer stands; why the finer one did not finish is said.
-      std::snprintf(metres, sizeof metres, "%.2f", *finer.kinematic.step_length);
-      first.message += std::string("; a finer pass with primitives of ") + metres +
-                       " m stopped: " + second.message;
+      first.message += "; a finer pass with primitives of " + metres(*finer.kinematic.step_length) +
+                       " stopped: " + second.message;
       first.expansions = second.expansions;
       return first;
     }

@@ -250,13 +250,14 @@ class Planner:
             return self._measure(raw, poses, trajectory)
 
         finished = Finished(raw.status, raw.message)
-        derived = Derived.ready(finished, measure)
         if ok and kinematic:
             assert start is not None and goal is not None and raw_path is not None
             finished = self._verified(raw_path, start, goal, t0, timings)
-            derived = Derived.ready(finished, measure)
-        elif ok:
-            derived = Derived(lambda: self._smoothed(raw, timings), measure)
+        derived = (
+            Derived(lambda: self._smoothed(raw, timings), measure)
+            if ok and not kinematic
+            else Derived.ready(finished, measure)
+        )
         timings["total"] = time.perf_counter() - t0 + raw.field_time
         return Plan(
             status=finished.status,

@@ -132,6 +132,12 @@ def draw_footprints(
         ax.plot(outline[:, 0], outline[:, 1], color=colour, lw=0.8, alpha=0.8)
 
 
+def mark_ends(ax: Axes, start: tuple[float, float], goal: tuple[float, float]) -> None:
+    """The start as a white circle and the goal as a gold star, both in the legend."""
+    ax.plot(*start, "o", color="white", mec="black", ms=9, label="start")
+    ax.plot(*goal, "*", color="gold", mec="black", ms=14, label="goal")
+
+
 def draw_plans(
     ax: Axes,
     plans: Mapping[str, object],
@@ -150,23 +156,10 @@ def draw_plans(
         ax.plot(xy[:, 0], xy[:, 1], color=colour, lw=2.0, label=PROFILE_LABELS.get(name, name))
         if name == "kinematic" and vehicle is not None:
             draw_footprints(ax, plan, vehicle, colour)
-    ax.plot(
-        start[1] * resolution,
-        start[0] * resolution,
-        "o",
-        color="white",
-        mec="black",
-        ms=9,
-        label="start",
-    )
-    ax.plot(
-        goal[1] * resolution,
-        goal[0] * resolution,
-        "*",
-        color="gold",
-        mec="black",
-        ms=14,
-        label="goal",
+    mark_ends(
+        ax,
+        (start[1] * resolution, start[0] * resolution),
+        (goal[1] * resolution, goal[0] * resolution),
     )
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.25), ncol=3, fontsize=8, framealpha=0.9)
 
@@ -304,24 +297,8 @@ def map_figure(grid_map: GridMap, plan: Plan, path: str | Path, vehicle: Vehicle
             lw=2,
             label=PROFILE_LABELS.get(plan.profile, plan.profile),
         )
-        ax.plot(
-            plan.trajectory.x[0],
-            plan.trajectory.y[0],
-            "o",
-            color="white",
-            mec="black",
-            ms=9,
-            label="start",
-        )
-        ax.plot(
-            plan.trajectory.x[-1],
-            plan.trajectory.y[-1],
-            "*",
-            color="gold",
-            mec="black",
-            ms=14,
-            label="goal",
-        )
+        traj = plan.trajectory
+        mark_ends(ax, (traj.x[0], traj.y[0]), (traj.x[-1], traj.y[-1]))
         ax.legend(loc="best", fontsize=8)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m, map frame)")

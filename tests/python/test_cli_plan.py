@@ -138,26 +138,10 @@ def test_kinematic_from_the_shell_in_the_map_frame(tmp_path: Path) -> None:
     grid_map = load(tmp_path / "road.npy", resolution=0.1)
     (sx, sy), (gx, gy) = grid_map.to_world(*s.start), grid_map.to_world(*s.goal)
     # Row 0 is the top of the image: a grid-frame yaw is mirrored in the map frame.
-    args = [
-        "plan",
-        str(tmp_path / "road.npy"),
-        "--resolution",
-        "0.1",
-        "--profile",
-        "kinematic",
-        "--start",
-        str(sx),
-        str(sy),
-        str(-s.start_yaw),
-        "--goal",
-        str(gx),
-        str(gy),
-        str(-s.goal_yaw),
-        "--out",
-        str(tmp_path / "t.json"),
-        "--json",
-    ]
-    proc = run(args)
+    truck = ["plan", str(tmp_path / "road.npy"), "--resolution", "0.1", "--profile", "kinematic"]
+    start, goal = [str(sx), str(sy), str(-s.start_yaw)], [str(gx), str(gy), str(-s.goal_yaw)]
+    out = ["--out", str(tmp_path / "t.json"), "--json"]
+    proc = run([*truck, "--start", *start, "--goal", *goal, *out])
     assert proc.returncode == 0, proc.stderr
     data = json.loads((tmp_path / "t.json").read_text())
     traj = data["trajectory"]
@@ -165,22 +149,7 @@ def test_kinematic_from_the_shell_in_the_map_frame(tmp_path: Path) -> None:
     assert abs(traj["x"][0] - sx) < 0.01 and abs(traj["y"][0] - sy) < 0.01
     assert abs(traj["x"][-1] - gx) < 0.5 and abs(traj["y"][-1] - gy) < 0.5
     assert set(traj["direction"]) == {1}
-    missing_yaw = run(
-        [
-            "plan",
-            str(tmp_path / "road.npy"),
-            "--resolution",
-            "0.1",
-            "--profile",
-            "kinematic",
-            "--start",
-            str(sx),
-            str(sy),
-            "--goal",
-            str(gx),
-            str(gy),
-        ]
-    )
+    missing_yaw = run([*truck, "--start", *start[:2], "--goal", *goal[:2]])
     assert missing_yaw.returncode == 2 and "(x, y, yaw)" in missing_yaw.stderr
 
 

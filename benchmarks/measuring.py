@@ -1,0 +1,90 @@
+"""What the benchmark scripts share: peak memory of a plan in a fresh process, plans per second
+on one and two threads, and writing a report."""
+
+from __future__ import annotations
+
+import concurrent.futures
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+_PROBE = """
+import json, sys, time
+import numpy as np
+import bevplan
+from bevplan import PlannerConfig
+
+def status_kb(key):
+    for line in open("/proc/self/status"):
+        if line.startswith(key):
+            return int(line.split()[1])
+
+grid = np.load(sys.argv[1])
+profile, resolution = sys.argv[2], float(sys.argv[3])
+n = [float(x) for x in sys.argv[4:]]
+if profile == "kinematic":  # (row, col, yaw) each
+    start, goal = (int(n[0]), int(n[1]), n[2]), (int(n[3]), int(n[4]), n[5])
+else:
+    start, goal = (int(n[0]), int(n[1])), (int(n[2]), int(n[3]))
+with open("/proc/self/clear_refs", "w") as f:
+    f.write("5")  # reset the peak resident set: measure the planner and the plan only
+before = status_kb("VmRSS")
+t0 = time.perf_counter()
+planner = bevplan.Planner(grid, PlannerConfig(profile=profile, resolution=resolution))
+plan = planner.plan(start, goal)
+_ = (plan.trajectory, plan.metrics)  # made when first read: counted too
+total = time.perf_counter() - t0
+stages = sum(plan.timings[k] for k in ("field", "search", "smoothing"))
+bytes_added = (status_kb("VmHWM") - before) * 1024
+print(json.dumps({"total": total, "stages": stages, "bytes": bytes_added, "ok": plan.ok}))
+"""
+
+
+def fresh_process_plan(
+    grid: np.ndarray, profile: str, resolution: float, start: Sequence[float], goal: Sequence[float]
+) -> dict[str, float]:
+    """Planner + plan (trajectory and metrics read) in a new Python process: its time all in
+    ("total"), its stages, the peak memory it added ("bytes") and whether it succeeded."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "grid.npy"
+        np.save(path, grid)
+        args = [sys.executable, "-c", _PROBE, str(path), profile, str(resolution)]
+        args += [str(x) for x in (*start, *goal)]
+        run = subprocess.run(args, capture_output=True, text=True, check=True)
+    result: dict[str, float] = json.loads(run.stdout)
+    return result
+
+
+def thread_ratios(work: Callable[[int], bool], count: int) -> tuple[float, float, list[float]]:
+    """Plans per second on one and on two threads (medians), and the ratio of each pair. One
+    and two threads alternate, three times each, after a warm-up: drift on a shared machine
+    then weighs on both alike."""
+
+    def throughput(threads: int) -> float:
+        t = time.perf_counter()
+        with concurrent.futures.ThreadPoolExecutor(threads) as pool:
+            assert all(pool.map(work, range(count)))
+        return count / (time.perf_counter() - t)
+
+    throughput(2)
+    ones, twos = [], []
+    for _ in range(3):
+        ones.append(throughput(1))
+        twos.append(throughput(2))
+    return statistics.median(ones), statistics.median(twos), [b / a for a, b in zip(ones, twos)]
+
+
+def write_report(out: str | Path, lines: Sequence[str]) -> None:
+    """Writes the report, and shows it."""
+    path = Path(out)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    print(f"wrote {path}", file=sys.stderr)
