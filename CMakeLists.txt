@@ -49,6 +49,7 @@ add_library(bevplan
   cpp/src/planner.cpp
   cpp/src/plan_result.cpp
   cpp/src/footprint.cpp
+  cpp/src/row_obstacles.cpp
   cpp/src/curves.cpp
   cpp/src/obstacle_heuristic.cpp
   cpp/src/kinematic_search.cpp

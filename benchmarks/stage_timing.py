@@ -62,8 +62,8 @@ def main() -> None:
         f"{args.repeats} runs in ms, a new planner per run in one process; the search "
         "includes the binding, smoothing is the Python B-spline (and the speed profile), "
         "made when the trajectory is first read, metrics when they are first read. `astar` "
-        'sets up only the bit lines of the free cells (its "field" column); the metrics '
-        "build the safety field and the footprint tables when they need them.",
+        'sets up only the bit lines of the free cells (its "field" column); its metrics '
+        "build the footprint's row tables, not the safety field.",
         "",
         "| map | profile | set-up (field) | search | smoothing | metrics | total | expansions |",
         "|---|---|---|---|---|---|---|---|",

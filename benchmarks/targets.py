@@ -104,8 +104,9 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
             f"{statistics.median(with_all):.2f}x",
             spread(with_all),
             statistics.median(with_all) <= 2.0,
-            "the B-spline through every cell of the path (scipy) and the metrics' safety field "
-            "and footprint tables; pyastar2d returns the cells alone",
+            "scipy's B-spline through every cell of the path (its fit and sampling hold the "
+            "GIL), the speed profile, and the footprint checks of every trajectory sample; "
+            "pyastar2d returns the cells alone",
         ),
     ]
 

@@ -393,6 +393,20 @@ void bind_footprint(PlannerClass& planner) {
       .def(
           "footprint_motion_collides", &PyPlanner::motion_collides, py::arg("poses"),
           "For each motion between consecutive (x, y, yaw) rows: does the grown footprint collide?")
+      .def(
+          "min_clearance_along",
+          [](const PyPlanner& p,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& points) {
+            if (points.ndim() != 2 || points.shape(1) != 2)
+              throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidMap,
+                                          "points must be an N x 2 array of (x, y)");
+            const Eigen::Map<const bevplan::PointMatrix> view(points.data(), points.shape(0), 2);
+            const py::gil_scoped_release release;
+            return p.planner().min_clearance_along(view);
+          },
+          py::arg("points"),
+          "The smallest EDT distance (m) along the polyline through the (x, y) rows, "
+          "interpolated between cell centres.")
       .def_property_readonly("footprint_reach",
                              [](const PyPlanner& p) { return p.planner().footprint().reach(); });
 }

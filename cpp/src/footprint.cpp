@@ -6,6 +6,7 @@
 
 #include "angles.hpp"
 #include "bevplan/curves.hpp"
+#include "row_obstacles.hpp"
 
 namespace bevplan {
 
@@ -66,28 +67,22 @@ bool motion_hits(const FootprintChecker& fp, const PoseAt& pose_at, double rate,
 
 FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& field,
                                    const VehicleConfig& vehicle, double margin)
-    : grid_(&grid), field_(&field), vehicle_(vehicle), margin_(margin) {
+    : FootprintChecker(grid, vehicle, margin) {
+  field_ = &field;
+}
+
+FootprintChecker::FootprintChecker(const GridView& grid, const VehicleConfig& vehicle,
+                                   double margin)
+    : grid_(&grid),
+      vehicle_(vehicle),
+      margin_(margin),
+      rows_(std::make_shared<const RowObstacles>(grid)) {
   const double r = grid.resolution();
   half_length_cells_ = vehicle.body(margin).half_length() / r;
   const BodyRectangle grown = vehicle.body(margin);
   half_width_cells_ = grown.half_width / r;
   centre_offset_ = grown.centre_offset();
   reach_ = grown.reach();
-
-  const int rows = grid.rows(), cols = grid.cols();
-  const std::size_t n = static_cast<std::size_t>(rows) * cols;
-  next_.resize(n);
-  previous_.resize(n);
-  for (int row = 0; row < rows; ++row) {
-    std::int32_t* next = &next_[static_cast<std::size_t>(row) * cols];
-    std::int32_t* previous = &previous_[static_cast<std::size_t>(row) * cols];
-    std::int32_t last = -1;
-    for (int col = 0; col < cols; ++col)
-      previous[col] = last = grid.occupied(row, col) ? col : last;
-    last = cols;
-    for (int col = cols - 1; col >= 0; --col)
-      next[col] = last = grid.occupied(row, col) ? col : last;
-  }
 
   // Outline of the body (not grown), in the vehicle frame, about kOutlineSpacing apart.
   const BodyRectangle body = vehicle.body();
@@ -121,6 +116,7 @@ int FootprintChecker::edt_verdict(const Placed& placed, double a, double b) cons
   // them (EDT at the nearest cell, less half a cell diagonal) the pose is free; an obstacle in a
   // disc round an axis point that fits inside the body is a collision.
   if (placed.far) return -1;
+  if (field_ == nullptr) return 0;
   const int discs = std::clamp(ceil_int(a / (kDiscPiece * b)), 1, kMaxDiscs);
   const double piece = a / discs;
   const double disc = std::sqrt(piece * piece + b * b);
@@ -195,8 +191,7 @@ bool FootprintChecker::exact_hit(const Placed& placed, double extra) const {
     const int col_lo = ceil_int(cx + lo - kBoundaryEps), col_hi = floor_int(cx + hi + kBoundaryEps);
     if (col_lo > col_hi) continue;
     if (row < 0 || row >= rows || col_lo < 0 || col_hi >= cols) return true;  // leaves the map
-    if (next_[static_cast<std::size_t>(row) * cols + static_cast<std::size_t>(col_lo)] <= col_hi)
-      return true;
+    if (rows_->next(row, col_lo) <= col_hi) return true;
   }
   return false;
 }
@@ -264,10 +259,8 @@ double FootprintChecker::clearance(const Pose& pose, double extra, double cap) c
   const auto visit = [&](int row, double x_left, double x_right) {
     int right = ceil_int(x_left), left = floor_int(x_right);
     if (row >= 0 && row < rows) {
-      const std::int32_t* next = next_.data() + static_cast<std::size_t>(row) * cols;
-      const std::int32_t* previous = previous_.data() + static_cast<std::size_t>(row) * cols;
-      if (right >= 0 && right < cols) right = next[right];
-      if (left >= 0 && left < cols) left = previous[left];
+      if (right >= 0 && right < cols) right = rows_->next(row, right);
+      if (left >= 0 && left < cols) left = rows_->previous(row, left);
     }
     const double dy = row - v.cy;
     best = std::min(best, std::min(v.squared(right, dy), v.squared(left, dy)));

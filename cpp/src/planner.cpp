@@ -12,6 +12,8 @@
 #include "bevplan/errors.hpp"
 #include "grid_bits.hpp"
 #include "kinematic_search.hpp"
+#include "path_clearance.hpp"
+#include "row_obstacles.hpp"
 #include "search.hpp"
 
 namespace bevplan {
@@ -126,10 +128,13 @@ struct Planner::State {
   }
 
   const FootprintChecker& checker() {
-    // Its per-row obstacle tables cost 8 bytes a cell: the grid profiles build it only if asked.
+    // The grid profiles build it only if asked. astar's checks it without the EDT shortcut:
+    // the exact tests of one trajectory's poses cost less than a field astar does not need.
     std::call_once(footprint_once, [this] {
-      footprint = std::make_unique<FootprintChecker>(grid, field(), config.vehicle,
-                                                     config.kinematic.footprint_margin);
+      const double margin = config.kinematic.footprint_margin;
+      footprint = config.profile == Profile::AStar
+                      ? std::make_unique<FootprintChecker>(grid, config.vehicle, margin)
+                      : std::make_unique<FootprintChecker>(grid, field(), config.vehicle, margin);
     });
     return *footprint;
   }
@@ -242,6 +247,31 @@ const PlannerConfig& Planner::config() const noexcept { return state_->config; }
 const SafetyField& Planner::field() const { return state_->field(); }
 double Planner::field_time_s() const noexcept { return state_->field_time_s; }
 const FootprintChecker& Planner::footprint() const { return state_->checker(); }
+
+double Planner::min_clearance_along(const PointMatrix& points) const {
+  State& s = *state_;
+  const int rows = s.grid.rows(), cols = s.grid.cols();
+  const double r = s.grid.resolution();
+  // Points a map's size off the map would only read its edge, at a cost that grows with the
+  // distance: such a polyline is not one of this map's paths.
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const double col = points(i, 0) / r, row = points(i, 1) / r;
+    if (!(std::abs(col - 0.5 * cols) <= 1.5 * cols && std::abs(row - 0.5 * rows) <= 1.5 * rows))
+      throw OutOfBounds(
+          "point " + std::to_string(i) +
+          " of the polyline is not finite or lies more than a map's size off the map");
+  }
+  if (s.config.profile == Profile::AStar) {
+    const RowObstacles& tables = s.checker().row_obstacles();
+    return detail::min_clearance_along(points, rows, cols, r, [&](int row, int col, double cap) {
+      return tables.distance(row, col, cap);
+    });
+  }
+  const SafetyField& field = s.field();
+  return detail::min_clearance_along(points, rows, cols, r, [&](int row, int col, double) {
+    return static_cast<double>(field.distance_at(row, col));
+  });
+}
 void Planner::cancel() const noexcept { state_->cancel_epoch.fetch_add(1); }
 
 KinematicSettings Planner::kinematic_settings() const {

@@ -8,7 +8,6 @@ from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.ndimage import map_coordinates
 
 from .angles import wrap
 from .trajectory import Trajectory
@@ -45,38 +44,6 @@ def path_length(points: NDArray[np.float64]) -> float:
     return float(np.hypot(*np.diff(pts, axis=0).T).sum()) if len(pts) > 1 else 0.0
 
 
-def densify(points: NDArray[np.float64], max_step: float) -> NDArray[np.float64]:
-    """The polyline through ``points`` resampled with at most ``max_step`` between samples."""
-    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    if len(pts) < 2:
-        return pts
-    seg = np.diff(pts, axis=0)
-    pieces = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / max_step)).astype(np.int64)
-    owner = np.repeat(np.arange(len(seg)), pieces)  # segment of each new sample
-    first = np.cumsum(pieces) - pieces
-    t = (np.arange(owner.size) - first[owner] + 1) / pieces[owner]
-    return np.vstack([pts[:1], pts[owner] + t[:, None] * seg[owner]])
-
-
-def min_clearance(
-    points: NDArray[np.float64], distance: NDArray[np.float32], resolution: float
-) -> float:
-    """Smallest distance (m) to an obstacle along the path: the EDT times the resolution,
-    sampled at most resolution/2 apart and bilinearly interpolated between cell centres. The
-    field is read in place (float32): a map-sized copy would cost more than the reading."""
-    samples = densify(points, resolution / 2.0)
-    if len(samples) == 0:
-        return math.inf
-    coords = np.vstack([samples[:, 1] / resolution, samples[:, 0] / resolution])
-    with np.errstate(invalid="ignore"):  # inf * 0 on a map without obstacles (all inf)
-        values = map_coordinates(
-            np.asarray(distance), coords, order=1, mode="nearest", output=np.float64
-        )
-    if np.isnan(values).any():
-        return math.inf  # only a map without obstacles has an infinite distance to interpolate
-    return float(values.min() * resolution)
-
-
 def heading_changes(cells: NDArray[np.integer]) -> tuple[float, int]:
     """Largest heading change between consecutive steps (deg) and how many steps turn."""
     cells = np.asarray(cells).reshape(-1, 2)
@@ -109,8 +76,7 @@ def evaluate(
     cells: NDArray[np.integer],
     points: NDArray[np.float64],
     trajectory: Trajectory,
-    distance: NDArray[np.float32],
-    resolution: float,
+    clearance_along: Callable[[NDArray[np.float64]], float],
     footprint_min_clearance: Callable[[NDArray[np.float64]], float],
     footprint_collides: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
     curvature_limit: float,
@@ -118,10 +84,12 @@ def evaluate(
     curvatures: NDArray[np.float64] | None = None,
     stop_penalty: float = 10.0,
 ) -> PathMetrics:
-    """All measures of a plan; the footprint ones are of the configured vehicle driven along
-    the trajectory (for the grid profiles they show whether a truck could follow it). With the
-    raw kinematic ``poses`` and their ``curvatures``, heading changes are those of the poses
-    and the count is of steering changes."""
+    """All measures of a plan. The clearances are ``clearance_along`` a polyline (the
+    planner's min_clearance_along: the distance field interpolated between cell centres); the
+    footprint ones are of the configured vehicle driven along the trajectory (for the grid
+    profiles they show whether a truck could follow it). With the raw kinematic ``poses`` and
+    their ``curvatures``, heading changes are those of the poses and the count is of steering
+    changes."""
     if poses is not None and curvatures is not None and len(poses) > 1:
         turns = np.degrees(np.abs(wrap(np.diff(poses[:, 2]))))
         max_change = float(turns.max())
@@ -133,10 +101,10 @@ def evaluate(
     body = float(footprint_min_clearance(poses)) if len(poses) else math.inf
     return PathMetrics(
         length=trajectory.length,
-        min_clearance=min_clearance(trajectory.points, distance, resolution),
+        min_clearance=clearance_along(trajectory.points),
         max_curvature=max_curvature(trajectory),
         path_length=path_length(points),
-        path_min_clearance=min_clearance(points, distance, resolution),
+        path_min_clearance=clearance_along(points),
         max_heading_change_deg=max_change,
         heading_changes=n_changes,
         min_footprint_clearance=0.0 if collisions else body,

@@ -63,19 +63,27 @@ def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[i
     return cell[0], cell[1]
 
 
+def _rows(values: ArrayLike, width: int, what: str) -> NDArray[np.float64]:
+    """``values`` as an N x width float array of ``what``; one row may be given flat."""
+    try:
+        array = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidInputError(f"{what} must be numbers: an N x {width} array") from None
+    if array.ndim == 1 and array.size == width:
+        array = array.reshape(1, width)
+    if array.ndim != 2 or array.shape[1] != width:
+        raise InvalidInputError(f"{what} must be an N x {width} array, got shape {array.shape}")
+    return np.ascontiguousarray(array)
+
+
 def as_poses(poses: ArrayLike) -> NDArray[np.float64]:
     """Poses as an N x 3 float array of (x, y, yaw); one pose may be given flat."""
-    try:
-        array = np.asarray(poses, dtype=np.float64)
-    except (TypeError, ValueError, OverflowError):
-        raise InvalidInputError("poses must be numbers: an N x 3 array of (x, y, yaw)") from None
-    if array.ndim == 1 and array.size == 3:
-        array = array.reshape(1, 3)
-    if array.ndim != 2 or array.shape[1] != 3:
-        raise InvalidInputError(
-            f"poses must be an N x 3 array of (x, y, yaw), got shape {array.shape}"
-        )
-    return np.ascontiguousarray(array)
+    return _rows(poses, 3, "poses (x, y, yaw)")
+
+
+def as_points(points: ArrayLike) -> NDArray[np.float64]:
+    """Points as an N x 2 float array of (x, y); one point may be given flat."""
+    return _rows(points, 2, "points (x, y)")
 
 
 class Planner:
@@ -131,6 +139,14 @@ class Planner:
         """The smallest footprint_clearance over the poses (+inf for none), found without the
         exact distance of every pose."""
         return self._core.footprint_min_clearance(as_poses(poses))
+
+    def min_clearance_along(self, points: ArrayLike) -> float:
+        """The smallest distance (m) to an obstacle along the polyline through grid-frame
+        (x, y) points: the distance field interpolated bilinearly between cell centres, at the
+        points and at most half a cell apart between them (+inf on a map without obstacles).
+        ``astar`` reads exact distances from the footprint's row tables, without building the
+        field."""
+        return float(self._core.min_clearance_along(as_points(points)))
 
     def footprint_motion_collides(self, poses: ArrayLike) -> NDArray[np.bool_]:
         """For each motion between consecutive grid-frame poses (x, y and yaw interpolated
@@ -371,8 +387,7 @@ class Planner:
             raw.cells,
             raw.points,
             trajectory,
-            self.distance,
-            self.config.resolution,
+            self.min_clearance_along,
             self.footprint_min_clearance,
             self.trajectory_collides,
             self.config.vehicle.max_curvature,

@@ -62,6 +62,7 @@ TEST(Footprint, MatchesBruteForceOnRandomPoses) {
   v.wheelbase = 1.8;
   v.rear_overhang = 0.6;
   const FootprintChecker checker(grid, field, v, 0.1);
+  const FootprintChecker without_field(grid, v, 0.1);
   std::uniform_real_distribution<double> x(-0.5, 16.5), y(-0.5, 12.5), yaw(-M_PI, M_PI);
   int hits = 0, free_count = 0;
   for (int i = 0; i < 3000; ++i) {
@@ -69,6 +70,7 @@ TEST(Footprint, MatchesBruteForceOnRandomPoses) {
     const bool expected = brute_force(grid, v, 0.1, p);
     ASSERT_EQ(checker.collides(p), expected) << "pose " << p.x << " " << p.y << " " << p.yaw;
     ASSERT_EQ(checker.collides_exact(p), expected);
+    ASSERT_EQ(without_field.collides(p), expected);
     (expected ? hits : free_count)++;
   }
   EXPECT_GT(hits, 300);
@@ -169,12 +171,16 @@ TEST(Footprint, ClearanceMatchesBruteForceOnRandomPoses) {
   const SafetyField field(grid, 1.0, 1.0);
   const VehicleConfig v = car();
   const FootprintChecker checker(grid, field, v, 0.1);
+  const FootprintChecker without_field(grid, v, 0.1);
   std::uniform_real_distribution<double> x(0.5, 11.5), y(0.5, 8.5), yaw(-M_PI, M_PI);
   int positive = 0;
   for (int i = 0; i < 4000; ++i) {
     const Pose p{x(rng), y(rng), yaw(rng)};
     const double expected = checker.collides(p) ? 0.0 : brute_clearance(grid, v, 0.1, p);
     ASSERT_NEAR(checker.clearance(p), expected, 1e-9) << p.x << " " << p.y << " " << p.yaw;
+    ASSERT_NEAR(without_field.clearance(p), expected, 1e-9);
+    // Capped: the scans stop early, the answer is the same below the cap.
+    ASSERT_NEAR(checker.clearance(p, 0.0, 0.3), std::min(expected, 0.3), 1e-9);
     positive += expected > 0;
   }
   EXPECT_GT(positive, 200);
@@ -186,6 +192,7 @@ TEST(Footprint, MinClearanceIsTheSmallestOfTheClearances) {
   const GridView grid = map.view();
   const SafetyField field(grid, 1.0, 1.0);
   const FootprintChecker checker(grid, field, car(), 0.1);
+  const FootprintChecker without_field(grid, car(), 0.1);
   std::uniform_real_distribution<double> x(0.5, 11.5), y(0.5, 8.5), yaw(-M_PI, M_PI);
   for (int trial = 0; trial < 200; ++trial) {
     std::vector<Pose> poses(1 + trial % 40);
@@ -195,11 +202,14 @@ TEST(Footprint, MinClearanceIsTheSmallestOfTheClearances) {
       expected = std::min(expected, checker.clearance(p));
     }
     ASSERT_NEAR(checker.min_clearance(poses), expected, 1e-9) << trial;
+    ASSERT_NEAR(without_field.min_clearance(poses), expected, 1e-9) << trial;
   }
   EXPECT_EQ(checker.min_clearance({}), std::numeric_limits<double>::infinity());
 }
 
-TEST(Footprint, MotionChecksCatchWhatDenseSamplingFinds) {
+namespace {
+
+void expect_motion_checks_match_dense_sampling(bool with_field) {
   // A motion is reported free only if no pose of it collides; reported colliding only if some
   // pose of it comes within kMotionResolution of colliding. Checked against 2,000 samples each.
   std::mt19937 rng(11);
@@ -207,7 +217,8 @@ TEST(Footprint, MotionChecksCatchWhatDenseSamplingFinds) {
   const GridView grid = map.view();
   const SafetyField field(grid, 1.0, 1.0);
   const VehicleConfig v = car();
-  const FootprintChecker checker(grid, field, v, 0.1);
+  const FootprintChecker checker =
+      with_field ? FootprintChecker(grid, field, v, 0.1) : FootprintChecker(grid, v, 0.1);
   std::uniform_real_distribution<double> x(2.0, 10.0), y(2.0, 7.0), yaw(-M_PI, M_PI);
   std::uniform_real_distribution<double> step(-0.6, 0.6), turn(-0.5, 0.5), kappa(-0.6, 0.6);
   int hits = 0, misses = 0;
@@ -237,6 +248,16 @@ TEST(Footprint, MotionChecksCatchWhatDenseSamplingFinds) {
   }
   EXPECT_GT(hits, 40);
   EXPECT_GT(misses, 40);
+}
+
+}  // namespace
+
+TEST(Footprint, MotionChecksCatchWhatDenseSamplingFinds) {
+  expect_motion_checks_match_dense_sampling(true);
+}
+
+TEST(Footprint, MotionChecksWithoutTheFieldCatchWhatDenseSamplingFinds) {
+  expect_motion_checks_match_dense_sampling(false);
 }
 
 TEST(Footprint, FarAndNonFinitePosesCollideWithoutReadingTheMap) {

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from bevplan import metrics
+import clearance_reference
+from bevplan import InvalidInputError, OutOfBoundsError, Planner, PlannerConfig, metrics
 from bevplan.trajectory import Trajectory
 
 
@@ -14,21 +15,40 @@ def test_path_length() -> None:
     assert metrics.path_length(np.array([[1, 1.0]])) == 0.0
 
 
-def test_min_clearance_along_a_wall() -> None:
-    distance = np.tile(np.arange(10, dtype=np.float32)[:, None], (1, 20))  # d = row
-    pts = np.array([[0.0, 0.3], [1.9, 0.3]])  # along row 3 at r = 0.1
-    assert metrics.min_clearance(pts, distance, 0.1) == pytest.approx(0.3)
+WALL = np.zeros((10, 20), dtype=bool)
+WALL[0, :] = True  # d = row
+
+
+@pytest.mark.parametrize("profile", ["astar", "paper"])
+def test_min_clearance_along_a_wall(profile: str) -> None:
+    planner = Planner(WALL, PlannerConfig(profile=profile, resolution=0.1))
+    pts = np.array([[0.0, 0.3], [1.9, 0.3]])  # along row 3
+    assert planner.min_clearance_along(pts) == pytest.approx(0.3)
     # Between rows 2 and 3 the bilinear value is in between.
-    assert metrics.min_clearance(
-        np.array([[0.0, 0.25], [1.0, 0.25]]), distance, 0.1
-    ) == pytest.approx(0.25)
+    assert planner.min_clearance_along([[0.0, 0.25], [1.0, 0.25]]) == pytest.approx(0.25)
+    # The samples between the vertices see a dip the vertices do not.
+    assert planner.min_clearance_along([[0.0, 0.3], [0.9, 0.1], [1.9, 0.3]]) == pytest.approx(0.1)
 
 
-def test_min_clearance_samples_finely_enough_to_see_a_dip() -> None:
-    distance = np.full((10, 10), 5.0, dtype=np.float32)
-    distance[5, 5] = 1.0
-    pts = np.array([[0.0, 0.5], [0.9, 0.5]])  # passes through cell (5, 5) between its end points
-    assert metrics.min_clearance(pts, distance, 0.1) == pytest.approx(0.1)
+@pytest.mark.parametrize("profile", ["astar", "paper"])
+def test_min_clearance_is_the_interpolated_field_at_every_sample(profile: str) -> None:
+    rng = np.random.default_rng(4)
+    for trial in range(30):
+        grid = rng.random((60, 80)) < (0.003 if trial % 3 == 0 else 0.03)
+        planner = Planner(grid, PlannerConfig(profile=profile, resolution=0.1))
+        points = rng.uniform([-0.2, -0.2], [8.1, 6.1], size=(int(rng.integers(1, 30)), 2))
+        distance = Planner(grid, PlannerConfig(profile="paper", resolution=0.1)).distance
+        expected = clearance_reference.min_clearance(points, distance, 0.1)
+        assert planner.min_clearance_along(points) == pytest.approx(expected, abs=1e-5)
+
+
+def test_min_clearance_refuses_what_is_not_a_polyline_on_the_map() -> None:
+    planner = Planner(WALL, PlannerConfig(profile="astar", resolution=0.1))
+    with pytest.raises(InvalidInputError, match="N x 2"):
+        planner.min_clearance_along(np.zeros((3, 3)))
+    with pytest.raises(OutOfBoundsError, match="off the map"):
+        planner.min_clearance_along([[0.0, 0.0], [1e12, 0.0]])
+    assert math.isinf(planner.min_clearance_along(np.zeros((0, 2))))
 
 
 def test_heading_changes() -> None:
@@ -49,6 +69,7 @@ def test_max_curvature() -> None:
     assert metrics.max_curvature(traj) == pytest.approx(0.4)
 
 
-def test_no_obstacles_means_infinite_clearance() -> None:
-    distance = np.full((5, 5), np.inf, dtype=np.float32)
-    assert math.isinf(metrics.min_clearance(np.array([[0, 0], [0.4, 0.4]]), distance, 0.1))
+@pytest.mark.parametrize("profile", ["astar", "paper"])
+def test_no_obstacles_means_infinite_clearance(profile: str) -> None:
+    planner = Planner(np.zeros((5, 5), dtype=bool), PlannerConfig(profile=profile))
+    assert math.isinf(planner.min_clearance_along([[0, 0], [0.4, 0.4]]))

@@ -7,8 +7,8 @@
 // as obstacles. A motion collides when any pose of it does, not only its samples: between two
 // poses the motion is the linear interpolation of x, y and yaw (for the search's own arcs, the
 // arc itself), and it is checked by bounding how far any point of the body moves.
-#include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "bevplan/grid_view.hpp"
@@ -16,6 +16,8 @@
 #include "bevplan/vehicle.hpp"
 
 namespace bevplan {
+
+class RowObstacles;
 
 class FootprintChecker {
  public:
@@ -28,6 +30,10 @@ class FootprintChecker {
   /// `field` must be the safety field of `grid`; both must outlive the checker.
   FootprintChecker(const GridView& grid, const SafetyField& field, const VehicleConfig& vehicle,
                    double margin);
+  /// A checker without the EDT shortcut: every answer comes from the exact tests, which for the
+  /// poses of a trajectory cost less than building the field. `grid` must outlive it;
+  /// approximate_clearance needs the field and must not be called.
+  FootprintChecker(const GridView& grid, const VehicleConfig& vehicle, double margin);
 
   /// True when the body grown by margin + `extra` at `pose` covers an obstacle cell centre or
   /// leaves the map.
@@ -52,7 +58,8 @@ class FootprintChecker {
   /// The smallest clearance() over `poses` (+inf for none): each pose is only asked whether it
   /// comes nearer than the best so far, which the EDT shortcut answers for most.
   double min_clearance(const std::vector<Pose>& poses) const;
-  /// The EDT shortcut alone: true when the body grown by margin + `extra` is certainly free.
+  /// The EDT shortcut alone: true when the body grown by margin + `extra` is certainly free
+  /// (never without the field).
   bool surely_free(const Pose& pose, double extra) const;
   /// A fast estimate of the distance (m) from the body outline (not grown) to the nearest
   /// obstacle, from the EDT at outline samples: what the search's safety cost reads.
@@ -62,6 +69,8 @@ class FootprintChecker {
   /// dyaw moves no point of the body farther than |dyaw| * reach().
   double reach() const noexcept { return reach_; }
   double margin() const noexcept { return margin_; }
+  /// The per-row obstacle tables the exact tests read (the point clearances read them too).
+  const RowObstacles& row_obstacles() const noexcept { return *rows_; }
   const VehicleConfig& vehicle() const noexcept { return vehicle_; }
 
  private:
@@ -76,15 +85,14 @@ class FootprintChecker {
   bool exact_hit(const Placed& placed, double extra) const;
 
   const GridView* grid_ = nullptr;
-  const SafetyField* field_ = nullptr;
+  const SafetyField* field_ = nullptr;  ///< null: no EDT shortcut
   VehicleConfig vehicle_;
   double margin_ = 0.0;
   double half_length_cells_ = 0.0;  ///< grown, in cells
   double half_width_cells_ = 0.0;   ///< grown, in cells
   double centre_offset_ = 0.0;      ///< reference point to body centre along the heading (m)
   double reach_ = 0.0;
-  std::vector<std::int32_t> next_;      ///< per row: first obstacle column >= c, [r * cols + c]
-  std::vector<std::int32_t> previous_;  ///< per row: last obstacle column <= c
+  std::shared_ptr<const RowObstacles> rows_;
   std::vector<double> outline_x_, outline_y_;  ///< outline samples in the vehicle frame (m)
 };
 

@@ -48,6 +48,12 @@ class Planner {
   const SafetyField& field() const;
   /// The footprint checker of the vehicle (built on first use for the grid profiles).
   const FootprintChecker& footprint() const;
+  /// The smallest distance (m) to an obstacle along the polyline through `points` (x, y in
+  /// metres): the EDT interpolated bilinearly between cell centres, at the vertices and at most
+  /// half a cell apart between them; +inf on a map without obstacles. astar reads the exact
+  /// distances from the footprint's row tables instead of building the field. Throws
+  /// InvalidInput for a point that is not finite or lies more than a map's size off the map.
+  double min_clearance_along(const PointMatrix& points) const;
   /// The settings the kinematic search runs with (the unset ones derived from the vehicle).
   KinematicSettings kinematic_settings() const;
   /// Seconds the constructor spent on the map (field, tables, heuristic set-up).
