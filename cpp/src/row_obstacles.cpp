@@ -4,19 +4,27 @@
 #include <cmath>
 #include <limits>
 
+#include "huge_pages.hpp"
+
 namespace bevplan {
 
 RowObstacles::RowObstacles(const GridView& grid)
-    : rows_(grid.rows()), cols_(grid.cols()), next_(index(rows_, 0)), previous_(next_.size()) {
+    : rows_(grid.rows()),
+      cols_(grid.cols()),
+      // Not zeroed first: every entry is written below, and zeroing would double the writes.
+      next_(new std::int32_t[index(rows_, 0)]),
+      previous_(new std::int32_t[index(rows_, 0)]) {
+  const std::size_t bytes = index(rows_, 0) * sizeof(std::int32_t);
+  detail::advise_huge_pages(next_.get(), bytes);
+  detail::advise_huge_pages(previous_.get(), bytes);
   for (int row = 0; row < rows_; ++row) {
+    const std::uint8_t* cells = grid.data() + static_cast<std::ptrdiff_t>(row) * grid.row_stride();
     std::int32_t* next = &next_[index(row, 0)];
     std::int32_t* previous = &previous_[index(row, 0)];
     std::int32_t last = -1;
-    for (int col = 0; col < cols_; ++col)
-      previous[col] = last = grid.occupied(row, col) ? col : last;
+    for (int col = 0; col < cols_; ++col) previous[col] = last = cells[col] != 0 ? col : last;
     last = cols_;
-    for (int col = cols_ - 1; col >= 0; --col)
-      next[col] = last = grid.occupied(row, col) ? col : last;
+    for (int col = cols_ - 1; col >= 0; --col) next[col] = last = cells[col] != 0 ? col : last;
   }
 }
 

@@ -3,7 +3,7 @@
 // the footprint's exact tests and the point clearances find a row's nearest obstacle in one look.
 #include <cstddef>
 #include <cstdint>
-#include <vector>
+#include <memory>
 
 #include "bevplan/grid_view.hpp"
 
@@ -32,7 +32,7 @@ class RowObstacles {
            static_cast<std::size_t>(col);
   }
   int rows_ = 0, cols_ = 0;
-  std::vector<std::int32_t> next_, previous_;
+  std::unique_ptr<std::int32_t[]> next_, previous_;
 };
 
 }  // namespace bevplan

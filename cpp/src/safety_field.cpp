@@ -8,31 +8,17 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
+#include "huge_pages.hpp"
 
 namespace bevplan {
 
 namespace {
 
-/// Asks the kernel to back the whole 2 MB pages inside `m` with transparent huge pages (Linux,
-/// where THP is enabled for madvise). The field's buffers are written in full, so a fresh
-/// 16 MB field takes a few faults of 2 MB pages instead of about 4096 of 4 KB, and the EDT
-/// writes into fresh memory as fast as into memory already faulted in. Memory that is already
-/// backed, or a system without THP, is left as it is.
+/// The field's buffers are written in full: huge pages make a fresh one as fast to write as
+/// memory already faulted in.
 void advise_huge_pages(const cv::Mat& m) {
-#ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(m.datastart) + kHuge - 1) & ~(kHuge - 1);
-  const auto end = reinterpret_cast<std::uintptr_t>(m.dataend) & ~(kHuge - 1);
-  // The page-aligned start as an offset into the buffer, so that the pointer keeps its origin.
-  auto* const first =
-      const_cast<uchar*>(m.datastart) + (begin - reinterpret_cast<std::uintptr_t>(m.datastart));
-  if (end > begin) madvise(first, end - begin, MADV_HUGEPAGE);
-#else
-  (void)m;
-#endif
+  detail::advise_huge_pages(const_cast<uchar*>(m.datastart),
+                            static_cast<std::size_t>(m.dataend - m.datastart));
 }
 
 /// The free-space mask OpenCV's EDT wants (free 255, obstacle 0); the grid is viewed, not copied.
