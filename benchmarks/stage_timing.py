@@ -1,4 +1,6 @@
-"""Times each stage (set-up, search, smoothing, metrics) of both grid profiles on haul roads.
+"""Times each stage (set-up, search, smoothing, metrics) of both grid profiles on haul roads,
+and of the kinematic profile on drivable roads (set-up, search, smoothing and verification,
+and how many B-spline fits the verification needed).
 
 Run: ``make bench`` or ``.venv/bin/python benchmarks/stage_timing.py [--sizes 400 1000 2000]``.
 Figures are medians over ``--repeats`` runs in one process, so ratios between columns are fair
@@ -47,14 +49,67 @@ def time_stages(size: int, profile: str, repeats: int) -> dict[str, float]:
     }
 
 
+def kinematic_stages(size: int, roads: int) -> dict[str, float]:
+    """Medians (ms) over ``roads`` drivable roads of a one-shot kinematic plan's stages, as a
+    user meets them: Planner(...) (the field, the footprint tables and the obstacle heuristic),
+    the search, then the smoothing and its verification (made inside the call); and the
+    B-spline fits the verification tried (one per smoothing factor until one verified)."""
+    config = PlannerConfig(profile="kinematic")
+    setup, search, smooth, fits, smoothed = [], [], [], [], 0
+    for seed in range(roads):
+        road = scenarios.drivable(seed, size=size)
+        t = time.perf_counter()
+        planner = bevplan.Planner(road.grid, config)
+        setup.append(time.perf_counter() - t)
+        plan = planner.plan(road.start_pose, road.goal_pose)
+        assert plan.ok, plan.message
+        search.append(plan.timings["search"])
+        smooth.append(plan.timings["smoothing"])
+        smoothed += plan.trajectory_source == "smoothed"
+        fits.append(len(plan.smoothing_attempts) + (plan.trajectory_source == "smoothed"))
+    return {
+        "setup": statistics.median(setup) * 1e3,
+        "search": statistics.median(search) * 1e3,
+        "smoothing": statistics.median(smooth) * 1e3,
+        "fits": statistics.mean(fits),
+        "smoothed": smoothed / roads,
+    }
+
+
+def kinematic_lines(sizes: list[int], roads: int) -> list[str]:
+    lines = [
+        "",
+        f"## The kinematic profile ({roads} drivable roads a size, one-shot)",
+        "",
+        "Medians in ms of `Planner(...)` (its set-up), the search and the smoothing with its "
+        "verification (both inside `plan`); fits is the mean number of B-spline fits a plan "
+        "tried: the verification refits with a smaller smoothing factor after each failure "
+        "(mostly the curvature limit: the search drives its turns at the limit, and a "
+        "smoothing spline through them overshoots it), and returns the raw path after six.",
+        "",
+        "| roads | set-up | search | smoothing + verification | total | fits | smoothed |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for size in sizes:
+        k = kinematic_stages(size, roads)
+        total = k["setup"] + k["search"] + k["smoothing"]
+        lines.append(
+            f"| {size // 10} m ({size}²) | {k['setup']:.1f} | {k['search']:.1f} | "
+            f"{k['smoothing']:.1f} | {total:.1f} | {k['fits']:.1f} | {100 * k['smoothed']:.0f} % |"
+        )
+        print(lines[-1], flush=True)
+    return lines
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--sizes", type=int, nargs="+", default=[400, 1000, 2000])
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--roads", type=int, default=10, help="drivable roads a size (kinematic)")
     parser.add_argument("--out", default="docs/benchmarks/stages.md")
     args = parser.parse_args()
     lines = [
-        f"# Stages of the grid profiles ({time.strftime('%Y-%m-%d')})",
+        f"# Stages of the profiles ({time.strftime('%Y-%m-%d')})",
         "",
         f"Written by `benchmarks/stage_timing.py --repeats {args.repeats}` (`make bench`): "
         "bevplan "
@@ -77,6 +132,7 @@ def main() -> None:
                 f"{t['smoothing']:.1f} | {t['metrics']:.1f} | {total:.1f} | {t['expansions']} |"
             )
             print(lines[-1], flush=True)
+    lines += kinematic_lines([1000, 2000], args.roads)
     write_report(args.out, lines)
 
 

@@ -181,8 +181,10 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
                 f"{1e3 * median:.1f} / {1e3 * p95:.1f} ms",
                 f"{1e3 * min(times):.0f}-{1e3 * max(times):.0f} ms over {count} roads",
                 median <= median_target and p95 <= p95_target,
-                "the Python smoothing and verification (splprep over every 0.1 m sample, up "
-                "to six fits) and the footprint checks of long analytic shots in the search",
+                "the set-up (field, footprint tables, obstacle heuristic), the search's "
+                "footprint checks, and the verification's B-spline fits: up to six a plan, "
+                "since a smoothing spline through turns driven at the curvature limit overshoots "
+                "it (stages.md)",
             ),
             Row(
                 f"`kinematic` on {road}: every success verified between samples"
@@ -197,6 +199,15 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
             ),
         ]
     return rows
+
+
+#: What holds the GIL in each profile's plan (stages.md shows the shares).
+THREAD_REASONS = {
+    "astar": "scipy's B-spline fit and sampling hold the GIL, and they are most of an astar "
+    "plan: the search, footprint checks, clearances and speed profile release it",
+    "paper": "scipy's B-spline fit and sampling hold the GIL (the search releases it)",
+    "kinematic": "the verification's B-spline fits hold the GIL: up to six a plan (stages.md)",
+}
 
 
 def thread_rows(plans: int) -> list[Row]:
@@ -228,7 +239,7 @@ def thread_rows(plans: int) -> list[Row]:
                     f"{ratio:.2f}x",
                     f"{min(ratios):.2f}-{max(ratios):.2f}",
                     ratio >= 1.8,
-                    "scipy's B-spline and the numpy metrics hold the GIL" if ratio < 1.8 else "",
+                    THREAD_REASONS[profile] if ratio < 1.8 else "",
                 )
             )
     return rows

@@ -3,6 +3,7 @@
 // the nearest obstacle (the EDT, in cells) interpolated bilinearly between cell centres, at
 // samples at most half a cell apart.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -15,7 +16,7 @@ namespace bevplan::detail {
 /// exactly below cap. Returns the value, or +inf as soon as a corner reads cap or more: such a
 /// sample lies farther than cap - sqrt(2) from obstacles.
 template <class DistanceAt>
-double interpolate(double row, double col, int rows, int cols, double cap, const DistanceAt& at) {
+double interpolate(double row, double col, int rows, int cols, double cap, DistanceAt& at) {
   const auto clamp_index = [](int i, int n) { return std::clamp(i, 0, n - 1); };
   const double fr = std::floor(row), fc = std::floor(col);
   const double wr = row - fr, wc = col - fc;
@@ -36,6 +37,31 @@ double interpolate(double row, double col, int rows, int cols, double cap, const
   return value;
 }
 
+/// A costly distance source with the exact values it gave last remembered by cell:
+/// consecutive samples, half a cell apart, share most of their corners.
+template <class DistanceAt>
+class RecentDistances {
+ public:
+  explicit RecentDistances(const DistanceAt& at) : at_(at) {}
+  double operator()(int row, int col, double cap) {
+    // Neighbouring cells fall in different slots: a row on is 7 slots on, a column one.
+    Entry& e = entries_[static_cast<std::size_t>(row * 7 + col) & (kSize - 1)];
+    if (e.row == row && e.col == col) return e.value;
+    const double d = at_(row, col, cap);
+    if (d < cap) e = {row, col, d};  // a capped answer is not the cell's distance
+    return d;
+  }
+
+ private:
+  static constexpr std::size_t kSize = 64;
+  struct Entry {
+    int row = -1, col = -1;
+    double value = 0.0;
+  };
+  const DistanceAt& at_;
+  std::array<Entry, kSize> entries_{};
+};
+
 /// The smallest interpolated distance (m) over the samples of the polyline through `points`
 /// (x, y in metres, x = col * r): each vertex, and every segment cut into pieces of at most half
 /// a cell. +inf on a map without obstacles.
@@ -45,7 +71,7 @@ double interpolate(double row, double col, int rows, int cols, double cap, const
 /// sqrt(2) times the distance moved) cannot beat the best so far is skipped.
 template <class DistanceAt>
 double min_clearance_along(const PointMatrix& points, int rows, int cols, double resolution,
-                           const DistanceAt& at) {
+                           DistanceAt&& at) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   constexpr double kSlack = 1e-4;  // the field is float
   double best = kInf, anchor = -kInf, ax = 0.0, ay = 0.0;

@@ -263,14 +263,15 @@ double Planner::min_clearance_along(const PointMatrix& points) const {
   }
   if (s.config.profile == Profile::AStar) {
     const RowObstacles& tables = s.checker().row_obstacles();
-    return detail::min_clearance_along(points, rows, cols, r, [&](int row, int col, double cap) {
-      return tables.distance(row, col, cap);
-    });
+    const auto exact = [&](int row, int col, double cap) { return tables.distance(row, col, cap); };
+    return detail::min_clearance_along(points, rows, cols, r,
+                                       detail::RecentDistances<decltype(exact)>(exact));
   }
   const SafetyField& field = s.field();
-  return detail::min_clearance_along(points, rows, cols, r, [&](int row, int col, double) {
+  const auto read = [&](int row, int col, double) {
     return static_cast<double>(field.distance_at(row, col));
-  });
+  };
+  return detail::min_clearance_along(points, rows, cols, r, read);
 }
 void Planner::cancel() const noexcept { state_->cancel_epoch.fetch_add(1); }
 
