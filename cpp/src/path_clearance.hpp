@@ -24,15 +24,18 @@ double interpolate(double row, double col, int rows, int cols, double cap, Dista
   const int c0 = static_cast<int>(std::clamp(fc, -1.0, 1.0 * cols));
   const int ra = clamp_index(r0, rows), rb = clamp_index(r0 + 1, rows);
   const int ca = clamp_index(c0, cols), cb = clamp_index(c0 + 1, cols);
+  const struct {
+    int row, col;
+    double weight;
+  } corners[4] = {{ra, ca, (1 - wr) * (1 - wc)},
+                  {ra, cb, (1 - wr) * wc},
+                  {rb, ca, wr * (1 - wc)},
+                  {rb, cb, wr * wc}};
   double value = 0.0;
-  const double corners[4][3] = {{1.0 * ra, 1.0 * ca, (1 - wr) * (1 - wc)},
-                                {1.0 * ra, 1.0 * cb, (1 - wr) * wc},
-                                {1.0 * rb, 1.0 * ca, wr * (1 - wc)},
-                                {1.0 * rb, 1.0 * cb, wr * wc}};
-  for (const auto& [r, c, w] : corners) {
-    const double d = at(static_cast<int>(r), static_cast<int>(c), cap);
+  for (const auto& corner : corners) {
+    const double d = at(corner.row, corner.col, cap);
     if (d >= cap) return std::numeric_limits<double>::infinity();
-    if (w > 0.0) value += w * d;
+    if (corner.weight > 0.0) value += corner.weight * d;  // 0 x inf is no number
   }
   return value;
 }

@@ -205,6 +205,9 @@ def test_cancel_from_another_thread_returns_cancelled() -> None:
         (lambda p, k: k.footprint_collides([1, 2]), "N x 3"),
         (lambda p, k: k.footprint_collides([["a", "b", "c"]]), "numbers"),
         (lambda p, k: k.footprint_clearance(np.zeros((2, 4))), "N x 3"),
+        (lambda p, k: p.min_clearance_along(np.zeros((2, 3))), "N x 2"),
+        (lambda p, k: k.min_clearance_along([["a", "b"]]), "numbers"),
+        (lambda p, k: p.min_clearance_along([[0.0, 0.0], [np.nan, 1.0]]), "not finite"),
         (lambda p, k: p.plan((1.5, 2), (3, 4)), "integers"),
         (lambda p, k: p.plan((1, 2, 3), (3, 4)), "pair"),
         (lambda p, k: PlannerConfig(alpha=10**400), "alpha"),
@@ -368,6 +371,8 @@ def test_fuzzed_queries(start, goal, goal_fields) -> None:
     typed_or_result(lambda: TRUCK.plan_pose(start, goal))
     typed_or_result(lambda: TRUCK.plan_pose(start, Goal(goal, **goal_fields)))
     typed_or_result(lambda: TRUCK.footprint_collides(start))
+    typed_or_result(lambda: GRID_PLANNER.min_clearance_along([start, goal]))
+    typed_or_result(lambda: TRUCK.min_clearance_along(start))
     assert time.perf_counter() - t < 2 * (0.5 * 1.1 + 0.2)
 
 

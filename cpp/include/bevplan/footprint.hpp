@@ -69,7 +69,8 @@ class FootprintChecker {
   /// dyaw moves no point of the body farther than |dyaw| * reach().
   double reach() const noexcept { return reach_; }
   double margin() const noexcept { return margin_; }
-  /// The per-row obstacle tables the exact tests read (the point clearances read them too).
+  /// The per-row obstacle tables the exact tests read, for the library's own point clearances
+  /// (the type is internal to it).
   const RowObstacles& row_obstacles() const noexcept { return *rows_; }
   const VehicleConfig& vehicle() const noexcept { return vehicle_; }
 
