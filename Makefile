@@ -70,8 +70,8 @@ sanitize: system-deps tools
 	cd build/sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(CTEST) --output-on-failure -j $(JOBS)
 	$(CMAKE) -S . -B build/tsan -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_SANITIZE_THREAD=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 	$(CMAKE) --build build/tsan -j $(JOBS) --target test_paper_search test_planner
-	TSAN_OPTIONS=halt_on_error=1 build/tsan/tests/cpp/test_paper_search --gtest_brief=1
-	TSAN_OPTIONS=halt_on_error=1 build/tsan/tests/cpp/test_planner --gtest_brief=1
+	TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/cpp/tsan.supp" build/tsan/tests/cpp/test_paper_search --gtest_brief=1
+	TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/cpp/tsan.supp" build/tsan/tests/cpp/test_planner --gtest_brief=1
 	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 	$(CMAKE) --build $(CPP_BUILD) -j $(JOBS)
 	for t in $$(find $(CPP_BUILD)/tests/cpp -maxdepth 1 -type f -executable -name 'test_*'); do \

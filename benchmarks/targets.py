@@ -104,9 +104,10 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
             f"{statistics.median(with_all):.2f}x",
             spread(with_all),
             statistics.median(with_all) <= 2.0,
-            "scipy's B-spline through every cell of the path (its fit and sampling hold the "
-            "GIL), the speed profile, and the footprint checks of every trajectory sample; "
-            "pyastar2d returns the cells alone",
+            "scipy's B-spline through every cell of the path (up to seven fits until its "
+            "samples stay in free cells), the speed profile, and the truck's footprint along "
+            "every trajectory sample (its row tables and checks); pyastar2d returns the cells "
+            "alone (stages.md)",
         ),
     ]
 

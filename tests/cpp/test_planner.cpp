@@ -10,9 +10,16 @@ using namespace bevplan;
 using bevplan::test::TextMap;
 
 namespace {
+// How soon a cancelled query must return: instrumented builds (the sanitizers) run several
+// times slower, and clear the search's buffers through intercepted memsets.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr double kPromptly = 1.0;
+#else
+constexpr double kPromptly = 0.1;
+#endif
 const TextMap kRoom({"..........", "..........", "...####...", "...#......", "...#......",
                      ".........."});
-}
+}  // namespace
 
 TEST(Planner, PointsAreCellCentresInMetres) {
   PlannerConfig config;
@@ -123,7 +130,7 @@ TEST(Planner, CancelFromAnotherThreadStopsTheQueryAtOnce) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - cancelled_at).count();
   EXPECT_EQ(result.status, Status::Cancelled) << result.message;
   EXPECT_NE(result.message.find("cancel"), std::string::npos);
-  EXPECT_LT(after, 0.1);
+  EXPECT_LT(after, kPromptly);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
   // A later query is not affected.
   EXPECT_EQ(planner.plan({0, 0}, {2, 7}).status, Status::Success);

@@ -38,7 +38,7 @@ class FootprintChecker {
   /// True when the body grown by margin + `extra` at `pose` covers an obstacle cell centre or
   /// leaves the map.
   bool collides(const Pose& pose, double extra = 0.0) const;
-  /// The exact test alone, without the EDT shortcuts (for tests and benchmarks).
+  /// The exact test alone, without the EDT shortcut.
   bool collides_exact(const Pose& pose, double extra = 0.0) const;
 
   /// True when some pose of the straight-line interpolation from `a` to `b` (x, y and the
