@@ -48,9 +48,9 @@ bool motion_hits(const FootprintChecker& fp, const PoseAt& pose_at, double rate,
     if (spread <= 1e-12) return false;  // covered by the stretches certified round it
     const Pose p = pose_at(tm);
     if (fp.surely_free(p, extra + spread)) return false;
-    // No obstacle centre in the body grown by the spread (a rectangle, so the rounded growth
-    // too) leaves none within the spread of it: this test reads half what the clearance does,
-    // and certifies most pieces the shortcut could not.
+    // The body grown by the spread as a rectangle holds every point within the spread of the
+    // body: with no obstacle centre in it the piece is free. This test reads half what the
+    // clearance does, and certifies most of the pieces the EDT shortcut could not.
     if (!fp.collides_exact(p, extra + spread)) return false;
     // The clearance comes back capped at the spread; rounding may leave it a hair below.
     const double c = fp.clearance(p, extra, spread);
