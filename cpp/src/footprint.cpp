@@ -305,7 +305,9 @@ double FootprintChecker::approximate_clearance(const Pose& pose) const {
     if (!(std::abs(x / r) < kFarCells && std::abs(y / r) < kFarCells)) return 0.0;
     const int col = round_int(x / r), row = round_int(y / r);
     if (!grid_->contains(row, col)) return 0.0;
-    best = std::min(best, static_cast<double>(field_->distance_at(row, col)) * r);
+    const double cells =
+        field_ != nullptr ? field_->distance_at(row, col) : rows_->distance(row, col, kInf);
+    best = std::min(best, cells * r);
   }
   return best;
 }

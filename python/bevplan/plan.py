@@ -89,6 +89,10 @@ class Derived:
         return Derived(finish, lambda _trajectory: self.metrics())
 
 
+#: What a plan that did not succeed reads: no trajectory, made by nothing.
+_NOT_MADE = Finished(Status.NO_PATH, "")
+
+
 def _nothing() -> Derived:
     return Derived.ready(Finished(Status.NO_PATH, ""), lambda _trajectory: None)
 
@@ -131,13 +135,12 @@ class Plan:
     def ok(self) -> bool:
         return self.status is Status.SUCCESS
 
-    def _finished(self) -> Finished | None:
-        return self.derived.finished() if self.ok else None
+    def _finished(self) -> Finished:
+        return self.derived.finished() if self.ok else _NOT_MADE
 
     @property
     def trajectory(self) -> Trajectory | None:
-        f = self._finished()
-        return None if f is None else f.trajectory
+        return self._finished().trajectory
 
     @property
     def metrics(self) -> PathMetrics | None:
@@ -145,18 +148,15 @@ class Plan:
 
     @property
     def smoothing_factor(self) -> float | None:
-        f = self._finished()
-        return None if f is None else f.factor
+        return self._finished().factor
 
     @property
     def trajectory_source(self) -> str:
-        f = self._finished()
-        return "none" if f is None else f.source
+        return self._finished().source
 
     @property
     def smoothing_attempts(self) -> tuple[str, ...]:
-        f = self._finished()
-        return () if f is None else f.attempts
+        return self._finished().attempts
 
     @property
     def execution_time(self) -> float:

@@ -179,6 +179,7 @@ TEST(Footprint, ClearanceMatchesBruteForceOnRandomPoses) {
     const double expected = checker.collides(p) ? 0.0 : brute_clearance(grid, v, 0.1, p);
     ASSERT_NEAR(checker.clearance(p), expected, 1e-9) << p.x << " " << p.y << " " << p.yaw;
     ASSERT_NEAR(without_field.clearance(p), expected, 1e-9);
+    ASSERT_NEAR(without_field.approximate_clearance(p), checker.approximate_clearance(p), 1e-5);
     // Capped: the scans stop early, the answer is the same below the cap.
     ASSERT_NEAR(checker.clearance(p, 0.0, 0.3), std::min(expected, 0.3), 1e-9);
     positive += expected > 0;

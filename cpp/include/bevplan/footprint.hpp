@@ -31,8 +31,7 @@ class FootprintChecker {
   FootprintChecker(const GridView& grid, const SafetyField& field, const VehicleConfig& vehicle,
                    double margin);
   /// A checker without the EDT shortcut: every answer comes from the exact tests, which for the
-  /// poses of a trajectory cost less than building the field. `grid` must outlive it;
-  /// approximate_clearance needs the field and must not be called.
+  /// poses of a trajectory cost less than building the field. `grid` must outlive it.
   FootprintChecker(const GridView& grid, const VehicleConfig& vehicle, double margin);
 
   /// True when the body grown by margin + `extra` at `pose` covers an obstacle cell centre or
@@ -62,7 +61,8 @@ class FootprintChecker {
   /// (never without the field).
   bool surely_free(const Pose& pose, double extra) const;
   /// A fast estimate of the distance (m) from the body outline (not grown) to the nearest
-  /// obstacle, from the EDT at outline samples: what the search's safety cost reads.
+  /// obstacle, from the EDT at outline samples: what the search's safety cost reads (without
+  /// the field, the same distances from the row tables).
   double approximate_clearance(const Pose& pose) const;
 
   /// Largest distance (m) from the reference point to a point of the grown rectangle: a turn by
