@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 #include "bevplan/bevplan.hpp"
@@ -10,13 +12,12 @@ using namespace bevplan;
 using bevplan::test::TextMap;
 
 namespace {
-// How soon a cancelled query must return: instrumented builds (the sanitizers) run several
-// times slower, and clear the search's buffers through intercepted memsets.
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-constexpr double kPromptly = 1.0;
-#else
-constexpr double kPromptly = 0.1;
-#endif
+/// The factor on this suite's time allowances: instrumented runs (the sanitizers, valgrind) are
+/// many times slower, and `make sanitize` says by how much in BEVPLAN_TIME_SCALE.
+double time_scale() {
+  const char* v = std::getenv("BEVPLAN_TIME_SCALE");
+  return v != nullptr ? std::max(1.0, std::strtod(v, nullptr)) : 1.0;
+}
 const TextMap kRoom({"..........", "..........", "...####...", "...#......", "...#......",
                      ".........."});
 }  // namespace
@@ -130,8 +131,9 @@ TEST(Planner, CancelFromAnotherThreadStopsTheQueryAtOnce) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - cancelled_at).count();
   EXPECT_EQ(result.status, Status::Cancelled) << result.message;
   EXPECT_NE(result.message.find("cancel"), std::string::npos);
-  EXPECT_LT(after, kPromptly);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_LT(after, 0.1 * time_scale());
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+            5.0 * time_scale());
   // A later query is not affected.
   EXPECT_EQ(planner.plan({0, 0}, {2, 7}).status, Status::Success);
 }
