@@ -13,7 +13,8 @@ using bevplan::test::TextMap;
 
 namespace {
 /// The factor on this suite's time allowances: instrumented runs (the sanitizers, valgrind) are
-/// many times slower, and `make sanitize` says by how much in BEVPLAN_TIME_SCALE.
+/// slower (the sanitizers about 3 times, valgrind 50), and `make sanitize` says by how much in
+/// BEVPLAN_TIME_SCALE.
 double time_scale() {
   const char* v = std::getenv("BEVPLAN_TIME_SCALE");
   return v != nullptr ? std::max(1.0, std::strtod(v, nullptr)) : 1.0;
@@ -123,7 +124,8 @@ TEST(Planner, CancelFromAnotherThreadStopsTheQueryAtOnce) {
   PlanResult result;
   const auto t0 = std::chrono::steady_clock::now();
   std::thread worker([&] { result = planner.plan({0, 0}, {side - 1, side - 1}); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // Long enough for the query to have begun (a cancel before it begins does not reach it).
+  std::this_thread::sleep_for(std::chrono::duration<double>(0.1 * time_scale()));
   const auto cancelled_at = std::chrono::steady_clock::now();
   planner.cancel();
   worker.join();
