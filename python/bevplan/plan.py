@@ -94,7 +94,7 @@ _NOT_MADE = Finished(Status.NO_PATH, "")
 
 
 def _nothing() -> Derived:
-    return Derived.ready(Finished(Status.NO_PATH, ""), lambda _trajectory: None)
+    return Derived.ready(_NOT_MADE, lambda _trajectory: None)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -106,10 +106,13 @@ class Plan:
     path (M x 3, x/y/yaw, empty for the grid profiles); ``trajectory`` the samples handed to the
     vehicle, timed; ``timings`` in seconds with keys ``field``, ``search``, ``smoothing`` and
     ``total``; ``expansions`` the states expanded (for ``astar``, the jump points).
-    ``trajectory_source`` says what the trajectory is: "smoothed", "raw" (the path itself: for
-    ``kinematic`` after every smoothing failed verification, ``smoothing_attempts`` says why) or
-    "none". ``raw_path`` is the kinematic path as the search found it (its arcs and straights,
-    with directions and curvatures; untimed), None for the grid profiles and without a path.
+    ``trajectory_source`` says what the trajectory is: "smoothed", "partly smoothed"
+    (``kinematic``: stretches that no smoothing verified are kept as the search drove them),
+    "raw" (the path itself: for ``kinematic`` after the smoothed trajectory failed
+    verification; ``smoothing_attempts`` says why) or "none". ``smoothing_factor`` is the factor
+    used (``kinematic``: the smallest any stretch was fitted with; None for the path itself).
+    ``raw_path`` is the kinematic path as the search found it (its arcs and straights, with
+    directions and curvatures; untimed), None for the grid profiles and without a path.
     On a non-success ``message`` says why and trajectory and metrics are None.
 
     The grid profiles smooth their path when ``trajectory`` (or anything made from it) is

@@ -1,7 +1,9 @@
-"""Smoothing that keeps a kinematic path drivable: a B-spline per forward/reverse segment (the
-straight approach onto the goal kept as it is), verified (curvature within 1/R, the footprint
-collision-free along the continuous motion, heading continuous, end poses and approach kept)
-before it is returned; smooth less on failure; finally the raw path."""
+"""Smoothing that keeps a kinematic path drivable. Each forward/reverse segment is cut into
+stretches of a few turning radii (the straight approach onto the goal kept as it is), and each
+stretch is a B-spline verified on its own: curvature within 1/R, the footprint collision-free
+along the continuous motion, heading continuous. A stretch that fails is fitted again with less
+smoothing, and finally kept as the search drove it. The joined trajectory is verified whole (the
+stretches' joins, end poses and approach too) before it is returned; else the raw path is."""
 
 from __future__ import annotations
 
@@ -25,8 +27,18 @@ SAMPLE_SPACING = 0.08
 CURVATURE_SLACK = 1e-4
 #: Smoothing factors tried before interpolation (see smoothing.factors).
 RETRIES = 4
-#: Weight of the two pinned points at either end of a stretch (smoothing.bspline).
-END_WEIGHT = 1.0e4
+#: Samples pinned at either end of a stretch (smoothing.bspline): three fix its end position,
+#: heading and curvature, so that neighbouring stretches meet without a kink.
+PINNED = 3
+#: Their weight: the curve passes within sqrt(s) / END_WEIGHT of them.
+END_WEIGHT = 1.0e6
+#: Straight runs at least this long are where stretches are preferably cut.
+STRAIGHT_SAMPLES = 8
+#: Stretches are about this many turning radii long. One smoothing factor for a whole path
+#: rarely suits all its turns, since the smoothing spline's curvature is not monotone in s; a
+#: stretch this long holds a turn or two, so a factor is found for each, and FITPACK's time,
+#: which grows faster than the points it fits, stays small.
+STRETCH_RADII = 2.0
 
 Collides = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
 
@@ -98,12 +110,9 @@ def approach_problem(traj: Trajectory, goal: Endpoints) -> str | None:
     return None
 
 
-def check(
-    traj: Trajectory, collides: Collides, max_curvature: float, goal: Endpoints
-) -> str | None:
-    """None when the trajectory is drivable, else the first reason it is not."""
-    if len(traj) == 0:
-        return "empty trajectory"
+def shape_problem(traj: Trajectory, max_curvature: float) -> str | None:
+    """None when the samples are close enough, within the curvature limit (as reported and as
+    the samples themselves bend) and without a heading jump; else the first problem."""
     limit = max_curvature * (1 + CURVATURE_SLACK)
     steps = np.hypot(np.diff(traj.x), np.diff(traj.y))
     if len(steps) and steps.max() > CHECK_SPACING + 1e-9:
@@ -121,6 +130,23 @@ def check(
     if len(turn) and np.any(turn > allowed):
         i = int(np.argmax(turn - allowed))
         return f"heading jumps {math.degrees(turn[i]):.2f} deg between samples {i} and {i + 1}"
+    return None
+
+
+def collision_problem(traj: Trajectory, collides: Collides) -> str | None:
+    hits = collides(traj.poses)
+    return f"footprint collides at or after {int(hits.sum())} samples" if hits.any() else None
+
+
+def check(
+    traj: Trajectory, collides: Collides, max_curvature: float, goal: Endpoints
+) -> str | None:
+    """None when the trajectory is drivable, else the first reason it is not."""
+    if len(traj) == 0:
+        return "empty trajectory"
+    reason = shape_problem(traj, max_curvature)
+    if reason is not None:
+        return reason
     sx, sy, syaw = goal.start
     if math.hypot(traj.x[0] - sx, traj.y[0] - sy) > 1e-3 or abs(wrap(traj.yaw[0] - syaw)) > 1e-3:
         return "the trajectory does not start at the start pose"
@@ -133,17 +159,14 @@ def check(
     reason = approach_problem(traj, goal)
     if reason is not None:
         return reason
-    hits = collides(traj.poses)
-    if hits.any():
-        return f"footprint collides at or after {int(hits.sum())} samples"
-    return None
+    return collision_problem(traj, collides)
 
 
 def _smooth_segment(
     x: NDArray[np.float64], y: NDArray[np.float64], direction: int, smoothing: float
 ) -> Trajectory | None:
-    """One forward or reverse stretch as a cubic B-spline whose two end points on either side
-    are pinned (end positions and headings kept); None when too short."""
+    """One forward or reverse stretch as a cubic B-spline with PINNED samples pinned at either
+    end; None when too short."""
     keep = np.concatenate([[True], np.hypot(np.diff(x), np.diff(y)) > 1e-9])
     x, y = x[keep], y[keep]
     if len(x) < 6:
@@ -152,7 +175,7 @@ def _smooth_segment(
         np.column_stack([x, y]),
         smoothing,
         SAMPLE_SPACING,
-        pinned=2,
+        pinned=PINNED,
         end_weight=END_WEIGHT,
         minimum_samples=4,
     )
@@ -198,31 +221,104 @@ def _join(parts: list[Trajectory]) -> Trajectory:
     )
 
 
-def smooth(raw: Trajectory, smoothing: float, approach_length: float = 0.0) -> Trajectory:
-    """Each segment smoothed (raw where too short), joined at the cusps; the last
-    ``approach_length`` metres are kept as they are."""
+def straight_middles(raw: Trajectory, first: int, last: int) -> NDArray[np.int64]:
+    """The middle sample of each straight run of raw[first:last + 1] of at least
+    STRAIGHT_SAMPLES samples."""
+    straight = np.abs(raw.curvature[first : last + 1]) == 0.0
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], straight.astype(np.int8), [0]])))
+    begins, ends = edges[::2], edges[1::2]
+    long = ends - begins >= STRAIGHT_SAMPLES
+    return np.asarray((begins[long] + ends[long] - 1) // 2 + first, dtype=np.int64)
+
+
+def cut_points(raw: Trajectory, first: int, last: int, length: float) -> list[int]:
+    """Where one gear's samples first..last are cut: about every ``length`` metres, each cut
+    moved to the middle of the nearest straight run within half a stretch, where the pinned
+    samples on either side fix the same heading."""
+    span = float(raw.s[last] - raw.s[first])
+    count = max(1, round(span / length))
+    middles = straight_middles(raw, first, last)
+    cuts = [first]
+    for target in raw.s[first] + span * np.arange(1, count) / count:
+        cut = int(np.searchsorted(raw.s[first : last + 1], target)) + first
+        if len(middles):
+            nearest = int(middles[np.argmin(np.abs(raw.s[middles] - target))])
+            if abs(raw.s[nearest] - target) < length / 2:
+                cut = nearest
+        if raw.s[cut] - raw.s[cuts[-1]] >= length / 4 and raw.s[last] - raw.s[cut] >= length / 4:
+            cuts.append(cut)
+    return [*cuts, last] if last > first else cuts
+
+
+def stretches(
+    raw: Trajectory, length: float, approach_length: float = 0.0
+) -> list[tuple[slice, bool]]:
+    """Index ranges, each with whether it is to be fitted: each gear's segment cut into
+    stretches of about ``length`` metres (cut_points), then the last ``approach_length``
+    metres, kept. Neighbouring ranges share the sample at their cut."""
+    end = len(raw)
     if approach_length > 0:
-        cut = approach_start_index(raw, approach_length)
-        if cut == 0:
-            return raw
-        return _join(
-            [smooth(_slice(raw, slice(0, cut + 1)), smoothing), _slice(raw, slice(cut, None))]
-        )
-    parts: list[Trajectory] = []
-    for part in segments(raw.direction):
-        d = int(raw.direction[part][-1])
-        piece = _smooth_segment(raw.x[part], raw.y[part], d, smoothing)
+        end = approach_start_index(raw, approach_length) + 1
+    parts: list[tuple[slice, bool]] = []
+    for part in segments(raw.direction[:end]):
+        cuts = cut_points(raw, part.start, part.stop - 1, length)
+        parts += [(slice(a, b + 1), True) for a, b in zip(cuts[:-1], cuts[1:])]
+    if end < len(raw):
+        parts.append((slice(end - 1, len(raw)), False))
+    return parts
+
+
+@dataclasses.dataclass(frozen=True)
+class Stretch:
+    """One stretch as it is returned: smoothed with ``factor``, or as the search drove it
+    (``factor`` None) because it is too short to fit, it is the approach, or every fit failed
+    (``failures`` say why)."""
+
+    trajectory: Trajectory
+    factor: float | None
+    failures: tuple[str, ...] = ()
+
+
+class TimedOut(Exception):
+    """The deadline passed before the smoothing was done."""
+
+
+def fit_stretch(
+    raw: Trajectory,
+    part: slice,
+    smoothing: float,
+    collides: Collides,
+    max_curvature: float,
+    deadline: float,
+) -> Stretch:
+    """The smoothest B-spline of ``raw[part]`` (one gear) that passes the checks a stretch can
+    pass alone (shape and collisions), else the stretch as the search drove it."""
+    direction = int(raw.direction[part][-1])
+    where = f"{raw.s[part][0]:.1f}-{raw.s[part][-1]:.1f} m"
+    failures: list[str] = []
+    for factor in factors(smoothing, RETRIES):
+        if time.perf_counter() > deadline:
+            raise TimedOut
+        piece = _smooth_segment(raw.x[part], raw.y[part], direction, factor)
         if piece is None:
-            piece = _slice(raw, part)
-        parts.append(piece)
-    return _join(parts)
+            break
+        reason = shape_problem(piece, max_curvature) or collision_problem(piece, collides)
+        if reason is None:
+            return Stretch(piece, factor)
+        failures.append(f"{where}, s={factor:g}: {reason}")
+    return Stretch(_slice(raw, part), None, tuple(failures))
 
 
 @dataclasses.dataclass(frozen=True)
 class DrivableResult:
+    """``source`` is "smoothed" (every stretch that could be fitted was), "partly smoothed"
+    (some stretches kept as the search drove them), "raw" (the raw path, after the joined
+    trajectory failed verification or no stretch was smoothed) or "none"; ``smoothing_factor``
+    is the smallest factor a stretch was fitted with (None for the raw path)."""
+
     trajectory: Trajectory | None
-    smoothing_factor: float | None  # None: the raw path was returned
-    source: str  # "smoothed", "raw" or "none"
+    smoothing_factor: float | None
+    source: str
     attempts: list[str]  # why each rejected candidate failed
     timed_out: bool = False
 
@@ -235,17 +331,27 @@ def make_drivable(
     goal: Endpoints,
     deadline: float,
 ) -> DrivableResult:
-    """The smoothest verified trajectory: the configured factor, smaller ones, interpolation,
-    then the raw kinematic path (feasible by construction, and verified too)."""
-    attempts: list[str] = []
-    for factor in factors(smoothing, RETRIES):
-        if time.perf_counter() > deadline:
-            return DrivableResult(None, None, "none", attempts, timed_out=True)
-        candidate = smooth(raw, factor, goal.approach_length)
+    """The raw kinematic path smoothed stretch by stretch as far as verification allows, then
+    verified whole; the raw path (feasible by construction, and verified too) when that fails."""
+    length = STRETCH_RADII / max_curvature
+    try:
+        pieces = [
+            fit_stretch(raw, part, smoothing, collides, max_curvature, deadline)
+            if fitted
+            else Stretch(_slice(raw, part), None)
+            for part, fitted in stretches(raw, length, goal.approach_length)
+        ]
+    except TimedOut:
+        return DrivableResult(None, None, "none", [], timed_out=True)
+    attempts = [failure for piece in pieces for failure in piece.failures]
+    factors_used = [piece.factor for piece in pieces if piece.factor is not None]
+    if factors_used:
+        candidate = _join([piece.trajectory for piece in pieces])
         reason = check(candidate, collides, max_curvature, goal)
         if reason is None:
-            return DrivableResult(candidate, factor, "smoothed", attempts)
-        attempts.append(f"s={factor:g}: {reason}")
+            source = "partly smoothed" if attempts else "smoothed"
+            return DrivableResult(candidate, min(factors_used), source, attempts)
+        attempts.append(f"joined: {reason}")
     reason = check(raw, collides, max_curvature, goal)
     if reason is not None:  # the search guarantees the raw path; this guards the guarantee
         attempts.append(f"raw: {reason}")

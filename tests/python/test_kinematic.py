@@ -162,6 +162,8 @@ def test_200_m_roads_are_driven_where_bins_prune_a_narrow_passage() -> None:
         assert plan.ok, (seed, plan.message)
         found = drivability_problems(planner, plan, grid_pose(s, "start"), grid_pose(s, "goal"))
         assert found == [], (seed, found)
+        # Smoothed stretch by stretch: one factor for all of a 200 m path often fails them all.
+        assert plan.trajectory_source == "smoothed", (seed, plan.smoothing_attempts)
 
 
 def yard_and_dead_end() -> np.ndarray:
