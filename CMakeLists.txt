@@ -56,6 +56,7 @@ add_library(bevplan
   cpp/src/kinematic_search.cpp
   cpp/src/goal.cpp
   cpp/src/speed_profile.cpp
+  cpp/src/trajectory_check.cpp
 )
 add_library(bevplan::bevplan ALIAS bevplan)
 target_compile_features(bevplan PUBLIC cxx_std_17)

@@ -189,22 +189,46 @@ void bind_configs(py::module_& m) {
       .def("validate", &bevplan::KinematicConfig::validate);
 }
 
-/// time_parameterize over numpy arrays: N x 3 poses and N directions in; the timed samples
-/// (poses, directions, t, v, steering, the input index of each) and the totals out.
-py::tuple time_parameterize(
-    const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
-    const py::array_t<int, py::array::c_style | py::array::forcecast>& directions,
-    const bevplan::VehicleConfig& vehicle, double stop_to_steer_above) {
-  if (poses.ndim() != 2 || poses.shape(1) != 3 || directions.ndim() != 1 ||
-      directions.shape(0) != poses.shape(0))
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using IntArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
+
+/// N x 3 poses, N directions and (optionally) N curvatures as path samples; `what` names the
+/// call in the error.
+std::vector<bevplan::PathSample> path_samples(const DoubleArray& poses, const IntArray& directions,
+                                              const DoubleArray* curvatures, const char* what) {
+  const bool shaped = poses.ndim() == 2 && poses.shape(1) == 3 && directions.ndim() == 1 &&
+                      directions.shape(0) == poses.shape(0) &&
+                      (curvatures == nullptr ||
+                       (curvatures->ndim() == 1 && curvatures->shape(0) == poses.shape(0)));
+  if (!shaped)
     throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidConfig,
-                                "time_parameterize needs N x 3 poses and N directions");
-  vehicle.validate();
+                                std::string(what) + " needs N x 3 poses and N directions" +
+                                    (curvatures != nullptr ? " and N curvatures" : ""));
   std::vector<bevplan::PathSample> path(static_cast<std::size_t>(poses.shape(0)));
   auto p = poses.unchecked<2>();
   auto d = directions.unchecked<1>();
-  for (py::ssize_t i = 0; i < poses.shape(0); ++i)
-    path[static_cast<std::size_t>(i)] = {{p(i, 0), p(i, 1), p(i, 2)}, d(i) < 0 ? -1 : 1, 0.0};
+  for (py::ssize_t i = 0; i < poses.shape(0); ++i) {
+    const double curvature = curvatures != nullptr ? curvatures->at(i) : 0.0;
+    path[static_cast<std::size_t>(i)] = {{p(i, 0), p(i, 1), p(i, 2)}, d(i) < 0 ? -1 : 1, curvature};
+  }
+  return path;
+}
+
+/// shape_problem over numpy arrays: the first reason the samples are not drivable, or None.
+std::optional<std::string> shape_problem(const DoubleArray& poses, const DoubleArray& curvatures,
+                                         const IntArray& directions,
+                                         const bevplan::ShapeLimits& limits) {
+  const auto path = path_samples(poses, directions, &curvatures, "shape_problem");
+  py::gil_scoped_release release;
+  return bevplan::shape_problem(path, limits);
+}
+
+/// time_parameterize over numpy arrays: N x 3 poses and N directions in; the timed samples
+/// (poses, directions, t, v, steering, the input index of each) and the totals out.
+py::tuple time_parameterize(const DoubleArray& poses, const IntArray& directions,
+                            const bevplan::VehicleConfig& vehicle, double stop_to_steer_above) {
+  const auto path = path_samples(poses, directions, nullptr, "time_parameterize");
+  vehicle.validate();
   bevplan::SpeedProfile profile;
   {
     py::gil_scoped_release release;
@@ -228,6 +252,26 @@ py::tuple time_parameterize(
   }
   return py::make_tuple(out_poses, out_dir, t, v, steering, source, profile.execution_time,
                         profile.stops);
+}
+
+void bind_shape_checks(py::module_& m) {
+  py::class_<bevplan::ShapeLimits>(m, "ShapeLimits",
+                                   "What the shape of a drivable trajectory keeps within.")
+      .def(py::init<>())
+      .def(py::init([](double max_curvature, double max_spacing, double curvature_slack) {
+             bevplan::ShapeLimits limits{max_curvature, max_spacing, curvature_slack};
+             limits.validate();
+             return limits;
+           }),
+           py::arg("max_curvature"), py::arg("max_spacing") = 0.1,
+           py::arg("curvature_slack") = 1e-4)
+      .def_readwrite("max_curvature", &bevplan::ShapeLimits::max_curvature)
+      .def_readwrite("max_spacing", &bevplan::ShapeLimits::max_spacing)
+      .def_readwrite("curvature_slack", &bevplan::ShapeLimits::curvature_slack);
+  m.def("shape_problem", &shape_problem, py::arg("poses"), py::arg("curvatures"),
+        py::arg("directions"), py::arg("limits"),
+        "The first reason samples (N x 3 poses, N curvatures, N directions) are not drivable "
+        "as a shape (spacing, curvature, sampled curvature, heading jumps), or None.");
 }
 
 void bind_goal_and_results(py::module_& m) {
@@ -454,5 +498,6 @@ PYBIND11_MODULE(_core, m) {
   bind_errors_and_enums(m);
   bind_configs(m);
   bind_goal_and_results(m);
+  bind_shape_checks(m);
   bind_planner(m);
 }

@@ -1,6 +1,7 @@
 """Type stubs for the private C++ module bevplan._core."""
 
 import enum
+from typing import overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -172,3 +173,21 @@ def time_parameterize(
     float,
     int,
 ]: ...
+
+class ShapeLimits:
+    max_curvature: float
+    max_spacing: float
+    curvature_slack: float
+    @overload
+    def __init__(self) -> None: ...
+    @overload
+    def __init__(
+        self, max_curvature: float, max_spacing: float = ..., curvature_slack: float = ...
+    ) -> None: ...
+
+def shape_problem(
+    poses: NDArray[np.float64],
+    curvatures: NDArray[np.float64],
+    directions: NDArray[np.int8],
+    limits: ShapeLimits,
+) -> str | None: ...

@@ -8,8 +8,9 @@ import pytest
 
 import bevplan
 from bevplan import KinematicConfig, PlannerConfig, Status, VehicleConfig, scenarios
-from bevplan.verified_smoothing import Endpoints, check, make_drivable, menger_curvature, segments
+from bevplan.verified_smoothing import Endpoints, check, make_drivable, segments
 from footprint_reference import ReferenceFootprint
+from shape_reference import menger_curvature
 
 N_SCENARIOS = 100
 

@@ -4,9 +4,10 @@ stretch that cannot be smoothed kept as the search drove it while the rest is sm
 import math
 
 import numpy as np
+import pytest
 
 import bevplan
-from bevplan import PlannerConfig, scenarios
+from bevplan import InvalidConfigError, InvalidInputError, PlannerConfig, _core, scenarios
 from bevplan.trajectory import Trajectory
 from bevplan.verified_smoothing import (
     STRAIGHT_SAMPLES,
@@ -14,8 +15,10 @@ from bevplan.verified_smoothing import (
     check,
     cut_points,
     make_drivable,
+    shape_problem,
     stretches,
 )
+from shape_reference import reference_shape_problem
 
 
 def along_x(curvature: np.ndarray, direction: np.ndarray | None = None) -> Trajectory:
@@ -105,3 +108,44 @@ def test_a_stretch_that_cannot_be_smoothed_is_kept_and_the_rest_smoothed() -> No
     assert not all((round(x, 9), round(y, 9)) in on_path for x, y in zip(traj.x, traj.y))
     # Unhindered, every stretch is smoothed.
     assert plan.trajectory_source == "smoothed"
+
+
+def wobbly(rng: np.random.Generator) -> Trajectory:
+    """Random samples near the limits: arcs whose curvature steps, spacing near 0.1 m, heading
+    noise and gear changes, so that every check both passes and fails now and then."""
+    n = int(rng.integers(1, 120))
+    step = rng.uniform(0.05, 0.1, n)
+    if rng.random() < 0.1:
+        step[rng.integers(n)] = 0.12
+    curvature = np.repeat(rng.uniform(-0.1, 0.1, n // 10 + 1), 10)[:n]
+    direction = np.where(np.cumsum(rng.random(n) < 0.03) % 2 == 0, 1, -1).astype(np.int8)
+    heading = np.cumsum(curvature * step * direction) + rng.normal(0, 2e-4, n)
+    x = np.cumsum(step * np.cos(heading) * direction)
+    y = np.cumsum(step * np.sin(heading) * direction)
+    yaw = np.angle(np.exp(1j * (heading + rng.normal(0, 5e-4, n))))
+    return Trajectory(x=x, y=y, yaw=yaw, curvature=curvature, s=np.zeros(n), direction=direction)
+
+
+def test_the_core_shape_checks_agree_with_numpy_on_random_samples() -> None:
+    rng = np.random.default_rng(7)
+    found: dict[str, int] = {}
+    for _ in range(2000):
+        traj = wobbly(rng)
+        limit = float(rng.uniform(0.09, 0.11))
+        expected = reference_shape_problem(traj, limit)
+        assert shape_problem(traj, limit) == expected
+        kind = "none" if expected is None else expected.split(" ")[0]
+        found[kind] = found.get(kind, 0) + 1
+    # Each check decided some of the cases.
+    assert set(found) == {"none", "samples", "curvature", "sampled", "heading"}, found
+
+
+def test_the_core_shape_checks_refuse_bad_input() -> None:
+    with pytest.raises(InvalidConfigError, match="max_curvature"):
+        _core.ShapeLimits(0.0)
+    with pytest.raises(InvalidConfigError, match="max_spacing"):
+        _core.ShapeLimits(0.1, float("nan"))
+    with pytest.raises(InvalidInputError, match="N curvatures"):
+        _core.shape_problem(np.zeros((3, 3)), np.zeros(2), np.ones(3), _core.ShapeLimits(0.1))
+    with pytest.raises(InvalidInputError, match="N x 3 poses"):
+        _core.shape_problem(np.zeros((3, 2)), np.zeros(3), np.ones(3), _core.ShapeLimits(0.1))

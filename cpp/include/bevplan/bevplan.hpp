@@ -8,3 +8,4 @@
 #include "bevplan/planner.hpp"
 #include "bevplan/safety_field.hpp"
 #include "bevplan/speed_profile.hpp"
+#include "bevplan/trajectory_check.hpp"
