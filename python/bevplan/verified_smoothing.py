@@ -35,6 +35,10 @@ PINNED = 3
 END_WEIGHT = 1.0e6
 #: Straight runs at least this long are where stretches are preferably cut.
 STRAIGHT_SAMPLES = 8
+#: A stretch no factor verifies is cut in two at most this many times deep (MAX_SPLITS = 3:
+#: eight pieces), each piece at least SPLIT_SAMPLES samples long.
+MAX_SPLITS = 3
+SPLIT_SAMPLES = 10
 #: Stretches are about this many turning radii long. One smoothing factor for a whole path
 #: rarely suits all its turns, since the smoothing spline's curvature is not monotone in s; a
 #: stretch this long holds a turn or two, so a factor is found for each, and FITPACK's time,
@@ -243,15 +247,28 @@ def stretches(
 class Stretch:
     """One stretch as it is returned: smoothed with ``factor``, or as the search drove it
     (``factor`` None) because it is too short to fit, it is the approach, or every fit failed
-    (``failures`` say why)."""
+    (``kept``). ``failures`` say why each fit that was refused failed."""
 
     trajectory: Trajectory
     factor: float | None
     failures: tuple[str, ...] = ()
+    kept: bool = False
 
 
 class TimedOut(Exception):
     """The deadline passed before the smoothing was done."""
+
+
+def largest_curvature_jump(raw: Trajectory, part: slice) -> int | None:
+    """The sample of ``raw[part]`` where the search's curvature jumps most (a sample's
+    curvature is that of the motion arriving at it), at least SPLIT_SAMPLES from either end;
+    None without a jump there."""
+    first, last = part.start + SPLIT_SAMPLES, part.stop - 1 - SPLIT_SAMPLES
+    if last < first:
+        return None
+    jumps = np.abs(np.diff(raw.curvature[first : last + 2]))
+    best = int(np.argmax(jumps))
+    return first + best if jumps[best] > 0 else None
 
 
 def fit_stretch(
@@ -261,9 +278,14 @@ def fit_stretch(
     collides: Collides,
     max_curvature: float,
     deadline: float,
-) -> Stretch:
+    splits: int = MAX_SPLITS,
+) -> list[Stretch]:
     """The smoothest B-spline of ``raw[part]`` (one gear) that passes the checks a stretch can
-    pass alone (shape and collisions), else the stretch as the search drove it."""
+    pass alone (shape and collisions). When none does, the stretch is cut where the search's
+    curvature jumps most and each half fitted alike (``splits`` times deep): a spline through
+    such a jump overshoots the curvature on either side of it, while at the cut the samples
+    pinned on either side are the search's, whose jump is drivable. Finally the stretch as
+    the search drove it."""
     direction = int(raw.direction[part][-1])
     where = f"{raw.s[part][0]:.1f}-{raw.s[part][-1]:.1f} m"
     failures: list[str] = []
@@ -272,12 +294,21 @@ def fit_stretch(
             raise TimedOut
         piece = _smooth_segment(raw.x[part], raw.y[part], direction, factor)
         if piece is None:
-            break
+            return [Stretch(_slice(raw, part), None)]
         reason = shape_problem(piece, max_curvature) or collision_problem(piece, collides)
         if reason is None:
-            return Stretch(piece, factor)
+            return [Stretch(piece, factor)]
         failures.append(f"{where}, s={factor:g}: {reason}")
-    return Stretch(_slice(raw, part), None, tuple(failures))
+    cut = largest_curvature_jump(raw, part) if splits > 0 else None
+    if cut is None:
+        return [Stretch(_slice(raw, part), None, tuple(failures), kept=True)]
+    halves = [
+        fit_stretch(raw, half, smoothing, collides, max_curvature, deadline, splits - 1)
+        for half in (slice(part.start, cut + 1), slice(cut, part.stop))
+    ]
+    first = halves[0][0]
+    halves[0][0] = dataclasses.replace(first, failures=(*failures, *first.failures))
+    return halves[0] + halves[1]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -307,10 +338,13 @@ def make_drivable(
     length = STRETCH_RADII / max_curvature
     try:
         pieces = [
-            fit_stretch(raw, part, smoothing, collides, max_curvature, deadline)
-            if fitted
-            else Stretch(_slice(raw, part), None)
+            piece
             for part, fitted in stretches(raw, length, goal.approach_length)
+            for piece in (
+                fit_stretch(raw, part, smoothing, collides, max_curvature, deadline)
+                if fitted
+                else [Stretch(_slice(raw, part), None)]
+            )
         ]
     except TimedOut:
         return DrivableResult(None, None, "none", [], timed_out=True)
@@ -320,7 +354,7 @@ def make_drivable(
         candidate = _join([piece.trajectory for piece in pieces])
         reason = check(candidate, collides, max_curvature, goal)
         if reason is None:
-            source = "partly smoothed" if attempts else "smoothed"
+            source = "partly smoothed" if any(piece.kept for piece in pieces) else "smoothed"
             return DrivableResult(candidate, min(factors_used), source, attempts)
         attempts.append(f"joined: {reason}")
     reason = check(raw, collides, max_curvature, goal)

@@ -88,7 +88,7 @@ def test_drivable_scenarios_are_sized_to_the_truck() -> None:
 
 
 def test_kinematic_succeeds_on_100_seeded_drivable_scenarios() -> None:
-    failures, problems = [], []
+    failures, problems, not_smoothed = [], [], []
     for seed in range(N_SCENARIOS):
         s = scenarios.drivable(seed)
         planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
@@ -99,8 +99,11 @@ def test_kinematic_succeeds_on_100_seeded_drivable_scenarios() -> None:
         found = drivability_problems(planner, plan, grid_pose(s, "start"), grid_pose(s, "goal"))
         if found:
             problems.append((seed, found))
+        if plan.trajectory_source != "smoothed":
+            not_smoothed.append((seed, plan.trajectory_source))
     assert len(failures) <= 2, failures
     assert problems == []
+    assert len(not_smoothed) <= 5, not_smoothed
 
 
 def test_built_in_haul_scenario_and_trajectory_columns() -> None:

@@ -10,10 +10,12 @@ import bevplan
 from bevplan import InvalidConfigError, InvalidInputError, PlannerConfig, _core, scenarios
 from bevplan.trajectory import Trajectory
 from bevplan.verified_smoothing import (
+    RETRIES,
     STRAIGHT_SAMPLES,
     Endpoints,
     check,
     cut_points,
+    largest_curvature_jump,
     make_drivable,
     shape_problem,
     stretches,
@@ -51,6 +53,28 @@ def test_without_a_straight_run_near_cuts_fall_at_equal_lengths() -> None:
     # A segment shorter than a stretch is one stretch; a single sample has no stretch.
     assert cut_points(along_x(curvature), 100, 180, 20.0) == [100, 180]
     assert cut_points(along_x(curvature), 5, 5, 20.0) == [5]
+
+
+def test_a_failed_stretch_is_split_where_the_curvature_jumps_most() -> None:
+    curvature = np.zeros(101)
+    curvature[31:] = 0.05  # the motion arriving at sample 31 turns: the jump is at sample 30
+    curvature[71:] = -0.05  # a larger jump at sample 70
+    raw = along_x(curvature)
+    assert largest_curvature_jump(raw, slice(0, 101)) == 70
+    assert largest_curvature_jump(raw, slice(0, 75)) == 30  # 70 is too near the end
+    assert largest_curvature_jump(raw, slice(35, 65)) is None  # no jump inside
+    assert largest_curvature_jump(raw, slice(25, 40)) is None  # too short to split
+
+
+def test_the_100_m_road_whose_s_turn_no_factor_fits_is_smoothed_in_pieces() -> None:
+    s = scenarios.drivable(0)
+    plan = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic")).plan(
+        s.start_pose, s.goal_pose
+    )
+    assert plan.trajectory_source == "smoothed", plan.smoothing_attempts
+    # Its 25 m stretch failed at every factor, interpolation too; both halves then verified.
+    failed = [attempt.split(",")[0] for attempt in plan.smoothing_attempts]
+    assert failed == ["16.5-41.6 m"] * (RETRIES + 2), plan.smoothing_attempts
 
 
 def test_stretches_keep_one_gear_each_and_the_approach_whole() -> None:
@@ -99,7 +123,10 @@ def test_a_stretch_that_cannot_be_smoothed_is_kept_and_the_rest_smoothed() -> No
     result = make_drivable(raw, 1.0, refuses_smoothed_poses_mid_way, limit, goal, deadline=math.inf)
     assert result.source == "partly smoothed", result.attempts
     assert result.attempts and all("footprint collides" in a for a in result.attempts)
-    assert len({a.split(",")[0] for a in result.attempts}) <= 2  # the stretches around it
+    # Only the stretches round it failed (and the pieces they were split into).
+    for attempt in result.attempts:
+        begin, end = (float(v) for v in attempt.split(" m,")[0].split("-"))
+        assert begin < middle + 3.0 and end > middle - 3.0, attempt
     traj = result.trajectory
     assert traj is not None
     assert check(traj, refuses_smoothed_poses_mid_way, limit, goal) is None
