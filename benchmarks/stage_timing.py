@@ -53,9 +53,10 @@ def kinematic_stages(size: int, roads: int) -> dict[str, float]:
     """Medians (ms) over ``roads`` drivable roads of a one-shot kinematic plan's stages, as a
     user meets them: Planner(...) (the field, the footprint tables and the obstacle heuristic),
     the search, then the smoothing and its verification (made inside the call); and the
-    B-spline fits the verification tried (one per smoothing factor until one verified)."""
+    B-spline fits the verification refused (each is fitted again, with less smoothing or in
+    two pieces)."""
     config = PlannerConfig(profile="kinematic")
-    setup, search, smooth, fits, smoothed = [], [], [], [], 0
+    setup, search, smooth, refused, smoothed = [], [], [], [], 0
     for seed in range(roads):
         road = scenarios.drivable(seed, size=size)
         t = time.perf_counter()
@@ -66,12 +67,12 @@ def kinematic_stages(size: int, roads: int) -> dict[str, float]:
         search.append(plan.timings["search"])
         smooth.append(plan.timings["smoothing"])
         smoothed += plan.trajectory_source == "smoothed"
-        fits.append(len(plan.smoothing_attempts) + (plan.trajectory_source == "smoothed"))
+        refused.append(sum(" s=" in attempt for attempt in plan.smoothing_attempts))
     return {
         "setup": statistics.median(setup) * 1e3,
         "search": statistics.median(search) * 1e3,
         "smoothing": statistics.median(smooth) * 1e3,
-        "fits": statistics.mean(fits),
+        "refused": statistics.mean(refused),
         "smoothed": smoothed / roads,
     }
 
@@ -82,12 +83,13 @@ def kinematic_lines(sizes: list[int], roads: int) -> list[str]:
         f"## The kinematic profile ({roads} drivable roads a size, one-shot)",
         "",
         "Medians in ms of `Planner(...)` (its set-up), the search and the smoothing with its "
-        "verification (both inside `plan`); fits is the mean number of B-spline fits a plan "
-        "tried: the verification refits with a smaller smoothing factor after each failure "
-        "(mostly the curvature limit: the search drives its turns at the limit, and a "
-        "smoothing spline through them overshoots it), and returns the raw path after six.",
+        "verification (both inside `plan`). The path is fitted in stretches of about two "
+        "turning radii; refused is the mean number of stretch fits a plan's verification "
+        "refused (mostly for the curvature limit, which a smoothing spline through the "
+        "search's turns can overshoot): each is fitted again with a smaller factor, or in two "
+        "pieces; smoothed is the share of trajectories smoothed throughout.",
         "",
-        "| roads | set-up | search | smoothing + verification | total | fits | smoothed |",
+        "| roads | set-up | search | smoothing + verification | total | refused | smoothed |",
         "|---|---|---|---|---|---|---|",
     ]
     for size in sizes:
@@ -95,7 +97,8 @@ def kinematic_lines(sizes: list[int], roads: int) -> list[str]:
         total = k["setup"] + k["search"] + k["smoothing"]
         lines.append(
             f"| {size // 10} m ({size}²) | {k['setup']:.1f} | {k['search']:.1f} | "
-            f"{k['smoothing']:.1f} | {total:.1f} | {k['fits']:.1f} | {100 * k['smoothed']:.0f} % |"
+            f"{k['smoothing']:.1f} | {total:.1f} | {k['refused']:.1f} | "
+            f"{100 * k['smoothed']:.0f} % |"
         )
         print(lines[-1], flush=True)
     return lines

@@ -182,10 +182,9 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
                 f"{1e3 * median:.1f} / {1e3 * p95:.1f} ms",
                 f"{1e3 * min(times):.0f}-{1e3 * max(times):.0f} ms over {count} roads",
                 median <= median_target and p95 <= p95_target,
-                "the set-up (field, footprint tables, obstacle heuristic), the search's "
-                "footprint checks, and the verification's B-spline fits: up to six a plan, "
-                "since a smoothing spline through turns driven at the curvature limit overshoots "
-                "it (stages.md)",
+                "the set-up (field, footprint tables, obstacle heuristic: the EDT is most of it), "
+                "the search's footprint checks, and the verification's B-spline fits, one or "
+                "more a stretch of two turning radii (stages.md)",
             ),
             Row(
                 f"`kinematic` on {road}: every success verified between samples"
@@ -193,8 +192,8 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
                 f"{ok}/{count} succeed, {verified}/{ok} verified, {smoothed}/{ok} smoothed",
                 "",
                 verified == ok and (size != 2000 or smoothed >= 0.95 * ok),
-                "FITPACK's spline overshoots the curvature limit on the search's arcs and "
-                "straights, not monotonically in s: the raw path is returned instead"
+                "stretches where no B-spline kept within the curvature limit were kept as the "
+                "search drove them, or the raw path returned"
                 if size == 2000 and smoothed < 0.95 * ok
                 else "",
             ),
@@ -207,7 +206,9 @@ THREAD_REASONS = {
     "astar": "scipy's B-spline fit and sampling hold the GIL, and they are most of an astar "
     "plan: the search, footprint checks, clearances and speed profile release it",
     "paper": "scipy's B-spline fit and sampling hold the GIL (the search releases it)",
-    "kinematic": "the verification's B-spline fits hold the GIL: up to six a plan (stages.md)",
+    "kinematic": "the verification's B-spline fits and sampling (scipy), and the numpy that "
+    "makes each stretch's trajectory, hold the GIL: most of a plan on a 100 m road once the "
+    "search is done (stages.md)",
 }
 
 
