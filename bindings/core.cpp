@@ -263,8 +263,8 @@ void bind_shape_checks(py::module_& m) {
              limits.validate();
              return limits;
            }),
-           py::arg("max_curvature"), py::arg("max_spacing") = 0.1,
-           py::arg("curvature_slack") = 1e-4)
+           py::arg("max_curvature"), py::arg("max_spacing") = bevplan::ShapeLimits{}.max_spacing,
+           py::arg("curvature_slack") = bevplan::ShapeLimits{}.curvature_slack)
       .def_readwrite("max_curvature", &bevplan::ShapeLimits::max_curvature)
       .def_readwrite("max_spacing", &bevplan::ShapeLimits::max_spacing)
       .def_readwrite("curvature_slack", &bevplan::ShapeLimits::curvature_slack);

@@ -2,8 +2,9 @@
 stretches of a few turning radii (the straight approach onto the goal kept as it is), and each
 stretch is a B-spline verified on its own: curvature within 1/R, the footprint collision-free
 along the continuous motion, heading continuous. A stretch that fails is fitted again with less
-smoothing, and finally kept as the search drove it. The joined trajectory is verified whole (the
-stretches' joins, end poses and approach too) before it is returned; else the raw path is."""
+smoothing, then in two pieces cut where the search's curvature jumps, and finally kept as the
+search drove it. The joined trajectory is verified whole (the stretches' joins, end poses and
+approach too) before it is returned; else the raw path is."""
 
 from __future__ import annotations
 
@@ -306,6 +307,7 @@ def fit_stretch(
         fit_stretch(raw, half, smoothing, collides, max_curvature, deadline, splits - 1)
         for half in (slice(part.start, cut + 1), slice(cut, part.stop))
     ]
+    # The whole stretch's failures are told before those of its pieces.
     first = halves[0][0]
     halves[0][0] = dataclasses.replace(first, failures=(*failures, *first.failures))
     return halves[0] + halves[1]
