@@ -37,9 +37,10 @@ END_WEIGHT = 1.0e6
 #: Straight runs at least this long are where stretches are preferably cut.
 STRAIGHT_SAMPLES = 8
 #: A stretch no factor verifies is cut in two at most this many times deep (MAX_SPLITS = 3:
-#: eight pieces), each piece at least SPLIT_SAMPLES samples long.
+#: eight pieces), each cut at least SPLIT_MARGIN samples from either end, so that each piece
+#: holds at least the PINNED samples (a piece too short to fit is the search's).
 MAX_SPLITS = 3
-SPLIT_SAMPLES = 10
+SPLIT_MARGIN = PINNED - 1
 #: Stretches are about this many turning radii long. One smoothing factor for a whole path
 #: rarely suits all its turns, since the smoothing spline's curvature is not monotone in s; a
 #: stretch this long holds a turn or two, so a factor is found for each, and FITPACK's time,
@@ -63,6 +64,9 @@ class Endpoints:
 
 #: Slack (m) on the straightness and length of the approach: numerical noise of the samples.
 APPROACH_SLACK = 1e-6
+#: How far (m, and rad) the trajectory may begin from the start pose; a stretch's ends may
+#: turn this far from the search's headings there.
+START_TOLERANCE = 1e-3
 
 
 def segments(direction: NDArray[np.int8]) -> list[slice]:
@@ -109,6 +113,17 @@ def shape_problem(traj: Trajectory, max_curvature: float) -> str | None:
     return _core.shape_problem(traj.poses, traj.curvature, traj.direction, limits)
 
 
+def ends_problem(piece: Trajectory, raw: Trajectory, part: slice) -> str | None:
+    """None when the fitted stretch begins and ends in the search's headings there: where the
+    search's curvature changes among the pinned samples, the spline's end tangent can miss it,
+    and a neighbour (or the start pose) would meet it at a kink."""
+    for end in (0, -1):
+        off = abs(float(wrap(piece.yaw[end] - raw.yaw[part][end])))
+        if off > START_TOLERANCE:
+            return f"its {'first' if end == 0 else 'last'} heading is {off:.2e} rad off the path's"
+    return None
+
+
 def collision_problem(traj: Trajectory, collides: Collides) -> str | None:
     hits = collides(traj.poses)
     return f"footprint collides at or after {int(hits.sum())} samples" if hits.any() else None
@@ -124,7 +139,10 @@ def check(
     if reason is not None:
         return reason
     sx, sy, syaw = goal.start
-    if math.hypot(traj.x[0] - sx, traj.y[0] - sy) > 1e-3 or abs(wrap(traj.yaw[0] - syaw)) > 1e-3:
+    if (
+        math.hypot(traj.x[0] - sx, traj.y[0] - sy) > START_TOLERANCE
+        or abs(wrap(traj.yaw[0] - syaw)) > START_TOLERANCE
+    ):
         return "the trajectory does not start at the start pose"
     gx, gy, gyaw = goal.goal
     if (
@@ -262,9 +280,9 @@ class TimedOut(Exception):
 
 def largest_curvature_jump(raw: Trajectory, part: slice) -> int | None:
     """The sample of ``raw[part]`` where the search's curvature jumps most (a sample's
-    curvature is that of the motion arriving at it), at least SPLIT_SAMPLES from either end;
+    curvature is that of the motion arriving at it), at least SPLIT_MARGIN from either end;
     None without a jump there."""
-    first, last = part.start + SPLIT_SAMPLES, part.stop - 1 - SPLIT_SAMPLES
+    first, last = part.start + SPLIT_MARGIN, part.stop - 1 - SPLIT_MARGIN
     if last < first:
         return None
     jumps = np.abs(np.diff(raw.curvature[first : last + 2]))
@@ -296,7 +314,11 @@ def fit_stretch(
         piece = _smooth_segment(raw.x[part], raw.y[part], direction, factor)
         if piece is None:
             return [Stretch(_slice(raw, part), None)]
-        reason = shape_problem(piece, max_curvature) or collision_problem(piece, collides)
+        reason = (
+            shape_problem(piece, max_curvature)
+            or ends_problem(piece, raw, part)
+            or collision_problem(piece, collides)
+        )
         if reason is None:
             return [Stretch(piece, factor)]
         failures.append(f"{where}, s={factor:g}: {reason}")

@@ -15,6 +15,7 @@ from bevplan.verified_smoothing import (
     Endpoints,
     check,
     cut_points,
+    fit_stretch,
     largest_curvature_jump,
     make_drivable,
     shape_problem,
@@ -61,9 +62,44 @@ def test_a_failed_stretch_is_split_where_the_curvature_jumps_most() -> None:
     curvature[71:] = -0.05  # a larger jump at sample 70
     raw = along_x(curvature)
     assert largest_curvature_jump(raw, slice(0, 101)) == 70
-    assert largest_curvature_jump(raw, slice(0, 75)) == 30  # 70 is too near the end
+    # Each piece keeps the pinned samples: 70 is too near the end of 0..71, 30 of 29..32.
+    assert largest_curvature_jump(raw, slice(0, 72)) == 30
+    assert largest_curvature_jump(raw, slice(28, 33)) == 30
+    assert largest_curvature_jump(raw, slice(29, 33)) is None
     assert largest_curvature_jump(raw, slice(35, 65)) is None  # no jump inside
-    assert largest_curvature_jump(raw, slice(25, 40)) is None  # too short to split
+
+
+def driven(curvature: np.ndarray, step: float = 0.1) -> Trajectory:
+    """The path driven forward from the origin along x with ``curvature`` per sample (that of
+    the motion arriving at it), each motion an exact arc."""
+    n = len(curvature)
+    x, y, yaw = np.zeros(n), np.zeros(n), np.zeros(n)
+    for i in range(1, n):
+        k, turn = curvature[i], curvature[i] * step
+        yaw[i] = yaw[i - 1] + turn
+        chord = step if k == 0 else 2 * math.sin(turn / 2) / k
+        x[i] = x[i - 1] + chord * math.cos(yaw[i - 1] + turn / 2)
+        y[i] = y[i - 1] + chord * math.sin(yaw[i - 1] + turn / 2)
+    s = np.arange(n) * step
+    return Trajectory(x=x, y=y, yaw=yaw, curvature=np.asarray(curvature, float), s=s)
+
+
+def test_a_stretch_whose_pinned_samples_change_curvature_is_cut_off_there() -> None:
+    # A short turn at full lock, then straight: a spline pinned to the first three samples
+    # leaves the start at a heading off the path's, which the start pose would refuse.
+    curvature = np.zeros(60)
+    curvature[1:3] = 0.5
+    raw = driven(curvature)
+    free = lambda poses: np.zeros(len(poses), dtype=bool)
+    pieces = fit_stretch(raw, slice(0, 60), 1.0, free, 0.6, deadline=math.inf)
+    # Every factor failed: the heading, or the curvature once the spline follows the turn.
+    failures = pieces[0].failures
+    assert len(failures) == RETRIES + 2 and "first heading" in failures[0]
+    assert all("first heading" in f or "curvature" in f for f in failures)
+    # Cut where the turn ends: its three samples are the search's, the straight is fitted.
+    assert len(pieces[0].trajectory) == 3
+    assert pieces[0].factor is None and not pieces[0].kept
+    assert pieces[1].factor == 1.0 and len(pieces) == 2
 
 
 def test_the_100_m_road_whose_s_turn_no_factor_fits_is_smoothed_in_pieces() -> None:
