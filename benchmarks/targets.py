@@ -104,10 +104,10 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
             f"{statistics.median(with_all):.2f}x",
             spread(with_all),
             statistics.median(with_all) <= 2.0,
-            "scipy's B-spline through every cell of the path (up to seven fits until its "
-            "samples stay in free cells), the speed profile, and the truck's footprint along "
-            "every trajectory sample (its row tables and checks); pyastar2d returns the cells "
-            "alone (stages.md)",
+            "scipy's B-spline through every cell of the path: one fit a query, but at 1 m cells "
+            "the default s = 1 m² leaves FITPACK nearly a knot per cell (0.5 s on maze512, "
+            "against 1 ms to interpolate); then the speed profile, and the truck's footprint "
+            "along every trajectory sample; pyastar2d returns the cells alone (stages.md)",
         ),
     ]
 

@@ -207,8 +207,9 @@ std::vector<bevplan::PathSample> path_samples(const DoubleArray& poses, const In
   std::vector<bevplan::PathSample> path(static_cast<std::size_t>(poses.shape(0)));
   auto p = poses.unchecked<2>();
   auto d = directions.unchecked<1>();
+  const double* k = curvatures != nullptr ? curvatures->data() : nullptr;
   for (py::ssize_t i = 0; i < poses.shape(0); ++i) {
-    const double curvature = curvatures != nullptr ? curvatures->at(i) : 0.0;
+    const double curvature = k != nullptr ? k[i] : 0.0;
     path[static_cast<std::size_t>(i)] = {{p(i, 0), p(i, 1), p(i, 2)}, d(i) < 0 ? -1 : 1, curvature};
   }
   return path;
@@ -257,7 +258,6 @@ py::tuple time_parameterize(const DoubleArray& poses, const IntArray& directions
 void bind_shape_checks(py::module_& m) {
   py::class_<bevplan::ShapeLimits>(m, "ShapeLimits",
                                    "What the shape of a drivable trajectory keeps within.")
-      .def(py::init<>())
       .def(py::init([](double max_curvature, double max_spacing, double curvature_slack) {
              bevplan::ShapeLimits limits{max_curvature, max_spacing, curvature_slack};
              limits.validate();

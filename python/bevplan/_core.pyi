@@ -1,7 +1,6 @@
 """Type stubs for the private C++ module bevplan._core."""
 
 import enum
-from typing import overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -178,9 +177,6 @@ class ShapeLimits:
     max_curvature: float
     max_spacing: float
     curvature_slack: float
-    @overload
-    def __init__(self) -> None: ...
-    @overload
     def __init__(
         self, max_curvature: float, max_spacing: float = ..., curvature_slack: float = ...
     ) -> None: ...
