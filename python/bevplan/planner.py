@@ -30,7 +30,10 @@ _INT32_MAX = 2**31 - 1
 def as_grid(grid: ArrayLike) -> NDArray[np.uint8]:
     """The occupancy grid as the core wants it: 2-D, bool or uint8, each row contiguous (a grid
     whose columns are strided is made contiguous first)."""
-    array = np.asarray(grid)
+    try:
+        array = np.asarray(grid)
+    except ValueError as error:  # ragged nested lists
+        raise InvalidMapError(f"grid must be a 2-D array: {error}") from None
     if array.ndim != 2:
         raise InvalidMapError(f"grid must be a 2-D array, got {array.ndim} dimensions")
     if array.dtype not in (np.bool_, np.uint8):

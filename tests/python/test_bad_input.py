@@ -29,6 +29,7 @@ GRID[4, 4] = True
         (np.zeros(5, dtype=bool), "2-D"),
         (np.zeros((0, 5), dtype=bool), "empty"),
         ([[0, 1], [2, 3]], "dtype"),
+        ([[False, True], [True]], "must be a 2-D array: "),
     ],
 )
 def test_bad_grids(grid: object, problem: str) -> None:
