@@ -69,6 +69,24 @@ TYPICAL = {
 }
 
 
+def checked_seed(seed: object) -> int:
+    """``seed`` as numpy's generators take it: a non-negative integer, else a typed error."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InvalidInputError(f"seed must be a non-negative integer, got {seed!r}")
+    return int(seed)
+
+
+def check_arguments(seed: object, size: object, resolution: object) -> None:
+    """Typed errors for a generator's seed, map size (cells) and resolution (m)."""
+    checked_seed(seed)
+    if not (isinstance(size, int) and MIN_SIZE <= size <= MAX_SIZE):
+        raise InvalidInputError(
+            f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}"
+        )
+    if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution > 0):
+        raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
+
+
 def typical(name: str, size: int = 400, resolution: float = 0.1) -> Scenario:
     """One of the named scenarios ``a``, ``b``, ``c``."""
     if name not in TYPICAL:
@@ -88,12 +106,7 @@ def generate(
 
     The map is ``size`` x ``size`` cells (200 to 4000) of ``resolution`` metres.
     """
-    if not (isinstance(size, int) and MIN_SIZE <= size <= MAX_SIZE):
-        raise InvalidInputError(
-            f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}"
-        )
-    if not (math.isfinite(resolution) and resolution > 0):
-        raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
+    check_arguments(seed, size, resolution)
     extent = size * resolution
     if extent < MIN_EXTENT_M:
         raise InvalidInputError(
@@ -246,12 +259,7 @@ def drivable(
     from .config import PlannerConfig, VehicleConfig
 
     vehicle = vehicle or VehicleConfig()
-    if not (isinstance(size, int) and MIN_SIZE <= size <= MAX_SIZE):
-        raise InvalidInputError(
-            f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}"
-        )
-    if not (math.isfinite(resolution) and resolution > 0):
-        raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
+    check_arguments(seed, size, resolution)
     extent = size * resolution
     radius = vehicle.min_turning_radius
     needed = 4 * vehicle.length + 20.0

@@ -1,5 +1,7 @@
 """Bad input gets a typed error that says what was wrong."""
 
+from collections.abc import Callable
+
 import numpy as np
 import pytest
 
@@ -115,6 +117,13 @@ def test_tiny_budgets_give_timeout() -> None:
 def test_bad_scenario_arguments(kwargs: dict, problem: str) -> None:
     with pytest.raises(InvalidInputError, match=problem):
         scenarios.generate(0, **kwargs)
+
+
+@pytest.mark.parametrize("seed", [-1, True, "a", 1.5])
+@pytest.mark.parametrize("make", [scenarios.generate, scenarios.drivable, scenarios.pocket])
+def test_bad_scenario_seeds(make: Callable[[object], object], seed: object) -> None:
+    with pytest.raises(InvalidInputError, match="seed must be a non-negative integer"):
+        make(seed)
 
 
 def test_unknown_typical_scenario() -> None:
