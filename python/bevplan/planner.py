@@ -69,6 +69,8 @@ def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[i
 def _rows(values: ArrayLike, width: int, what: str) -> NDArray[np.float64]:
     """``values`` as an N x width float array of ``what``; one row may be given flat."""
     try:
+        if np.iscomplexobj(values):  # casting would drop the imaginary part, with a warning
+            raise TypeError
         array = np.asarray(values, dtype=np.float64)
     except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(f"{what} must be numbers: an N x {width} array") from None

@@ -204,6 +204,7 @@ def test_cancel_from_another_thread_returns_cancelled() -> None:
         (lambda p, k: k.plan((1, 2), (3, 4, 0)), "start"),
         (lambda p, k: k.footprint_collides([1, 2]), "N x 3"),
         (lambda p, k: k.footprint_collides([["a", "b", "c"]]), "numbers"),
+        (lambda p, k: k.footprint_collides(np.zeros((2, 3), dtype=complex)), "numbers"),
         (lambda p, k: k.footprint_clearance(np.zeros((2, 4))), "N x 3"),
         (lambda p, k: p.min_clearance_along(np.zeros((2, 3))), "N x 2"),
         (lambda p, k: k.min_clearance_along([["a", "b"]]), "numbers"),
