@@ -6,6 +6,8 @@ import dataclasses
 import math
 from collections.abc import Sequence
 
+import numpy as np
+
 from . import _core
 from ._core import InvalidConfigError, InvalidInputError
 
@@ -82,10 +84,29 @@ def _float(name: str, value: float) -> float:
         raise InvalidConfigError(f"goal.{name} is out of range, got {repr(value)[:40]}") from None
 
 
+def as_real(value: object) -> float:
+    """``value`` as a float; TypeError for a complex number, which float() would cast to its
+    real part with no more than a warning."""
+    if isinstance(value, (complex, np.complexfloating)):
+        raise TypeError("complex")
+    return float(value)  # type: ignore[arg-type]  # anything else float() refuses raises
+
+
+def as_yaw(value: object, name: str) -> float:
+    """A finite heading in radians."""
+    try:
+        yaw = as_real(value)
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidInputError(f"{name} yaw must be a number, got {value!r:.60}") from None
+    if not math.isfinite(yaw):
+        raise InvalidInputError(f"{name} yaw must be finite, got {value!r:.60}")
+    return yaw
+
+
 def as_pose(value: Sequence[float], name: str) -> tuple[float, float, float]:
     """An (x, y, yaw) triple of finite numbers."""
     try:
-        x, y, yaw = (float(v) for v in value)
+        x, y, yaw = (as_real(v) for v in value)
     except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(f"{name} must be an (x, y, yaw) pose, got {value!r:.60}") from None
     if not all(math.isfinite(v) for v in (x, y, yaw)):

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 from ._core import InvalidInputError, InvalidMapError, OutOfBoundsError, Status
 from .config import PlannerConfig
-from .goal import Goal, as_goal, as_pose
+from .goal import Goal, as_goal, as_pose, as_yaw
 from .metrics import PathMetrics, evaluate
 from .plan import Derived, Finished, Plan
 from .smoothing import smooth_in_free_space
@@ -237,7 +237,7 @@ class Planner:
                 )
             row, col, yaw = value
             cell = as_cell((row, col), name)
-            poses.append((cell[1] * r, cell[0] * r, as_pose((0, 0, yaw), name)[2]))
+            poses.append((cell[1] * r, cell[0] * r, as_yaw(yaw, name)))
         return self.plan_pose(poses[0], poses[1])
 
     def plan_pose(self, start: Sequence[float], goal: Goal | Sequence[float]) -> Plan:

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from bevplan import OccupiedError, OutOfBoundsError, PlannerConfig
+from bevplan import InvalidInputError, OccupiedError, OutOfBoundsError, PlannerConfig
 from bevplan.maps import GridMap
 
 
@@ -43,6 +43,20 @@ def test_points_outside_are_refused() -> None:
         m.plan((0.0, 0.0), (0.5, 4.0))
     with pytest.raises(OutOfBoundsError):
         m.to_cell(math.nan, 0.0)
+
+
+@pytest.mark.parametrize(
+    "pose, problem",
+    [
+        (None, r"needs pose as \(x, y, yaw\)"),
+        (np.array([1.0, 2.0, 0.0], dtype=complex), "numbers"),  # float() keeps the real part
+        ((10**400, 3.5, 0.0), "numbers"),
+        ((-1.0, 3.5, math.inf), "finite"),
+    ],
+)
+def test_bad_map_frame_poses_are_refused(pose: object, problem: str) -> None:
+    with pytest.raises(InvalidInputError, match=problem):
+        make_map().to_grid_pose(pose)  # type: ignore[arg-type]
 
 
 def test_plan_in_metres_returns_map_frame_points() -> None:

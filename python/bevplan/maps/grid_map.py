@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._core import InvalidInputError, OccupiedError, OutOfBoundsError
+from ..goal import as_real
 
 if TYPE_CHECKING:
     from ..config import PlannerConfig
@@ -122,7 +123,7 @@ class GridMap:
     def to_grid_pose(self, pose: Sequence[float], name: str = "pose") -> tuple[float, float, float]:
         """A map-frame (x, y, yaw) as the planner's grid-frame pose (x = col * r, y = row * r,
         y pointing down the image, so the yaw mirrors)."""
-        values = list(pose)
+        values = list(pose) if isinstance(pose, (Sequence, np.ndarray)) else []
         if len(values) != 3:
             raise InvalidInputError(f"the kinematic profile needs {name} as (x, y, yaw)")
         x, y = _position(values, name)
@@ -151,13 +152,13 @@ class GridMap:
 
 def _position(pose: Sequence[float], name: str) -> tuple[float, float]:
     try:
-        values = [float(v) for v in pose]
-    except (TypeError, ValueError):
+        values = [as_real(v) for v in pose]
+    except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(
-            f"{name} must be (x, y) or (x, y, yaw) numbers, got {pose!r}"
+            f"{name} must be (x, y) or (x, y, yaw) numbers, got {pose!r:.60}"
         ) from None
     if len(values) not in (2, 3):
         raise InvalidInputError(f"{name} must be (x, y) or (x, y, yaw), got {len(values)} values")
     if not all(math.isfinite(v) for v in values):
-        raise InvalidInputError(f"{name} must be finite, got {pose!r}")
+        raise InvalidInputError(f"{name} must be finite, got {pose!r:.60}")
     return values[0], values[1]
