@@ -377,8 +377,8 @@ class Planner:
             config.smoothing,
             config.sample_spacing,
             deadline=t1 + config.max_planning_time,
+            finish=lambda candidate: timed(candidate, config.vehicle),
         )
-        trajectory = timed(trajectory, config.vehicle)
         timings["smoothing"] = time.perf_counter() - t1
         return Finished(
             Status.SUCCESS, "", trajectory, factor, "smoothed" if factor is not None else "raw"

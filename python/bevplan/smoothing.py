@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from typing import Any, cast
 
 import numpy as np
@@ -21,6 +22,9 @@ RETRIES = 5
 #: Weight of the pinned points at either end in the fit, relative to 1 for the others: the
 #: curve's residual there is at most sqrt(s) / END_WEIGHT.
 END_WEIGHT = 1000.0
+#: Samples of a grid trajectory at the least: the speed profile gives a run of a single interval
+#: the midpoint of its chord, a point that neither the curve nor the path need pass through.
+MIN_SAMPLES = 3
 #: Longer paths are not fitted (splprep's time grows faster than the number of points): they
 #: are returned resampled, as the path itself.
 MAX_SPLINE_POINTS = 50_000
@@ -92,7 +96,7 @@ def polyline(points: NDArray[np.float64], spacing: float) -> Trajectory:
     """The discrete path itself, resampled: feasible whenever the path is."""
     pts = distinct_points(points)
     s_nodes = arc_length(pts[:, 0], pts[:, 1])
-    n = sample_count(float(s_nodes[-1]), spacing) if len(pts) > 1 else 1
+    n = sample_count(float(s_nodes[-1]), spacing, MIN_SAMPLES) if len(pts) > 1 else 1
     s = np.linspace(0.0, s_nodes[-1], n)
     x = np.interp(s, s_nodes, pts[:, 0])
     y = np.interp(s, s_nodes, pts[:, 1])
@@ -117,6 +121,10 @@ def samples_free(traj: Trajectory, occupancy: NDArray[np.uint8], resolution: flo
     return not occupancy[rows, cols].any()
 
 
+def _unchanged(trajectory: Trajectory) -> Trajectory:
+    return trajectory
+
+
 def smooth_in_free_space(
     points: NDArray[np.float64],
     occupancy: NDArray[np.uint8],
@@ -124,20 +132,22 @@ def smooth_in_free_space(
     smoothing: float,
     spacing: float,
     deadline: float = math.inf,
+    finish: Callable[[Trajectory], Trajectory] = _unchanged,
 ) -> tuple[Trajectory, float | None]:
     """Smooth as much as ``smoothing`` allows while every sample stays in a free cell.
 
     Returns the trajectory and the smoothing factor used: the configured one, a smaller one,
     0.0 (interpolation), or None when even interpolation left free space, or ``deadline``
     (time.perf_counter) passed before a fit was found, and the resampled discrete path was
-    returned instead.
+    returned instead. ``finish`` (the speed profile) is applied to each fit before it is
+    checked, so that the samples checked are the samples returned.
     """
     if len(distinct_points(points)) > MAX_SPLINE_POINTS:
-        return polyline(points, spacing), None
+        return finish(polyline(points, spacing)), None
     for factor in factors(smoothing, RETRIES):
         if time.perf_counter() > deadline:
             break
-        traj = bspline(points, factor, spacing)
+        traj = finish(bspline(points, factor, spacing, minimum_samples=MIN_SAMPLES))
         if samples_free(traj, occupancy, resolution):
             return traj, factor
-    return polyline(points, spacing), None
+    return finish(polyline(points, spacing)), None

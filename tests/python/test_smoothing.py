@@ -1,5 +1,6 @@
 """B-spline smoothing: sampling, short paths, and staying in free space."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -75,6 +76,34 @@ def test_plans_report_the_factor_and_stay_free() -> None:
     cols = np.rint(traj.x / 0.1).astype(int)
     assert not grid[rows, cols].any()
     assert result.smoothing_factor is None or result.smoothing_factor <= 50.0
+
+
+def test_a_turn_shorter_than_the_sample_spacing_keeps_every_timed_sample_free() -> None:
+    # (0, 1) -> (1, 1) -> (1, 0) round the obstacle at (0, 0): 0.1 m, one sample spacing. The
+    # timed trajectory's midpoint is the turn's corner, not the chord's midpoint, which rounds
+    # into the obstacle cell.
+    grid = np.array([[True, False], [False, False]])
+    result = bevplan.plan(grid, (0, 1), (1, 0), PlannerConfig(profile="astar", resolution=0.05))
+    traj = result.trajectory
+    assert result.cells.tolist() == [[0, 1], [1, 1], [1, 0]]
+    assert traj is not None and len(traj) == 3
+    np.testing.assert_allclose(traj.points[1], [0.05, 0.05], atol=1e-12)
+    assert not grid[np.rint(traj.y / 0.05).astype(int), np.rint(traj.x / 0.05).astype(int)].any()
+
+
+def test_the_finished_samples_are_the_ones_checked() -> None:
+    grid = np.zeros((20, 30), dtype=np.uint8)
+    grid[0, 0] = 1
+    points = np.array([[1.0, 1.0], [2.0, 1.0], [2.5, 1.5]])
+
+    def onto_the_obstacle(trajectory: bevplan.Trajectory) -> bevplan.Trajectory:
+        return dataclasses.replace(trajectory, x=trajectory.x * 0, y=trajectory.y * 0)
+
+    trajectory, factor = smooth_in_free_space(
+        points, grid, 0.1, 1.0, 0.05, finish=onto_the_obstacle
+    )
+    assert factor is None  # every fit was refused once finished; the path itself is returned
+    assert np.all(trajectory.x == 0)
 
 
 def test_smoothing_whose_deadline_has_passed_returns_the_path_itself() -> None:
