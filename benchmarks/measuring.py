@@ -1,5 +1,5 @@
 """What the benchmark scripts share: peak memory of a plan in a fresh process, plans per second
-on one and two threads, and writing a report."""
+on one and two threads, the time spent in scipy's GIL-holding fit, and writing a report."""
 
 from __future__ import annotations
 
@@ -79,6 +79,36 @@ def thread_ratios(work: Callable[[int], bool], count: int) -> tuple[float, float
         ones.append(throughput(1))
         twos.append(throughput(2))
     return statistics.median(ones), statistics.median(twos), [b / a for a, b in zip(ones, twos)]
+
+
+def fitpack_share(work: Callable[[int], bool], count: int) -> float | None:
+    """The share of one thread's time ``work`` spends in FITPACK's parametric fit (the
+    compiled part of scipy's splprep), which holds the GIL; None where this scipy has no such
+    function to time."""
+    from scipy.interpolate import _fitpack_impl
+
+    module = getattr(_fitpack_impl, "_fitpack", None)
+    fit = getattr(module, "_parcur", None)
+    if fit is None:
+        return None
+    spent = 0.0
+
+    def timed_fit(*args: object) -> object:
+        nonlocal spent
+        t = time.perf_counter()
+        try:
+            return fit(*args)
+        finally:
+            spent += time.perf_counter() - t
+
+    module._parcur = timed_fit
+    try:
+        t = time.perf_counter()
+        assert all(work(i) for i in range(count))
+        total = time.perf_counter() - t
+    finally:
+        module._parcur = fit
+    return spent / total
 
 
 def write_report(out: str | Path, lines: Sequence[str]) -> None:

@@ -24,7 +24,7 @@ from bevplan import PlannerConfig, scenarios
 from bevplan.maps import read_movingai, read_scenarios
 
 sys.path.insert(0, str(Path(__file__).parent))
-from measuring import fresh_process_plan, thread_ratios, write_report
+from measuring import fitpack_share, fresh_process_plan, thread_ratios, write_report
 from paper_python import paper_astar
 
 REPO = Path(__file__).resolve().parents[1]
@@ -201,15 +201,29 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
     return rows
 
 
-#: What holds the GIL in each profile's plan (stages.md shows the shares).
+#: Two threads reach 1.8x one thread's throughput only while at most this share of a plan
+#: holds the GIL (Amdahl: 1 / (f + (1 - f) / 2) = 1.8).
+GIL_SHARE_FOR_1_8X = 1 / 9
+
+#: What else holds the GIL in each profile's plan, beside the fit (stages.md shows the stages).
 THREAD_REASONS = {
-    "astar": "scipy's B-spline fit and sampling hold the GIL, and they are most of an astar "
-    "plan: the search, footprint checks, clearances and speed profile release it",
-    "paper": "scipy's B-spline fit and sampling hold the GIL (the search releases it)",
-    "kinematic": "the verification's B-spline fits and sampling (scipy), and the numpy that "
-    "makes each stretch's trajectory, hold the GIL: most of a plan on a 100 m road once the "
-    "search is done (stages.md)",
+    "astar": "the fit goes through every cell of the path; the search, footprint checks, "
+    "clearances and speed profile release the GIL",
+    "paper": "the numpy that builds the trajectory and the metrics holds it too; the search "
+    "releases it",
+    "kinematic": "the numpy that makes each stretch's trajectory holds it too; the search, "
+    "the shape and collision checks release it",
 }
+
+
+def thread_reason(profile: str, share: float | None) -> str:
+    fit = (
+        "scipy's B-spline fit (FITPACK, inside splprep) holds the GIL"
+        if share is None
+        else f"scipy's B-spline fit (FITPACK, inside splprep) holds the GIL for {share:.0%} of "
+        "a plan on one thread"
+    )
+    return f"{fit}, and 1.8x allows {GIL_SHARE_FOR_1_8X:.0%} in all: {THREAD_REASONS[profile]}"
 
 
 def thread_rows(plans: int) -> list[Row]:
@@ -235,13 +249,14 @@ def thread_rows(plans: int) -> list[Row]:
 
             _, _, ratios = thread_ratios(work, count)
             ratio = statistics.median(ratios)
+            share = fitpack_share(work, count) if ratio < 1.8 else None
             rows.append(
                 Row(
                     f"`{profile}` at {size}²: two threads ≥ 1.8x one thread's plans per second",
                     f"{ratio:.2f}x",
                     f"{min(ratios):.2f}-{max(ratios):.2f}",
                     ratio >= 1.8,
-                    THREAD_REASONS[profile] if ratio < 1.8 else "",
+                    thread_reason(profile, share) if ratio < 1.8 else "",
                 )
             )
     return rows
