@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <thread>
@@ -123,8 +124,15 @@ TEST(Planner, CancelFromAnotherThreadStopsTheQueryAtOnce) {
   const Planner planner(GridView(cells, side, side, 0.1), config);
   PlanResult result;
   const auto t0 = std::chrono::steady_clock::now();
-  std::thread worker([&] { result = planner.plan({0, 0}, {side - 1, side - 1}); });
-  // Long enough for the query to have begun (a cancel before it begins does not reach it).
+  std::atomic<bool> calling{false};
+  std::thread worker([&] {
+    calling = true;
+    result = planner.plan({0, 0}, {side - 1, side - 1});
+  });
+  // A cancel before the query begins does not reach it. The thread is waited for first, so that
+  // a slow start on a loaded machine is not mistaken for the query's; then long enough for the
+  // call to have read the cancel epoch, its first step.
+  while (!calling) std::this_thread::yield();
   std::this_thread::sleep_for(std::chrono::duration<double>(0.1 * time_scale()));
   const auto cancelled_at = std::chrono::steady_clock::now();
   planner.cancel();
