@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -29,14 +30,22 @@ ObstacleHeuristic::ObstacleHeuristic(const GridView& grid, const SafetyField& fi
   step_cost_.assign(free_.size(), kInf);
   std::vector<double> best_clearance(free_.size(), -1.0);
   const double needed = reference_clearance - 0.5 * M_SQRT2 * r_;
-  for (int row = 0; row < grid.rows(); ++row)
-    for (int col = 0; col < grid.cols(); ++col) {
-      const double clearance = static_cast<double>(field.distance_at(row, col)) * r_;
-      if (grid.occupied(row, col) || clearance < needed) continue;
-      const std::size_t b = static_cast<std::size_t>(row / block_) * cols_ + col / block_;
-      free_[b] = 1;
-      best_clearance[b] = std::max(best_clearance[b], clearance);
+  // Row by row and a block's columns at a time: no division per cell, which on a map of
+  // millions of cells costs more than the rest of the scan.
+  for (int row = 0; row < grid.rows(); ++row) {
+    const float* distance = field.distance().ptr<float>(row);
+    const std::uint8_t* cells = grid.data() + static_cast<std::ptrdiff_t>(row) * grid.row_stride();
+    std::size_t b = static_cast<std::size_t>(row / block_) * cols_;
+    for (int col = 0; col < grid.cols(); ++b) {
+      const int end = std::min(grid.cols(), col + block_);
+      for (; col < end; ++col) {
+        const double clearance = static_cast<double>(distance[col]) * r_;
+        if (cells[col] != 0 || clearance < needed) continue;
+        free_[b] = 1;
+        best_clearance[b] = std::max(best_clearance[b], clearance);
+      }
     }
+  }
   for (std::size_t b = 0; b < free_.size(); ++b)
     if (free_[b])
       step_cost_[b] =
