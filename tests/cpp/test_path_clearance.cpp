@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "bevplan/errors.hpp"
@@ -74,6 +76,29 @@ TEST(RowObstacles, DistancesAreOpenCvsExactEdt) {
           ASSERT_GE(capped, 3.0);
       }
   }
+}
+
+TEST(RowObstacles, AMapWiderThan32767ColumnsKeepsItsDistances) {
+  // Columns beyond 16 bits, against every obstacle by brute force (OpenCV's float EDT drifts by
+  // 1e-4 of the distance at this width).
+  std::mt19937 rng(5);
+  const int rows = 3, cols = 32767 + 40;
+  const auto cells = random_cells(rng, rows, cols, 0.001);
+  const RowObstacles tables(GridView(cells, rows, cols, 0.1));
+  std::vector<std::pair<int, int>> obstacles;
+  for (int row = 0; row < rows; ++row)
+    for (int col = 0; col < cols; ++col)
+      if (cells[static_cast<std::size_t>(row) * cols + col] != 0) obstacles.emplace_back(row, col);
+  ASSERT_FALSE(obstacles.empty());
+  for (int row = 0; row < rows; ++row)
+    for (int col = 0; col < cols; col += 7) {
+      double expected = kInf;
+      for (const auto& [r, c] : obstacles)
+        expected = std::min(expected, std::hypot(r - row, c - col));
+      ASSERT_DOUBLE_EQ(tables.distance(row, col, kInf), expected) << row << " " << col;
+    }
+  // The last column: the sentinel "no obstacle after" is cols itself.
+  EXPECT_EQ(tables.next(0, cols - 1), cells[cols - 1] != 0 ? cols - 1 : cols);
 }
 
 TEST(RowObstacles, AMapWithoutObstaclesIsInfinitelyFar) {
