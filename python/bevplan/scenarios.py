@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -83,7 +84,12 @@ def check_arguments(seed: object, size: object, resolution: object) -> None:
         raise InvalidInputError(
             f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}"
         )
-    if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution > 0):
+    if not (
+        isinstance(resolution, numbers.Real)
+        and not isinstance(resolution, bool)
+        and math.isfinite(resolution)
+        and float(resolution) > 0
+    ):
         raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
 
 

@@ -126,6 +126,11 @@ def test_bad_scenario_seeds(make: Callable[[object], object], seed: object) -> N
         make(seed)
 
 
+def test_a_numpy_resolution_and_seed_are_taken() -> None:
+    s = scenarios.generate(np.int64(3), size=200, resolution=np.float32(0.1))
+    assert s.grid.shape == (200, 200) and s.resolution == pytest.approx(0.1)
+
+
 def test_unknown_typical_scenario() -> None:
     with pytest.raises(InvalidInputError, match="unknown scenario 'z'"):
         scenarios.typical("z")
