@@ -22,6 +22,7 @@ import numpy as np
 import bevplan
 from bevplan import PlannerConfig, scenarios
 from bevplan.maps import read_movingai, read_scenarios
+from bevplan.smoothing import bspline
 
 sys.path.insert(0, str(Path(__file__).parent))
 from measuring import fitpack_share, fresh_process_plan, thread_ratios, write_report
@@ -71,11 +72,23 @@ def movingai_queries(per_map: int) -> list[tuple[str, np.ndarray, tuple, tuple]]
     return out
 
 
+def fit_times(grid: np.ndarray, start: tuple, goal: tuple, config: PlannerConfig) -> str:
+    """How long scipy's B-spline takes through this query's path: with the configured smoothing
+    factor, and interpolating (s = 0)."""
+    points = bevplan.plan(grid, start, goal, config).points
+    at = lambda s: timed_call(lambda: bspline(points, s, config.sample_spacing))
+    return (
+        f"{at(config.smoothing):.2f} s for {len(points)} cells at s = {config.smoothing:g} m², "
+        f"against {1e3 * at(0.0):.1f} ms to interpolate"
+    )
+
+
 def astar_rows(repeats: int, per_map: int) -> list[Row]:
     import pyastar2d
 
     path_only, with_all = [], []
-    for _name, grid, start, goal in movingai_queries(per_map):
+    maze = ""
+    for name, grid, start, goal in movingai_queries(per_map):
         weights = np.where(grid, np.inf, 1.0).astype(np.float32)
         config = PlannerConfig(profile="astar", resolution=1.0)
         peer = median_of_runs(
@@ -90,6 +103,8 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
         full = median_of_runs(everything, repeats)[0]
         path_only.append(ours / peer)
         with_all.append(full / peer)
+        if name == "maze512-8-0":  # the longest of its queries comes last
+            maze = fit_times(grid, start, goal, config)
     spread = lambda r: f"{min(r):.2f}-{max(r):.2f} over {len(r)} queries"
     return [
         Row(
@@ -105,9 +120,9 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
             spread(with_all),
             statistics.median(with_all) <= 2.0,
             "scipy's B-spline through every cell of the path: one fit a query, but at 1 m cells "
-            "the default s = 1 m² leaves FITPACK nearly a knot per cell (0.5 s on maze512, "
-            "against 1 ms to interpolate); then the speed profile, and the truck's footprint "
-            "along every trajectory sample; pyastar2d returns the cells alone (stages.md)",
+            f"the default s leaves FITPACK nearly a knot per cell (on maze512: {maze}); then "
+            "the speed profile, and the truck's footprint along every trajectory sample; "
+            "pyastar2d returns the cells alone (stages.md)",
         ),
     ]
 
@@ -182,7 +197,7 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
                 f"{1e3 * median:.1f} / {1e3 * p95:.1f} ms",
                 f"{1e3 * min(times):.0f}-{1e3 * max(times):.0f} ms over {count} roads",
                 median <= median_target and p95 <= p95_target,
-                "the set-up (field, footprint tables, obstacle heuristic: the EDT is most of it), "
+                "the set-up (the field's EDT, the footprint tables, the obstacle heuristic), "
                 "the search's footprint checks, and the verification's B-spline fits, one or "
                 "more a stretch of two turning radii (stages.md)",
             ),

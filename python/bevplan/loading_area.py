@@ -22,7 +22,7 @@ from .angles import wrap
 from .arcs import drive_segments
 from .config import KinematicConfig, PlannerConfig, Profile, VehicleConfig
 from .goal import Goal
-from .scenarios import checked_seed
+from .scenarios import check_seed
 
 #: Extra clearance (m) the witnesses keep from every obstacle beyond the footprint margin.
 WITNESS_CLEARANCE = 0.3
@@ -105,7 +105,7 @@ def loading_area(
     name: str | None = None,
 ) -> LoadingArea:
     """A certified loading area for ``vehicle`` (the default truck), the same for the same seed."""
-    checked_seed(seed)
+    check_seed(seed)
     vehicle = vehicle or VehicleConfig()
     if not (
         isinstance(resolution, (int, float))

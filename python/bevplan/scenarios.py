@@ -70,16 +70,15 @@ TYPICAL = {
 }
 
 
-def checked_seed(seed: object) -> int:
-    """``seed`` as numpy's generators take it: a non-negative integer, else a typed error."""
+def check_seed(seed: object) -> None:
+    """A typed error unless ``seed`` is what numpy's generators take: a non-negative integer."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InvalidInputError(f"seed must be a non-negative integer, got {seed!r}")
-    return int(seed)
 
 
-def check_arguments(seed: object, size: object, resolution: object) -> None:
+def _check_arguments(seed: object, size: object, resolution: object) -> None:
     """Typed errors for a generator's seed, map size (cells) and resolution (m)."""
-    checked_seed(seed)
+    check_seed(seed)
     if not (isinstance(size, int) and MIN_SIZE <= size <= MAX_SIZE):
         raise InvalidInputError(
             f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}"
@@ -112,7 +111,7 @@ def generate(
 
     The map is ``size`` x ``size`` cells (200 to 4000) of ``resolution`` metres.
     """
-    check_arguments(seed, size, resolution)
+    _check_arguments(seed, size, resolution)
     extent = size * resolution
     if extent < MIN_EXTENT_M:
         raise InvalidInputError(
@@ -265,7 +264,7 @@ def drivable(
     from .config import PlannerConfig, VehicleConfig
 
     vehicle = vehicle or VehicleConfig()
-    check_arguments(seed, size, resolution)
+    _check_arguments(seed, size, resolution)
     extent = size * resolution
     radius = vehicle.min_turning_radius
     needed = 4 * vehicle.length + 20.0
