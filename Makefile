@@ -62,7 +62,8 @@ bench: install
 	$(PY) benchmarks/targets.py --repeats 5 --out docs/benchmarks/targets.md
 
 ## The C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer, then the threaded ones under
-## ThreadSanitizer, then valgrind memcheck.
+## ThreadSanitizer, then valgrind memcheck. valgrind runs one thread at a time, and without
+## --fair-sched a thread that sleeps (the cancellation test's) waits for the busy one to finish.
 sanitize: system-deps tools
 	@command -v valgrind >/dev/null || { $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends valgrind; }
 	$(CMAKE) -S . -B build/sanitize -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
@@ -76,7 +77,7 @@ sanitize: system-deps tools
 	$(CMAKE) --build $(CPP_BUILD) -j $(JOBS)
 	for t in $$(find $(CPP_BUILD)/tests/cpp -maxdepth 1 -type f -executable -name 'test_*'); do \
 	  echo "valgrind $$t"; \
-	  BEVPLAN_SWEEP_COUNT=20 BEVPLAN_TIME_SCALE=50 valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite --show-possibly-lost=no $$t --gtest_brief=1 || exit 1; done
+	  BEVPLAN_SWEEP_COUNT=20 BEVPLAN_TIME_SCALE=50 valgrind --quiet --fair-sched=yes --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite --show-possibly-lost=no $$t --gtest_brief=1 || exit 1; done
 
 ## Linters and formatters: ruff (lint, format check) and mypy (strict) on the Python,
 ## clang-format and clang-tidy (.clang-format, .clang-tidy) on the C++, and no function over
