@@ -4,28 +4,27 @@
 #include <cmath>
 #include <limits>
 
-#include "huge_pages.hpp"
-
 namespace bevplan {
 
 RowObstacles::RowObstacles(const GridView& grid)
-    : rows_(grid.rows()),
+    : grid_(grid),
+      rows_(grid.rows()),
       cols_(grid.cols()),
-      // Not zeroed first: every entry is written below, and zeroing would double the writes.
-      next_(new std::int32_t[index(rows_, 0)]),
-      previous_(new std::int32_t[index(rows_, 0)]) {
-  const std::size_t bytes = index(rows_, 0) * sizeof(std::int32_t);
-  detail::advise_huge_pages(next_.get(), bytes);
-  detail::advise_huge_pages(previous_.get(), bytes);
-  for (int row = 0; row < rows_; ++row) {
-    const std::uint8_t* cells = grid.data() + static_cast<std::ptrdiff_t>(row) * grid.row_stride();
-    std::int32_t* next = &next_[index(row, 0)];
-    std::int32_t* previous = &previous_[index(row, 0)];
-    std::int32_t last = -1;
-    for (int col = 0; col < cols_; ++col) previous[col] = last = cells[col] != 0 ? col : last;
-    last = cols_;
-    for (int col = cols_ - 1; col >= 0; --col) next[col] = last = cells[col] != 0 ? col : last;
-  }
+      tables_(new std::int32_t[2 * index(rows_, 0)]),
+      ready_(new std::atomic<bool>[static_cast<std::size_t>(rows_)]()) {}
+
+void RowObstacles::fill(int row) const noexcept {
+  const std::lock_guard<std::mutex> lock(filling_);
+  if (ready_[row].load(std::memory_order_relaxed)) return;  // another thread filled it
+  const std::uint8_t* cells = grid_.data() + static_cast<std::ptrdiff_t>(row) * grid_.row_stride();
+  // The entries are written once, here, before the flag: readers see them through it.
+  std::int32_t* next = &tables_[index(row, 0)];
+  std::int32_t* previous = next + index(rows_, 0);
+  std::int32_t last = -1;
+  for (int col = 0; col < cols_; ++col) previous[col] = last = cells[col] != 0 ? col : last;
+  last = cols_;
+  for (int col = cols_ - 1; col >= 0; --col) next[col] = last = cells[col] != 0 ? col : last;
+  ready_[row].store(true, std::memory_order_release);
 }
 
 double RowObstacles::distance(int row, int col, double cap) const noexcept {

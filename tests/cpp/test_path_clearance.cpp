@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <random>
+#include <thread>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -76,6 +79,81 @@ TEST(RowObstacles, DistancesAreOpenCvsExactEdt) {
           ASSERT_GE(capped, 3.0);
       }
   }
+}
+
+namespace {
+
+/// The nearest obstacle columns at or after and at or before every cell of a row, by scanning.
+std::pair<std::vector<int>, std::vector<int>> scanned(const std::uint8_t* line, int cols) {
+  std::vector<int> next(static_cast<std::size_t>(cols)), previous(next.size());
+  for (int col = 0; col < cols; ++col) {
+    int after = col, before = col;
+    while (after < cols && line[after] == 0) ++after;
+    while (before >= 0 && line[before] == 0) --before;
+    next[static_cast<std::size_t>(col)] = after;
+    previous[static_cast<std::size_t>(col)] = before;
+  }
+  return {next, previous};
+}
+
+}  // namespace
+
+TEST(RowObstacles, NextAndPreviousAreTheNearestObstacleColumnsByBruteForce) {
+  // Maps of several widths and densities from none to nearly full, obstacle cells of any
+  // non-zero value; the rows are read in a shuffled order (each is filled when first read).
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> value(1, 255);
+  for (const int cols : {1, 2, 9, 130}) {
+    for (const double density : {0.0, 0.02, 0.3, 0.97}) {
+      const int rows = 6;
+      auto cells = random_cells(rng, rows, cols, density);
+      for (auto& c : cells)
+        if (c != 0) c = static_cast<std::uint8_t>(value(rng));
+      const RowObstacles tables(GridView(cells, rows, cols, 0.1));
+      std::vector<int> order(rows);
+      for (int row = 0; row < rows; ++row) order[static_cast<std::size_t>(row)] = row;
+      std::shuffle(order.begin(), order.end(), rng);
+      for (const int row : order) {
+        const auto [next, previous] = scanned(&cells[static_cast<std::size_t>(row) * cols], cols);
+        for (int col = 0; col < cols; ++col) {
+          ASSERT_EQ(tables.next(row, col), next[static_cast<std::size_t>(col)])
+              << row << " " << col;
+          ASSERT_EQ(tables.previous(row, col), previous[static_cast<std::size_t>(col)])
+              << row << " " << col;
+        }
+      }
+    }
+  }
+}
+
+TEST(RowObstacles, ThreadsReadingFreshTablesAtOnceSeeTheirRowsFilled) {
+  // Four threads read every row of the same fresh tables, released together, two from row 0 on
+  // and two from the middle: pairs fill the same rows at once, and each reads rows the others
+  // filled (ThreadSanitizer runs this test too).
+  std::mt19937 rng(13);
+  const int rows = 64, cols = 300;
+  const auto cells = random_cells(rng, rows, cols, 0.05);
+  const RowObstacles tables(GridView(cells, rows, cols, 0.1));
+  std::vector<std::vector<int>> next(rows), previous(rows);
+  for (int row = 0; row < rows; ++row)
+    std::tie(next[static_cast<std::size_t>(row)], previous[static_cast<std::size_t>(row)]) =
+        scanned(&cells[static_cast<std::size_t>(row) * cols], cols);
+  std::atomic<int> wrong{0}, waiting{4};
+  std::vector<std::thread> readers;
+  for (int t = 0; t < 4; ++t)
+    readers.emplace_back([&, t] {
+      --waiting;
+      while (waiting > 0) std::this_thread::yield();
+      for (int k = 0; k < rows; ++k) {
+        const int row = (k + (t % 2) * rows / 2) % rows;
+        const auto r = static_cast<std::size_t>(row);
+        for (int col = 0; col < cols; ++col)
+          wrong += tables.next(row, col) != next[r][static_cast<std::size_t>(col)] ||
+                   tables.previous(row, col) != previous[r][static_cast<std::size_t>(col)];
+      }
+    });
+  for (auto& reader : readers) reader.join();
+  EXPECT_EQ(wrong, 0);
 }
 
 TEST(RowObstacles, AMapWiderThan32767ColumnsKeepsItsDistances) {
