@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._core import InvalidConfigError
+from .shown import shown
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -75,12 +76,12 @@ def _check_numbers(obj: Any, prefix: str = "") -> None:
             continue
         if field.type == "int":
             if isinstance(value, bool) or not isinstance(value, Integral):
-                raise InvalidConfigError(f"{name} must be an integer, got {_shown(value)}")
+                raise InvalidConfigError(f"{name} must be an integer, got {shown(value)}")
         elif field.type in ("float", "float | None"):
             if isinstance(value, bool) or not isinstance(value, Real):
-                raise InvalidConfigError(f"{name} must be a number, got {_shown(value)}")
+                raise InvalidConfigError(f"{name} must be a number, got {shown(value)}")
         elif field.type == "bool" and not isinstance(value, bool):
-            raise InvalidConfigError(f"{name} must be true or false, got {_shown(value)}")
+            raise InvalidConfigError(f"{name} must be true or false, got {shown(value)}")
 
 
 def _set(core: Any, name: str, value: Any, prefix: str = "") -> None:
@@ -89,20 +90,15 @@ def _set(core: Any, name: str, value: Any, prefix: str = "") -> None:
     try:
         setattr(core, name, value)
     except (TypeError, OverflowError):
-        raise InvalidConfigError(f"{prefix}{name} is out of range, got {_shown(value)}") from None
+        raise InvalidConfigError(f"{prefix}{name} is out of range, got {shown(value)}") from None
 
 
-def _shown(value: object, limit: int = 60) -> str:
-    """A value for a message, never longer than ``limit`` characters (a 400-digit integer)."""
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
-
-
-def _float(name: str, value: Any) -> float:
+def config_float(name: str, value: Any) -> float:
+    """``value`` as a float, or an InvalidConfigError naming ``name`` when it is too large."""
     try:
         return float(value)
     except OverflowError:
-        raise InvalidConfigError(f"{name} is out of range, got {_shown(value)}") from None
+        raise InvalidConfigError(f"{name} is out of range, got {shown(value)}") from None
 
 
 def _copy_fields(source: Any, core: _Core, prefix: str) -> _Core:
@@ -291,7 +287,7 @@ class PlannerConfig:
     def __post_init__(self) -> None:
         if not isinstance(self.profile, str) or self.profile not in PROFILES:
             raise InvalidConfigError(
-                f"profile must be one of {', '.join(PROFILES)}; got {_shown(self.profile)}"
+                f"profile must be one of {', '.join(PROFILES)}; got {shown(self.profile)}"
             )
         object.__setattr__(self, "profile", Profile(self.profile))
         _check_numbers(self)
@@ -304,12 +300,12 @@ class PlannerConfig:
             ("smoothing", 0.0, MAX_SMOOTHING),
             ("sample_spacing", MIN_SAMPLE_SPACING, MAX_SAMPLE_SPACING),
         ):
-            value = _float(name, getattr(self, name))
+            value = config_float(name, getattr(self, name))
             if not (
                 math.isfinite(value) and low <= value <= high and (name == "smoothing" or value > 0)
             ):
                 raise InvalidConfigError(
-                    f"{name} must be in [{low:g}, {high:g}], got {_shown(value)}"
+                    f"{name} must be in [{low:g}, {high:g}], got {shown(value)}"
                 )
         self.to_core().validate()  # the C++ rules for the search parameters, in one place
 
@@ -325,7 +321,7 @@ class PlannerConfig:
             "goal_tolerance",
             "max_planning_time",
         ):
-            _set(core, name, _float(name, getattr(self, name)))
+            _set(core, name, config_float(name, getattr(self, name)))
         for name in ("max_expansions", "search_threads"):
             _set(core, name, int(getattr(self, name)))
         core.vehicle = self.vehicle.to_core()

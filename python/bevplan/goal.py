@@ -10,6 +10,8 @@ import numpy as np
 
 from . import _core
 from ._core import InvalidConfigError, InvalidInputError
+from .config import config_float
+from .shown import shown
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,11 +49,11 @@ class Goal:
             if value is None and name != "approach_length":
                 continue
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise InvalidConfigError(f"goal.{name} must be a number, got {value!r}")
+                raise InvalidConfigError(f"goal.{name} must be a number, got {shown(value)}")
         if isinstance(self.approach_direction, bool) or self.approach_direction not in (1, -1):
             raise InvalidConfigError(
                 f"goal.approach_direction must be +1 (forward) or -1 (reverse), got "
-                f"{self.approach_direction!r}"
+                f"{shown(self.approach_direction)}"
             )
         self.to_core().validate()
 
@@ -65,8 +67,8 @@ class Goal:
             "lateral_tolerance",
         ):
             value = getattr(self, name)
-            setattr(core, name, None if value is None else _float(name, value))
-        core.approach_length = _float("approach_length", self.approach_length)
+            setattr(core, name, None if value is None else config_float(f"goal.{name}", value))
+        core.approach_length = config_float("goal.approach_length", self.approach_length)
         core.approach_direction = int(self.approach_direction)
         return core
 
@@ -75,13 +77,6 @@ class Goal:
         """Where the straight approach begins (the goal pose itself without one)."""
         x, y, yaw = self.to_core().approach_start()
         return float(x), float(y), float(yaw)
-
-
-def _float(name: str, value: float) -> float:
-    try:
-        return float(value)
-    except OverflowError:
-        raise InvalidConfigError(f"goal.{name} is out of range, got {repr(value)[:40]}") from None
 
 
 def as_real(value: object) -> float:

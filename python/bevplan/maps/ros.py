@@ -10,6 +10,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
+from ..shown import shown
 from .grid_map import GridMap, MapFormatError
 from .image import read_image
 
@@ -17,12 +18,6 @@ REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_
 MODES = ("trinary", "scale", "raw")
 #: A map yaml holds a handful of keys; anything longer is not one.
 MAX_YAML_BYTES = 1 << 16
-
-
-def shown(value: object, limit: int = 60) -> str:
-    """A value for an error message, never longer than ``limit`` characters."""
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def _as_number(value: object) -> float | None:
