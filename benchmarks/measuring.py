@@ -1,5 +1,6 @@
 """What the benchmark scripts share: peak memory of a plan in a fresh process, plans per second
-on one and two threads, the time spent in scipy's GIL-holding fit, and writing a report."""
+on one and two threads (a planner each), the time spent in scipy's GIL-holding fit, and writing
+a report."""
 
 from __future__ import annotations
 
@@ -9,11 +10,15 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
+
+T = TypeVar("T")
 
 _PROBE = """
 import json, sys, time
@@ -60,6 +65,24 @@ def fresh_process_plan(
         run = subprocess.run(args, capture_output=True, text=True, check=True)
     result: dict[str, float] = json.loads(run.stdout)
     return result
+
+
+def one_each(items: Sequence[T]) -> Callable[[], T]:
+    """A function that gives each thread calling it the next of ``items`` in turn, and the same
+    one on every later call: two threads of one pool hold two different planners, as a user's
+    two threads would (a planner shared by threads takes their queries in turns)."""
+    given = threading.local()
+    lock = threading.Lock()
+    handed = [0]
+
+    def mine() -> T:
+        if not hasattr(given, "item"):
+            with lock:
+                given.item = items[handed[0] % len(items)]
+                handed[0] += 1
+        return given.item  # type: ignore[no-any-return]
+
+    return mine
 
 
 def thread_ratios(work: Callable[[int], bool], count: int) -> tuple[float, float, list[float]]:

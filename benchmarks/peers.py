@@ -22,7 +22,7 @@ from bevplan import PlannerConfig, scenarios
 from bevplan.maps import read_movingai, read_scenarios
 
 sys.path.insert(0, str(Path(__file__).parent))
-from measuring import fresh_process_plan, thread_ratios, write_report
+from measuring import fresh_process_plan, one_each, thread_ratios, write_report
 from paper_python import paper_astar
 
 REPO = Path(__file__).resolve().parents[1]
@@ -330,16 +330,16 @@ def section_threads(queries: int) -> list[str]:
     ]
     for size, count in ((400, queries), (1000, max(10, queries // 4))):
         s = scenarios.generate(1, size=size)
-        planners = [
-            bevplan.Planner(s.grid, PlannerConfig(resolution=s.resolution)) for _ in range(2)
-        ]
+        planner = one_each(
+            [bevplan.Planner(s.grid, PlannerConfig(resolution=s.resolution)) for _ in range(2)]
+        )
 
         def whole(i: int) -> bool:
-            plan = planners[i % 2].plan(s.start, s.goal)
+            plan = planner().plan(s.start, s.goal)
             return plan.trajectory is not None and plan.metrics is not None
 
         def core(i: int) -> bool:
-            return planners[i % 2]._core.plan(s.start, s.goal).status == bevplan.Status.SUCCESS
+            return planner()._core.plan(s.start, s.goal).status == bevplan.Status.SUCCESS
 
         def ratio(work) -> tuple[float, float, float]:
             one, two, _ = thread_ratios(work, count)

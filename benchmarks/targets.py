@@ -25,7 +25,7 @@ from bevplan.maps import read_movingai, read_scenarios
 from bevplan.smoothing import bspline
 
 sys.path.insert(0, str(Path(__file__).parent))
-from measuring import fitpack_share, fresh_process_plan, thread_ratios, write_report
+from measuring import fitpack_share, fresh_process_plan, one_each, thread_ratios, write_report
 from paper_python import paper_astar
 
 REPO = Path(__file__).resolve().parents[1]
@@ -250,16 +250,16 @@ def thread_rows(plans: int) -> list[Row]:
                 # 100 m roads both: a truck-sized road needs more than 40 m.
                 s = scenarios.drivable(0, size=size, resolution=100.0 / size)
                 config = PlannerConfig(profile="kinematic", resolution=s.resolution)
-                planners = [bevplan.Planner(s.grid, config) for _ in range(2)]
-                query = lambda i: planners[i % 2].plan(s.start_pose, s.goal_pose)
+                planner = one_each([bevplan.Planner(s.grid, config) for _ in range(2)])
+                query = lambda: planner().plan(s.start_pose, s.goal_pose)
             else:
                 g = scenarios.generate(1, size=size)
                 config = PlannerConfig(profile=profile, resolution=g.resolution)
-                planners = [bevplan.Planner(g.grid, config) for _ in range(2)]
-                query = lambda i: planners[i % 2].plan(g.start, g.goal)
+                planner = one_each([bevplan.Planner(g.grid, config) for _ in range(2)])
+                query = lambda: planner().plan(g.start, g.goal)
 
             def work(i: int) -> bool:
-                plan = query(i)  # the whole result read, as a user reads it
+                plan = query()  # the whole result read, as a user reads it
                 return plan.trajectory is not None and plan.metrics is not None
 
             _, _, ratios = thread_ratios(work, count)
