@@ -292,9 +292,11 @@ class PlannerConfig:
         object.__setattr__(self, "profile", Profile(self.profile))
         _check_numbers(self)
         if not isinstance(self.vehicle, VehicleConfig):
-            raise InvalidConfigError(f"vehicle must be a VehicleConfig, got {self.vehicle!r}")
+            raise InvalidConfigError(f"vehicle must be a VehicleConfig, got {shown(self.vehicle)}")
         if not isinstance(self.kinematic, KinematicConfig):
-            raise InvalidConfigError(f"kinematic must be a KinematicConfig, got {self.kinematic!r}")
+            raise InvalidConfigError(
+                f"kinematic must be a KinematicConfig, got {shown(self.kinematic)}"
+            )
         for name, low, high in (
             ("resolution", MIN_RESOLUTION, MAX_RESOLUTION),
             ("smoothing", 0.0, MAX_SMOOTHING),

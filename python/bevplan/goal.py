@@ -92,9 +92,9 @@ def as_yaw(value: object, name: str) -> float:
     try:
         yaw = as_real(value)
     except (TypeError, ValueError, OverflowError):
-        raise InvalidInputError(f"{name} yaw must be a number, got {value!r:.60}") from None
+        raise InvalidInputError(f"{name} yaw must be a number, got {shown(value)}") from None
     if not math.isfinite(yaw):
-        raise InvalidInputError(f"{name} yaw must be finite, got {value!r:.60}")
+        raise InvalidInputError(f"{name} yaw must be finite, got {shown(value)}")
     return yaw
 
 
@@ -103,9 +103,9 @@ def as_pose(value: Sequence[float], name: str) -> tuple[float, float, float]:
     try:
         x, y, yaw = (as_real(v) for v in value)
     except (TypeError, ValueError, OverflowError):
-        raise InvalidInputError(f"{name} must be an (x, y, yaw) pose, got {value!r:.60}") from None
+        raise InvalidInputError(f"{name} must be an (x, y, yaw) pose, got {shown(value)}") from None
     if not all(math.isfinite(v) for v in (x, y, yaw)):
-        raise InvalidInputError(f"{name} pose must be finite, got {value!r:.60}")
+        raise InvalidInputError(f"{name} pose must be finite, got {shown(value)}")
     return x, y, yaw
 
 

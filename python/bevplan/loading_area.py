@@ -23,6 +23,7 @@ from .arcs import drive_segments
 from .config import KinematicConfig, PlannerConfig, Profile, VehicleConfig
 from .goal import Goal
 from .scenarios import check_seed
+from .shown import shown
 
 #: Extra clearance (m) the witnesses keep from every obstacle beyond the footprint margin.
 WITNESS_CLEARANCE = 0.3
@@ -112,7 +113,7 @@ def loading_area(
         and math.isfinite(resolution)
         and 0.02 <= resolution <= 0.5
     ):
-        raise InvalidInputError(f"resolution must be in [0.02, 0.5] m, got {resolution!r}")
+        raise InvalidInputError(f"resolution must be in [0.02, 0.5] m, got {shown(resolution)}")
     for attempt in range(40):
         rng = np.random.default_rng([seed, 2000 + attempt])
         area = _try_loading_area(

@@ -19,6 +19,7 @@ from .config import PlannerConfig
 from .goal import Goal, as_goal, as_pose, as_yaw
 from .metrics import PathMetrics, evaluate
 from .plan import Derived, Finished, Plan
+from .shown import shown
 from .smoothing import smooth_in_free_space
 from .timing import timed
 from .trajectory import Trajectory, arc_length
@@ -55,11 +56,11 @@ def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[i
     try:
         row, col = value
     except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a (row, col) pair, got {value!r}") from None
+        raise InvalidInputError(f"{name} must be a (row, col) pair, got {shown(value)}") from None
     cell = []
     for v in (row, col):
         if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
-            raise InvalidInputError(f"{name} must be two integers (row, col), got {value!r}")
+            raise InvalidInputError(f"{name} must be two integers (row, col), got {shown(value)}")
         if abs(int(v)) > _INT32_MAX:
             raise OutOfBoundsError(f"{name} ({row}, {col}) is outside the map")
         cell.append(int(v))
@@ -233,7 +234,7 @@ class Planner:
                 value
             ) != 3:
                 raise InvalidInputError(
-                    f"the kinematic profile needs {name} as (row, col, yaw), got {value!r:.60}"
+                    f"the kinematic profile needs {name} as (row, col, yaw), got {shown(value)}"
                 )
             row, col, yaw = value
             cell = as_cell((row, col), name)

@@ -14,6 +14,7 @@ from PIL import Image, ImageDraw
 from scipy import ndimage
 
 from ._core import InvalidInputError
+from .shown import shown
 
 if TYPE_CHECKING:
     from .config import VehicleConfig
@@ -73,7 +74,7 @@ TYPICAL = {
 def check_seed(seed: object) -> None:
     """A typed error unless ``seed`` is what numpy's generators take: a non-negative integer."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InvalidInputError(f"seed must be a non-negative integer, got {seed!r}")
+        raise InvalidInputError(f"seed must be a non-negative integer, got {shown(seed)}")
 
 
 def _check_arguments(seed: object, size: object, resolution: object) -> None:
@@ -81,7 +82,7 @@ def _check_arguments(seed: object, size: object, resolution: object) -> None:
     check_seed(seed)
     if not (isinstance(size, int) and MIN_SIZE <= size <= MAX_SIZE):
         raise InvalidInputError(
-            f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {size!r}"
+            f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {shown(size)}"
         )
     if not (
         isinstance(resolution, numbers.Real)
@@ -89,13 +90,15 @@ def _check_arguments(seed: object, size: object, resolution: object) -> None:
         and math.isfinite(resolution)
         and float(resolution) > 0
     ):
-        raise InvalidInputError(f"resolution must be positive and finite, got {resolution!r}")
+        raise InvalidInputError(f"resolution must be positive and finite, got {shown(resolution)}")
 
 
 def typical(name: str, size: int = 400, resolution: float = 0.1) -> Scenario:
     """One of the named scenarios ``a``, ``b``, ``c``."""
     if name not in TYPICAL:
-        raise InvalidInputError(f"unknown scenario {name!r}; choose one of {', '.join(TYPICAL)}")
+        raise InvalidInputError(
+            f"unknown scenario {shown(name)}; choose one of {', '.join(TYPICAL)}"
+        )
     seed, style = TYPICAL[name]
     return generate(seed, size=size, resolution=resolution, style=style, name=name)
 

@@ -221,7 +221,7 @@ def test_cancel_from_another_thread_returns_cancelled() -> None:
             lambda p, k: k.plan_pose(
                 (1.0, 1.0, 0.0), Goal((2.0, 2.0, 0.0), approach_length=10**400)
             ),
-            "approach_length",
+            r"goal\.approach_length is out of range, got 10{56}\.\.\.$",
         ),
     ],
 )
