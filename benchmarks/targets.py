@@ -129,10 +129,14 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
 
 def paper_rows(repeats: int) -> list[Row]:
     sizes = (400, 1000, 2000, 4000)
-    medians, spreads = {}, {}
+    medians, spreads, stages = {}, {}, {}
     for size in sizes:
         s = scenarios.generate(0, size=size)
-        bevplan.plan(s.grid, s.start, s.goal)  # warm-up
+        timings = bevplan.plan(s.grid, s.start, s.goal).timings  # the warm-up's stages
+        stages[size] = (
+            f"the field {1e3 * timings['field']:.0f} ms and the search "
+            f"{1e3 * timings['search']:.0f} ms of one call"
+        )
         m, lo, hi = median_of_runs(lambda: bevplan.plan(s.grid, s.start, s.goal), repeats)
         medians[size], spreads[size] = m, f"{1e3 * lo:.0f}-{1e3 * hi:.0f} ms"
     cells = np.log([float(n * n) for n in sizes])
@@ -146,14 +150,14 @@ def paper_rows(repeats: int) -> list[Row]:
             f"{1e3 * medians[2000]:.0f} ms",
             spreads[2000],
             medians[2000] <= 0.1,
-            "the search and the field alone take longer here (stages.md)",
+            f"the field and the search alone take longer: {stages[2000]} (stages.md)",
         ),
         Row(
             "`paper` one-shot at 4000² ≤ 400 ms",
             f"{1e3 * medians[4000]:.0f} ms",
             spreads[4000],
             medians[4000] <= 0.4,
-            "as at 2000²",
+            f"as at 2000²: {stages[4000]}",
         ),
         Row(
             "`paper` growth exponent in cells (400²-4000²) ≤ 1.1",
@@ -176,14 +180,16 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
         (1000, count_100, 0.012, 0.030),
         (2000, count_200, 0.040, 0.100),
     ):
-        times, smoothed, verified, ok = [], 0, 0, 0
+        times, parts, smoothed, verified, ok = [], [], 0, 0, 0
         config = PlannerConfig(profile="kinematic")
         for seed in range(count):
             s = scenarios.drivable(seed, size=size)
             t = time.perf_counter()
             planner = bevplan.Planner(s.grid, config)
+            set_up = time.perf_counter() - t
             plan = planner.plan(s.start_pose, s.goal_pose)
             times.append(time.perf_counter() - t)
+            parts.append((set_up, plan.timings["search"], plan.timings["smoothing"]))
             if plan.ok and plan.trajectory is not None:
                 ok += 1
                 smoothed += plan.trajectory_source == "smoothed"
@@ -197,9 +203,7 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
                 f"{1e3 * median:.1f} / {1e3 * p95:.1f} ms",
                 f"{1e3 * min(times):.0f}-{1e3 * max(times):.0f} ms over {count} roads",
                 median <= median_target and p95 <= p95_target,
-                "the set-up (the field's EDT, the footprint tables, the obstacle heuristic), "
-                "the search's footprint checks, and the verification's B-spline fits, one or "
-                "more a stretch of two turning radii (stages.md)",
+                kinematic_reason(parts, times),
             ),
             Row(
                 f"`kinematic` on {road}: every success verified between samples"
@@ -214,6 +218,18 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
             ),
         ]
     return rows
+
+
+def kinematic_reason(parts: list[tuple[float, float, float]], times: list[float]) -> str:
+    """Where a one-shot kinematic plan's time goes: medians over the roads, and the slowest."""
+    set_up, search, smoothing = (1e3 * statistics.median(p[i] for p in parts) for i in range(3))
+    slowest = [1e3 * t for t in parts[int(np.argmax(times))]]
+    return (
+        f"median set-up {set_up:.0f} ms (the field's EDT, the obstacle heuristic), search "
+        f"{search:.0f} ms (its footprint checks), smoothing and verification {smoothing:.0f} ms "
+        "(B-spline fits, one or more a stretch of two turning radii); the slowest road: "
+        f"{slowest[0]:.0f}, {slowest[1]:.0f} and {slowest[2]:.0f} ms (stages.md)"
+    )
 
 
 #: Two threads reach 1.8x one thread's throughput only while at most this share of a plan
