@@ -22,7 +22,7 @@ from .angles import wrap
 from .arcs import drive_segments
 from .config import KinematicConfig, PlannerConfig, Profile, VehicleConfig
 from .goal import Goal
-from .scenarios import check_seed
+from .scenarios import check_seed, is_real
 from .shown import shown
 
 #: Extra clearance (m) the witnesses keep from every obstacle beyond the footprint margin.
@@ -108,11 +108,7 @@ def loading_area(
     """A certified loading area for ``vehicle`` (the default truck), the same for the same seed."""
     check_seed(seed)
     vehicle = vehicle or VehicleConfig()
-    if not (
-        isinstance(resolution, (int, float))
-        and math.isfinite(resolution)
-        and 0.02 <= resolution <= 0.5
-    ):
+    if not (is_real(resolution) and 0.02 <= float(resolution) <= 0.5):
         raise InvalidInputError(f"resolution must be in [0.02, 0.5] m, got {shown(resolution)}")
     for attempt in range(40):
         rng = np.random.default_rng([seed, 2000 + attempt])

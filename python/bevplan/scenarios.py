@@ -77,6 +77,11 @@ def check_seed(seed: object) -> None:
         raise InvalidInputError(f"seed must be a non-negative integer, got {shown(seed)}")
 
 
+def is_real(value: object) -> bool:
+    """A finite real number of any kind (numpy's float32 too), but not a bool."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
+
+
 def _check_arguments(seed: object, size: object, resolution: object) -> None:
     """Typed errors for a generator's seed, map size (cells) and resolution (m)."""
     check_seed(seed)
@@ -84,12 +89,7 @@ def _check_arguments(seed: object, size: object, resolution: object) -> None:
         raise InvalidInputError(
             f"size must be an integer in [{MIN_SIZE}, {MAX_SIZE}], got {shown(size)}"
         )
-    if not (
-        isinstance(resolution, numbers.Real)
-        and not isinstance(resolution, bool)
-        and math.isfinite(resolution)
-        and float(resolution) > 0
-    ):
+    if not (is_real(resolution) and float(resolution) > 0):  # type: ignore[arg-type]
         raise InvalidInputError(f"resolution must be positive and finite, got {shown(resolution)}")
 
 

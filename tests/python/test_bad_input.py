@@ -129,6 +129,17 @@ def test_bad_scenario_seeds(make: Callable[[object], object], seed: object) -> N
 def test_a_numpy_resolution_and_seed_are_taken() -> None:
     s = scenarios.generate(np.int64(3), size=200, resolution=np.float32(0.1))
     assert s.grid.shape == (200, 200) and s.resolution == pytest.approx(0.1)
+    # The loading areas take the same kinds of number as the road generators.
+    area = scenarios.pocket(np.int64(0), resolution=np.float32(0.1))  # type: ignore[arg-type]
+    assert area.grid.shape == scenarios.pocket(0).grid.shape
+
+
+@pytest.mark.parametrize("resolution", [True, np.nan, 0.01, "0.1"])
+def test_a_loading_area_refuses_a_resolution_that_is_not_a_real_number_in_range(
+    resolution: object,
+) -> None:
+    with pytest.raises(InvalidInputError, match=r"resolution must be in \[0.02, 0.5\] m"):
+        scenarios.pocket(0, resolution=resolution)  # type: ignore[arg-type]
 
 
 def test_unknown_typical_scenario() -> None:
