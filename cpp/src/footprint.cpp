@@ -59,6 +59,10 @@ bool motion_hits(const FootprintChecker& fp, const PoseAt& pose_at, double rate,
     const double certified = c / rate;
     return self(self, t0, tm - certified) || self(self, tm + certified, t1);
   };
+  // A motion that collides mostly does so at its end (a primitive driven into the edge of the
+  // road): one test there answers what the pieces would reach only after certifying all those
+  // before it. The answer is the same either way, the pieces certify only free poses.
+  if (fp.collides(pose_at(1.0), extra)) return true;
   const int pieces = std::max(1, ceil_int(rate / (2 * kFirstPieceReach)));
   for (int i = 0; i < pieces; ++i)
     if (piece_hits(piece_hits, static_cast<double>(i) / pieces,
