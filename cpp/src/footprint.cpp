@@ -36,41 +36,6 @@ int ceil_int(double v) {
 }
 int round_int(double v) { return floor_int(v + 0.5); }
 
-/// Whether some pose of a motion collides: `pose_at(t)` for t in [0, 1], and `rate`, how far (m)
-/// any point of the body moves per unit of t. A pose whose clearance is c keeps every pose
-/// within |t - tm| <= c / rate of it free, so each checked pose certifies a stretch round it
-/// and only the rest is searched further, down to pieces whose spread is `resolution`.
-template <class PoseAt>
-bool motion_hits(const FootprintChecker& fp, const PoseAt& pose_at, double rate, double extra,
-                 double resolution) {
-  const auto piece_hits = [&](auto&& self, double t0, double t1) -> bool {
-    const double tm = 0.5 * (t0 + t1), spread = 0.5 * (t1 - t0) * rate;
-    if (spread <= 1e-12) return false;  // covered by the stretches certified round it
-    const Pose p = pose_at(tm);
-    if (fp.surely_free(p, extra + spread)) return false;
-    // The body grown by the spread as a rectangle holds every point within the spread of the
-    // body: with no obstacle centre in it the piece is free. This test reads half what the
-    // clearance does, and certifies most of the pieces the EDT shortcut could not.
-    if (!fp.collides_exact(p, extra + spread)) return false;
-    // The clearance comes back capped at the spread; rounding may leave it a hair below.
-    const double c = fp.clearance(p, extra, spread);
-    if (c >= spread * (1.0 - 1e-9)) return false;
-    if (c <= 0.0 || spread <= resolution) return true;
-    const double certified = c / rate;
-    return self(self, t0, tm - certified) || self(self, tm + certified, t1);
-  };
-  // A motion that collides mostly does so at its end (a primitive driven into the edge of the
-  // road): one test there answers what the pieces would reach only after certifying all those
-  // before it. The answer is the same either way, the pieces certify only free poses.
-  if (fp.collides(pose_at(1.0), extra)) return true;
-  const int pieces = std::max(1, ceil_int(rate / (2 * kFirstPieceReach)));
-  for (int i = 0; i < pieces; ++i)
-    if (piece_hits(piece_hits, static_cast<double>(i) / pieces,
-                   static_cast<double>(i + 1) / pieces))
-      return true;
-  return false;
-}
-
 }  // namespace
 
 FootprintChecker::FootprintChecker(const GridView& grid, const SafetyField& field,
@@ -91,6 +56,7 @@ FootprintChecker::FootprintChecker(const GridView& grid, const VehicleConfig& ve
   half_width_cells_ = grown.half_width / r;
   centre_offset_ = grown.centre_offset();
   reach_ = grown.reach();
+  longest_arm_ = std::max(grown.front, grown.rear);
 
   // Outline of the body (not grown), in the vehicle frame, about kOutlineSpacing apart.
   const BodyRectangle body = vehicle.body();
@@ -166,11 +132,11 @@ bool FootprintChecker::collides_exact(const Pose& pose, double extra) const {
   return exact_hit(place(pose), extra);
 }
 
-bool FootprintChecker::exact_hit(const Placed& placed, double extra) const {
+bool FootprintChecker::exact_hit(const Placed& placed, double extra, Sweep sweep) const {
   if (placed.far) return true;
   const double cx = placed.cx, cy = placed.cy, ux = placed.ux, uy = placed.uy;
-  const double a = half_length_cells_ + extra / grid_->resolution();
-  const double b = half_width_cells_ + extra / grid_->resolution();
+  const double a = half_length_cells_ + (extra + sweep.along) / grid_->resolution();
+  const double b = half_width_cells_ + (extra + sweep.across) / grid_->resolution();
   const double row_reach = a * std::abs(uy) + b * std::abs(ux);
   const int row_lo = ceil_int(cy - row_reach - kBoundaryEps);
   const int row_hi = floor_int(cy + row_reach + kBoundaryEps);
@@ -204,18 +170,96 @@ bool FootprintChecker::exact_hit(const Placed& placed, double extra) const {
   return false;
 }
 
+// A pose whose clearance is c keeps every pose within |t - tm| <= c / rate of it free, so each
+// checked pose certifies a stretch round it and only the rest is searched further, down to
+// pieces whose spread is `resolution`. Cheaper tests first try to certify a whole piece: the body
+// grown by the spread, which holds every pose of the piece, and the body grown by the piece's
+// sweep, which along a wall is much narrower.
+template <class PoseAt, class SweepOf>
+bool FootprintChecker::motion_hits(const PoseAt& pose_at, const SweepOf& sweep_of, double rate,
+                                   double extra, double resolution) const {
+  const double r = grid_->resolution();
+  const auto grown = [&](const Placed& placed, Sweep by) {
+    return edt_verdict(placed, half_length_cells_ + (extra + by.along) / r,
+                       half_width_cells_ + (extra + by.across) / r) > 0;
+  };
+  const auto piece_hits = [&](auto&& self, double t0, double t1) -> bool {
+    const double tm = 0.5 * (t0 + t1), spread = 0.5 * (t1 - t0) * rate;
+    if (spread <= 1e-12) return false;  // covered by the stretches certified round it
+    const Pose p = pose_at(tm);
+    const Placed placed = place(p);
+    const Sweep round{spread, spread};
+    if (grown(placed, round)) return false;
+    // The sweep is grown by the resolution too: a piece it certifies keeps that clearance
+    // throughout, so the search below would have certified it as well, and every answer is
+    // the one the pieces alone give.
+    const Sweep swept = sweep_of(tm, 0.5 * (t1 - t0));
+    const Sweep narrow{std::min(swept.along, spread) + resolution,
+                       std::min(swept.across, spread) + resolution};
+    const bool narrower = narrow.along < spread || narrow.across < spread;
+    if (narrower && (grown(placed, narrow) || !exact_hit(placed, extra, narrow))) return false;
+    // The rectangle grown by the spread: with no obstacle centre in it the piece is free. This
+    // test reads half what the clearance does. When it holds the narrow one, which found an
+    // obstacle, it would find one too.
+    const bool holds_narrow = narrower && narrow.along <= spread && narrow.across <= spread;
+    if (!holds_narrow && !exact_hit(placed, extra, round)) return false;
+    // The clearance comes back capped at the spread; rounding may leave it a hair below.
+    const double c = clearance(p, extra, spread);
+    if (c >= spread * (1.0 - 1e-9)) return false;
+    if (c <= 0.0 || spread <= resolution) return true;
+    const double certified = c / rate;
+    return self(self, t0, tm - certified) || self(self, tm + certified, t1);
+  };
+  // A motion that collides mostly does so at its end (a primitive driven into the edge of the
+  // road): one test there answers what the pieces would reach only after certifying all those
+  // before it. The answer is the same either way, the pieces certify only free poses.
+  if (collides(pose_at(1.0), extra)) return true;
+  const int pieces = std::max(1, ceil_int(rate / (2 * kFirstPieceReach)));
+  for (int i = 0; i < pieces; ++i)
+    if (piece_hits(piece_hits, static_cast<double>(i) / pieces,
+                   static_cast<double>(i + 1) / pieces))
+      return true;
+  return false;
+}
+
+// A point at (a, b) from the reference point (|a| <= arm, |b| <= half_width) turns to within
+// arm (1 - cos) + half_width sin along the axis and arm sin + half_width (1 - cos) across it,
+// with 1 - cos <= turn² / 2 and sin <= turn.
+FootprintChecker::Sweep FootprintChecker::turning_sweep(double along, double across, double turn,
+                                                        double arm, double half_width) {
+  const double bend = 0.5 * turn * turn;
+  return {along + arm * bend + half_width * turn, across + arm * turn + half_width * bend};
+}
+
 bool FootprintChecker::motion_collides(const Pose& a, const Pose& b, double extra) const {
   const double dx = b.x - a.x, dy = b.y - a.y, dyaw = detail::wrap_angle(b.yaw - a.yaw);
   const auto pose_at = [&](double t) { return Pose{a.x + t * dx, a.y + t * dy, a.yaw + t * dyaw}; };
+  const double arm = longest_arm_ + extra,
+               half_width = half_width_cells_ * grid_->resolution() + extra;
+  // The reference point moves h (dx, dy) either way; its parts along and across the middle
+  // pose's axis.
+  const auto sweep_of = [&](double t, double h) {
+    const double yaw = a.yaw + t * dyaw, c = std::cos(yaw), s = std::sin(yaw);
+    return turning_sweep(h * std::abs(dx * c + dy * s), h * std::abs(dy * c - dx * s),
+                         h * std::abs(dyaw), arm, half_width);
+  };
   const double rate = std::hypot(dx, dy) + std::abs(dyaw) * (reach_ + extra);
-  return motion_hits(*this, pose_at, rate, extra, kMotionResolution);
+  return motion_hits(pose_at, sweep_of, rate, extra, kMotionResolution);
 }
 
 bool FootprintChecker::arc_collides(const Pose& from, double curvature, double distance,
                                     double extra, double resolution) const {
   const auto pose_at = [&](double t) { return drive(from, curvature, t * distance); };
+  const double arm = longest_arm_ + extra,
+               half_width = half_width_cells_ * grid_->resolution() + extra;
+  // Over s metres of arc the reference point moves |sin(k s) / k| <= s along the middle
+  // pose's axis and (1 - cos(k s)) / |k| <= s * |k s| / 2 across it, and turns by |k s|.
+  const auto sweep_of = [&](double, double h) {
+    const double s = h * std::abs(distance), turn = s * std::abs(curvature);
+    return turning_sweep(s, 0.5 * s * turn, turn, arm, half_width);
+  };
   const double rate = std::abs(distance) * (1.0 + std::abs(curvature) * (reach_ + extra));
-  return motion_hits(*this, pose_at, rate, extra, resolution);
+  return motion_hits(pose_at, sweep_of, rate, extra, resolution);
 }
 
 namespace {

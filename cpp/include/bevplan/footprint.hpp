@@ -80,10 +80,27 @@ class FootprintChecker {
     double cx, cy, ux, uy;
     bool far;  ///< so far outside the map (or not finite) that it cannot be placed on it
   };
+  /// How far (m) any point of the body may get from where it is at a pose over a piece of a
+  /// motion round that pose: along the body's axis and across it.
+  struct Sweep {
+    double along, across;
+  };
   Placed place(const Pose& pose) const;
   /// The EDT shortcut: +1 surely free, -1 surely colliding, 0 undecided.
   int edt_verdict(const Placed& placed, double a, double b) const;
-  bool exact_hit(const Placed& placed, double extra) const;
+  /// The exact test of the body grown by margin + `extra` and then by the sweep.
+  bool exact_hit(const Placed& placed, double extra, Sweep sweep = {0.0, 0.0}) const;
+  /// Whether some pose of a motion collides: `pose_at(t)` for t in [0, 1], `sweep_of(t, h)` the
+  /// sweep of the poses within h of t round pose_at(t), and `rate`, how far (m) any point of
+  /// the body moves per unit of t.
+  /// The sweep of a body that turns by at most `turn` (rad) while its reference point moves at
+  /// most `along` metres along the middle pose's axis and `across` metres across it; `arm` and
+  /// `half_width` bound the grown body's points from the reference point (m).
+  static Sweep turning_sweep(double along, double across, double turn, double arm,
+                             double half_width);
+  template <class PoseAt, class SweepOf>
+  bool motion_hits(const PoseAt& pose_at, const SweepOf& sweep_of, double rate, double extra,
+                   double resolution) const;
 
   const GridView* grid_ = nullptr;
   const SafetyField* field_ = nullptr;  ///< null: no EDT shortcut
@@ -93,6 +110,7 @@ class FootprintChecker {
   double half_width_cells_ = 0.0;   ///< grown, in cells
   double centre_offset_ = 0.0;      ///< reference point to body centre along the heading (m)
   double reach_ = 0.0;
+  double longest_arm_ = 0.0;  ///< reference point to the farther end of the grown body (m)
   std::shared_ptr<const RowObstacles> rows_;
   std::vector<double> outline_x_, outline_y_;  ///< outline samples in the vehicle frame (m)
 };
