@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -270,5 +272,86 @@ TEST(Footprint, FarAndNonFinitePosesCollideWithoutReadingTheMap) {
                         Pose{2.0, 2.0, INFINITY}}) {
     EXPECT_TRUE(checker.collides(p));
     EXPECT_EQ(checker.clearance(p), 0.0);
+  }
+}
+
+namespace {
+
+/// The motion check without its shortcuts: pieces certified by the body grown by their spread,
+/// or by the clearance of their middle pose, down to `resolution` (FootprintChecker's rule).
+template <class PoseAt>
+bool plain_subdivision(const FootprintChecker& fp, const PoseAt& pose_at, double rate,
+                       double resolution) {
+  const std::function<bool(double, double)> piece = [&](double t0, double t1) {
+    const double tm = 0.5 * (t0 + t1), spread = 0.5 * (t1 - t0) * rate;
+    if (spread <= 1e-12) return false;
+    const Pose p = pose_at(tm);
+    if (fp.surely_free(p, spread) || !fp.collides_exact(p, spread)) return false;
+    const double c = fp.clearance(p, 0.0, spread);
+    if (c >= spread * (1.0 - 1e-9)) return false;
+    if (c <= 0.0 || spread <= resolution) return true;
+    return piece(t0, tm - c / rate) || piece(tm + c / rate, t1);
+  };
+  const int pieces = std::max(1, static_cast<int>(std::ceil(rate / 0.5)));
+  for (int i = 0; i < pieces; ++i)
+    if (piece(static_cast<double>(i) / pieces, static_cast<double>(i + 1) / pieces)) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(Footprint, MotionChecksAnswerAsThePlainSubdivisionDoes) {
+  // The shortcuts (the end pose first, the piece's sweep) only save work: every answer, near
+  // misses within the resolution included, is the subdivision's. Random motions among rocks,
+  // and motions along a wall 0-3 cm off it, where the sweep certifies what the spread cannot.
+  std::mt19937 rng(5);
+  const RockField rocks(rng);
+  RockField wall = rocks;
+  for (int row = 0; row < RockField::kRows; ++row)
+    for (int col = 0; col < RockField::kCols; ++col)
+      wall.cells[row * RockField::kCols + col] = row == 45 && col >= 30 && col < 60;
+  const VehicleConfig v = car();
+  const double half_width = v.width / 2 + 0.1;
+  std::uniform_real_distribution<double> x(2.0, 10.0), y(2.0, 7.0), yaw(-M_PI, M_PI);
+  std::uniform_real_distribution<double> along(2.5, 5.5), gap(0.0, 0.03), heading(-0.004, 0.004);
+  std::uniform_real_distribution<double> step(-1.5, 1.5), drift(-0.01, 0.01), kappa(-0.01, 0.01);
+  for (const bool by_wall : {false, true}) {
+    const GridView grid = (by_wall ? wall : rocks).view();
+    const SafetyField field(grid, 1.0, 1.0);
+    for (const bool with_field : {true, false}) {
+      const FootprintChecker fp =
+          with_field ? FootprintChecker(grid, field, v, 0.1) : FootprintChecker(grid, v, 0.1);
+      int near_misses = 0, hits = 0;
+      for (int i = 0; i < 1500; ++i) {
+        const Pose a = by_wall ? Pose{along(rng), 4.5 - half_width - gap(rng), heading(rng)}
+                               : Pose{x(rng), y(rng), yaw(rng)};
+        if (fp.collides(a)) continue;
+        const double k = by_wall ? kappa(rng) : 50 * kappa(rng), d = step(rng);
+        const auto on_arc = [&](double t) { return drive(a, k, t * d); };
+        const double arc_rate = std::abs(d) * (1.0 + std::abs(k) * fp.reach());
+        const bool arc = fp.arc_collides(a, k, d, 0.0, 0.01);
+        ASSERT_EQ(arc, plain_subdivision(fp, on_arc, arc_rate, 0.01)) << by_wall << " arc " << i;
+        const Pose b{a.x + step(rng), a.y + drift(rng), a.yaw + drift(rng)};
+        const double dx = b.x - a.x, dy = b.y - a.y, dyaw = b.yaw - a.yaw;
+        const auto on_line = [&](double t) {
+          return Pose{a.x + t * dx, a.y + t * dy, a.yaw + t * dyaw};
+        };
+        const double line_rate = std::hypot(dx, dy) + std::abs(dyaw) * fp.reach();
+        const bool line = fp.motion_collides(a, b);
+        ASSERT_EQ(line,
+                  plain_subdivision(fp, on_line, line_rate, FootprintChecker::kMotionResolution))
+            << by_wall << " motion " << i;
+        // Reported, though no pose of the motion collides: it came within the resolution.
+        const auto dense_hit = [&](const auto& pose_at) {
+          for (int j = 0; j <= 400; ++j)
+            if (fp.collides(pose_at(j / 400.0))) return true;
+          return false;
+        };
+        hits += arc + line;
+        near_misses += (arc && !dense_hit(on_arc)) + (line && !dense_hit(on_line));
+      }
+      EXPECT_GT(hits, 100) << by_wall << with_field;
+      if (by_wall) EXPECT_GT(near_misses, 20) << with_field;
+    }
   }
 }
