@@ -50,6 +50,7 @@ add_library(bevplan
   cpp/src/plan_result.cpp
   cpp/src/footprint.cpp
   cpp/src/row_obstacles.cpp
+  cpp/src/windowed_distance.cpp
   cpp/src/huge_pages.cpp
   cpp/src/curves.cpp
   cpp/src/obstacle_heuristic.cpp

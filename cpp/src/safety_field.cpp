@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "huge_pages.hpp"
+#include "windowed_distance.hpp"
 
 namespace bevplan {
 
@@ -35,7 +36,7 @@ cv::Mat distance_of(const cv::Mat& free_space) {
   // OpenCV treats outside the image as free, as the paper's field does.
   cv::Mat distance(free_space.size(), CV_32F);
   advise_huge_pages(distance);
-  cv::distanceTransform(free_space, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  detail::windowed_distance(free_space, distance);
   return distance;
 }
 
@@ -76,12 +77,7 @@ cv::Mat distance_to_obstacles(const GridView& grid) { return distance_of(free_sp
 
 SafetyField::SafetyField(const GridView& grid, double alpha, double eps)
     : alpha_(alpha), eps_(eps), resolution_(grid.resolution()) {
-  const cv::Mat free_space = free_space_of(grid);
-  distance_ = distance_of(free_space);
-  // Without any obstacle OpenCV reports a large finite sentinel, in every cell: make it +inf.
-  // With one, no distance exceeds the map's diagonal, so one cell tells.
-  if (distance_.at<float>(0, 0) > std::hypot(grid.rows(), grid.cols()) + 1.0)
-    distance_.setTo(std::numeric_limits<float>::infinity());
+  distance_ = distance_to_obstacles(grid);  // +inf everywhere on a map without obstacles
 }
 
 const cv::Mat& SafetyField::potential() const {

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
 #include "bevplan/errors.hpp"
 #include "bevplan/safety_field.hpp"
 #include "grid_fixtures.hpp"
+#include "windowed_distance.hpp"
 
 using bevplan::GridView;
 using bevplan::SafetyField;
@@ -124,4 +126,98 @@ TEST(GridView, RejectsBadGeometry) {
   } catch (const bevplan::InvalidMap& e) {
     EXPECT_NE(std::string(e.what()).find("too short"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+/// Rock (obstacle) with free roads carved into it (discs along random walks), stones on the
+/// roads, and a free disc of `blob_radius` (none for 0); the map of a haul road.
+std::vector<std::uint8_t> carved_rock(int rows, int cols, int roads, int blob_radius,
+                                      std::mt19937& rng) {
+  cv::Mat rock(rows, cols, CV_8U, cv::Scalar(1));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < roads; ++i) {
+    cv::Point2d at(u(rng) * cols, u(rng) * rows);
+    double heading = u(rng) * 2 * M_PI;
+    const int width = 3 + static_cast<int>(u(rng) * 40);
+    for (int step = 0; step < 400; ++step) {
+      heading += (u(rng) - 0.5) * 0.3;
+      at += 4.0 * cv::Point2d(std::cos(heading), std::sin(heading));
+      cv::circle(rock, cv::Point(at), width, cv::Scalar(0), cv::FILLED);
+    }
+  }
+  std::bernoulli_distribution stone(0.002);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      if (stone(rng)) rock.at<std::uint8_t>(r, c) = 1;
+  if (blob_radius > 0)
+    cv::circle(rock, cv::Point(cols / 3, rows / 2), blob_radius, cv::Scalar(0), cv::FILLED);
+  return {rock.datastart, rock.dataend};
+}
+
+}  // namespace
+
+namespace {
+
+/// OpenCV's exact EDT of `free_space`, on its transpose where the map is too wide for it.
+cv::Mat exact_distance(const cv::Mat& free_space) {
+  cv::Mat distance;
+  const auto transform = [](const cv::Mat& in, cv::Mat& out) {
+    cv::distanceTransform(in, out, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  };
+  if (free_space.cols <= bevplan::detail::kWidestExactTransform) {
+    transform(free_space, distance);
+    return distance;
+  }
+  transform(free_space.t(), distance);
+  return distance.t();
+}
+
+cv::Mat free_space_of(const std::vector<std::uint8_t>& cells, int rows, int cols) {
+  return cv::Mat(rows, cols, CV_8U, const_cast<std::uint8_t*>(cells.data())) == 0;
+}
+
+}  // namespace
+
+TEST(WindowedDistance, IsOpenCvsEdtCellForCellOnRoadsThroughRock) {
+  // Only windows round the free blocks are transformed; every cell must still read OpenCV's
+  // exact EDT of the whole map, bit for bit: on roads of many widths (some wider than a
+  // window's first halo, so that the window is grown), on a map 4,100 cells wide (OpenCV 4.6
+  // computes it wrongly: it is worked on transposed), and on mostly free maps, which are
+  // transformed whole.
+  std::mt19937 rng(3);
+  struct Case {
+    int rows, cols, roads, blob;
+  };
+  for (const Case c : {Case{300, 4100, 3, 0}, Case{900, 700, 4, 200}, Case{1000, 1000, 6, 0},
+                       Case{129, 257, 1, 0}, Case{600, 600, 300, 0}, Case{1, 300, 1, 0}}) {
+    const std::vector<std::uint8_t> cells = carved_rock(c.rows, c.cols, c.roads, c.blob, rng);
+    const cv::Mat free_space = free_space_of(cells, c.rows, c.cols);
+    cv::Mat distance;
+    bevplan::detail::windowed_distance(free_space, distance);
+    ASSERT_EQ(cv::countNonZero(distance != exact_distance(free_space)), 0)
+        << c.rows << " x " << c.cols;
+    ASSERT_EQ(cv::countNonZero((distance != 0) & (free_space == 0)), 0);
+  }
+}
+
+TEST(WindowedDistance, OnMapsWiderAndTallerThanOneTransformFarCellsReadTheLastHalo) {
+  // With transforms at most 512 columns wide: a wide, short map is worked on transposed; on a
+  // wide and tall one every window is at most 512 wide, and a cell more than 128 from every
+  // obstacle (in a free disc of radius 300) reads 128, where every other reads its distance.
+  std::mt19937 rng(4);
+  for (const int rows : {300, 700}) {
+    const std::vector<std::uint8_t> cells = carved_rock(rows, 1500, 4, 250, rng);
+    const cv::Mat free_space = free_space_of(cells, rows, 1500);
+    cv::Mat distance;
+    bevplan::detail::windowed_distance(free_space, distance, 512);
+    cv::Mat expected = exact_distance(free_space);
+    if (rows > 512) cv::min(expected, 128.0, expected);
+    ASSERT_EQ(cv::countNonZero(distance != expected), 0) << rows;
+    if (rows > 512) ASSERT_GT(cv::countNonZero(expected == 128.0), 1000);
+  }
+  // No obstacle at all: +inf everywhere.
+  cv::Mat distance;
+  bevplan::detail::windowed_distance(cv::Mat(40, 700, CV_8U, cv::Scalar(255)), distance, 512);
+  ASSERT_EQ(cv::countNonZero(distance != std::numeric_limits<float>::infinity()), 0);
 }

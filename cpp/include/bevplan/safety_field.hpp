@@ -43,8 +43,8 @@ class SafetyField {
   std::shared_ptr<Lazy> lazy_ = std::make_shared<Lazy>();
 };
 
-/// OpenCV's exact EDT of the free space (cells); on a map without any obstacle it holds
-/// OpenCV's large sentinel, which SafetyField turns into +inf.
+/// OpenCV's exact EDT of the free space (cells), made in windows round the free cells (see
+/// cpp/src/windowed_distance.hpp); +inf everywhere on a map without any obstacle.
 cv::Mat distance_to_obstacles(const GridView& grid);
 
 }  // namespace bevplan
