@@ -163,9 +163,13 @@ class Planner:
     def trajectory_collides(self, poses: ArrayLike) -> NDArray[np.bool_]:
         """For each grid-frame pose: does it, or the motion on to the next pose, collide?"""
         poses = as_poses(poses)
-        hits = self.footprint_collides(poses)
-        if len(poses) > 1:
-            hits[:-1] |= self.footprint_motion_collides(poses)
+        if len(poses) < 2:
+            return self.footprint_collides(poses)
+        # A motion reported free is free at its first pose too, so only the last pose needs a
+        # test of its own.
+        hits = np.empty(len(poses), dtype=np.bool_)
+        hits[:-1] = self.footprint_motion_collides(poses)
+        hits[-1] = self.footprint_collides(poses[-1:])[0]
         return hits
 
     @property

@@ -198,6 +198,28 @@ def test_cusps_respect_the_minimum_segment_length() -> None:
     assert drivability_problems(planner, plan, start, goal) == []
 
 
+def test_trajectory_collides_is_each_pose_or_its_motion_on() -> None:
+    """The per-pose answer, each pose or the motion on to the next, without testing the poses
+    whose motion on is free (such a motion is free at its first pose too)."""
+    rng = np.random.default_rng(9)
+    grid = rng.random((500, 500)) < 0.0002  # scattered rocks: walks that hit some, miss others
+    planner = bevplan.Planner(grid, PlannerConfig(profile="kinematic"))
+    reported, mixed = 0, 0
+    for _ in range(40):
+        start = rng.uniform([10.0, 10.0, -np.pi], [40.0, 40.0, np.pi])
+        poses = start + np.cumsum(rng.normal(0.0, [0.4, 0.4, 0.05], size=(30, 3)), axis=0)
+        expected = planner.footprint_collides(poses)
+        expected[:-1] |= planner.footprint_motion_collides(poses)
+        hits = planner.trajectory_collides(poses)
+        assert hits.dtype == np.bool_
+        assert np.array_equal(hits, expected)
+        reported += int(hits.sum())
+        mixed += 0 < hits.sum() < len(poses)
+    assert 200 < reported < 1000 and mixed >= 5
+    single = poses[:1]
+    assert np.array_equal(planner.trajectory_collides(single), planner.footprint_collides(single))
+
+
 def test_verification_rejects_and_falls_back_to_raw() -> None:
     s = scenarios.drivable(scenarios.HAUL_SEED)
     planner = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic"))
