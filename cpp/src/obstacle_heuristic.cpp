@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <queue>
 
 #include "moves.hpp"
@@ -28,29 +29,29 @@ ObstacleHeuristic::ObstacleHeuristic(const GridView& grid, const SafetyField& fi
   cell_m_ = block_ * r_;
   free_.assign(static_cast<std::size_t>(rows_) * cols_, 0);
   step_cost_.assign(free_.size(), kInf);
-  std::vector<double> best_clearance(free_.size(), -1.0);
   const double needed = reference_clearance - 0.5 * M_SQRT2 * r_;
-  // Row by row and a block's columns at a time: no division per cell, which on a map of
-  // millions of cells costs more than the rest of the scan.
-  for (int row = 0; row < grid.rows(); ++row) {
-    const float* distance = field.distance().ptr<float>(row);
-    const std::uint8_t* cells = grid.data() + static_cast<std::ptrdiff_t>(row) * grid.row_stride();
-    std::size_t b = static_cast<std::size_t>(row / block_) * cols_;
-    for (int col = 0; col < grid.cols(); ++b) {
-      const int end = std::min(grid.cols(), col + block_);
-      for (; col < end; ++col) {
-        const double clearance = static_cast<double>(distance[col]) * r_;
-        if (cells[col] != 0 || clearance < needed) continue;
-        free_[b] = 1;
-        best_clearance[b] = std::max(best_clearance[b], clearance);
-      }
-    }
-  }
-  for (std::size_t b = 0; b < free_.size(); ++b)
-    if (free_[b])
+  // A block is passable when its largest distance is: an obstacle cell's distance is 0 and a
+  // free cell's at least 1, so the largest distance over all the block's cells is the largest
+  // over its free cells, and it is at least `needed` exactly when one of them is. OpenCV takes
+  // the largest of each band of rows, column by column, in one vectorised pass.
+  const cv::Mat& distance = field.distance();
+  cv::Mat band_max;
+  for (int top = 0, br = 0; top < grid.rows(); top += block_, ++br) {
+    const int height = std::min(block_, grid.rows() - top);
+    cv::reduce(distance.rowRange(top, top + height), band_max, 0, cv::REDUCE_MAX);
+    const float* column_max = band_max.ptr<float>(0);
+    for (int bc = 0; bc < cols_; ++bc) {
+      const int end = std::min(grid.cols(), (bc + 1) * block_);
+      const float largest = *std::max_element(column_max + bc * block_, column_max + end);
+      const double clearance = static_cast<double>(largest) * r_;
+      if (largest <= 0.0f || clearance < needed) continue;
+      const std::size_t b = static_cast<std::size_t>(br) * cols_ + bc;
+      free_[b] = 1;
       step_cost_[b] =
           1.0 + safety_weight * alpha /
-                    (std::max(0.0, best_clearance[b] + 0.5 * M_SQRT2 * r_ - body_inradius) + eps);
+                    (std::max(0.0, clearance + 0.5 * M_SQRT2 * r_ - body_inradius) + eps);
+    }
+  }
 }
 
 bool ObstacleHeuristic::set_goal(double x, double y, const SearchLimits& limits) {
