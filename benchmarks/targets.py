@@ -139,6 +139,10 @@ def paper_rows(repeats: int) -> list[Row]:
         )
         m, lo, hi = median_of_runs(lambda: bevplan.plan(s.grid, s.start, s.goal), repeats)
         medians[size], spreads[size] = m, f"{1e3 * lo:.0f}-{1e3 * hi:.0f} ms"
+    styles = {}
+    for name in scenarios.TYPICAL:
+        s = scenarios.typical(name, size=2000)
+        styles[name] = median_of_runs(lambda: bevplan.plan(s.grid, s.start, s.goal), repeats)[0]
     cells = np.log([float(n * n) for n in sizes])
     exponent = float(np.polyfit(cells, np.log([medians[n] for n in sizes]), 1)[0])
     s = scenarios.generate(0, size=400)
@@ -151,6 +155,14 @@ def paper_rows(repeats: int) -> list[Row]:
             spreads[2000],
             medians[2000] <= 0.1,
             f"the field and the search alone take longer: {stages[2000]} (stages.md)",
+        ),
+        Row(
+            "`paper` one-shot at 2000² on the paper's three road styles (a: gently winding, "
+            "b: strongly winding, c: dense intrusions) ≤ 100 ms",
+            ", ".join(f"{name}: {1e3 * t:.0f} ms" for name, t in styles.items()),
+            f"medians of {repeats} runs each",
+            max(styles.values()) <= 0.1,
+            "the search expands more on the winding roads than on the default one",
         ),
         Row(
             "`paper` one-shot at 4000² ≤ 400 ms",
@@ -218,6 +230,35 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
             ),
         ]
     return rows
+
+
+def tpcap_rows(repeats: int) -> list[Row]:
+    """The kinematic one-shot on maps not made by the project's generator: the TPCAP parking
+    cases (tight manoeuvres with reverse, the competition's car, the tight-manoeuvre benchmark's
+    1 s budget), held to the 100 m roads' target."""
+    from tight_manoeuvres import tpcap_queries
+
+    times, ok = [], 0
+    for q in tpcap_queries(0.1):
+        plans = []
+        one_shot = lambda: plans.append(
+            bevplan.Planner(q.grid, q.config).plan_pose(q.start, q.goal)
+        )
+        times.append(median_of_runs(one_shot, repeats)[0])
+        ok += plans[-1].ok
+    median, p95 = statistics.median(times), float(np.percentile(times, 95))
+    return [
+        Row(
+            "`kinematic` one-shot (Planner + plan_pose) on the TPCAP cases (not our generator): "
+            "median ≤ 12 ms, p95 ≤ 30 ms",
+            f"{1e3 * median:.1f} / {1e3 * p95:.1f} ms",
+            f"{1e3 * min(times):.0f}-{1e3 * max(times):.0f} ms over {len(times)} cases, "
+            f"{ok} succeed",
+            median <= 0.012 and p95 <= 0.030,
+            "parking with reverse: the search expands hundreds to thousands of bins near the car "
+            "(tight-manoeuvres.md gives each case); an unsolved case runs to the 1 s budget",
+        )
+    ]
 
 
 def kinematic_reason(parts: list[tuple[float, float, float]], times: list[float]) -> str:
@@ -326,7 +367,7 @@ def main() -> int:
     sections = [
         ("astar", lambda: astar_rows(args.repeats, args.per_map)),
         ("paper", lambda: paper_rows(args.repeats)),
-        ("kinematic", lambda: kinematic_rows(20, 8)),
+        ("kinematic", lambda: kinematic_rows(20, 8) + tpcap_rows(3)),
         ("threads", lambda: thread_rows(40)),
         ("memory", memory_rows),
     ]
