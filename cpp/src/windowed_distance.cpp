@@ -1,6 +1,7 @@
 #include "windowed_distance.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -13,11 +14,18 @@ constexpr int kBlock = 128;     ///< block side (cells)
 constexpr int kFirstHalo = 64;  ///< cells: a road's half width at 0.1 m is about this or less
 constexpr double kWorth = 0.6;  ///< the windows must cover less of the map than this
 
-/// Consecutive blocks of each row of blocks that all hold a free cell, in cells.
-std::vector<cv::Rect> runs_of_free_blocks(const cv::Mat& free_space) {
+cv::Rect grown(const cv::Rect& r, int halo, const cv::Size& map) {
+  return (r - cv::Point(halo, halo) + cv::Size(2 * halo, 2 * halo)) & cv::Rect({0, 0}, map);
+}
+
+/// Consecutive blocks of each row of blocks that all hold a free cell, in cells; the scan stops
+/// once the runs' first windows cover `enough` cells.
+std::vector<cv::Rect> runs_of_free_blocks(const cv::Mat& free_space, double enough,
+                                          double& covered) {
   std::vector<cv::Rect> runs;
+  covered = 0.0;
   const int blocks = (free_space.cols + kBlock - 1) / kBlock;
-  for (int top = 0; top < free_space.rows; top += kBlock) {
+  for (int top = 0; top < free_space.rows && covered < enough; top += kBlock) {
     const int height = std::min(kBlock, free_space.rows - top);
     int start = -1;
     for (int b = 0; b <= blocks; ++b) {  // one past the last: it closes an open run
@@ -28,15 +36,12 @@ std::vector<cv::Rect> runs_of_free_blocks(const cv::Mat& free_space) {
       if (free && start < 0) start = left;
       if (!free && start >= 0) {
         runs.emplace_back(start, top, std::min(left, free_space.cols) - start, height);
+        covered += grown(runs.back(), kFirstHalo, free_space.size()).area();
         start = -1;
       }
     }
   }
   return runs;
-}
-
-cv::Rect grown(const cv::Rect& r, int halo, const cv::Size& map) {
-  return (r - cv::Point(halo, halo) + cv::Size(2 * halo, 2 * halo)) & cv::Rect({0, 0}, map);
 }
 
 void transform(const cv::Mat& free_space, cv::Mat& distance) {
@@ -79,21 +84,29 @@ void transform_run(const cv::Mat& free_space, const cv::Rect& run, int widest, i
 
 void windowed_distance(const cv::Mat& free_space, cv::Mat& distance, int widest) {
   distance.create(free_space.size(), CV_32F);
-  if (cv::countNonZero(free_space) == static_cast<int>(free_space.total())) {
-    distance.setTo(std::numeric_limits<float>::infinity());
-    return;
-  }
   if (free_space.cols > widest && free_space.rows <= widest) {
     cv::Mat transposed;
     windowed_distance(free_space.t(), transposed, widest);
     cv::transpose(transposed, distance);
     return;
   }
-  const std::vector<cv::Rect> runs = runs_of_free_blocks(free_space);
+  const double total = static_cast<double>(free_space.total());
+  const bool whole_is_exact = free_space.cols <= widest;
+  // Where the whole map may be transformed at once, the scan stops once it is worth it.
+  constexpr double kNever = std::numeric_limits<double>::infinity();
   double covered = 0.0;
-  for (const cv::Rect& run : runs) covered += grown(run, kFirstHalo, free_space.size()).area();
-  if (covered >= kWorth * static_cast<double>(free_space.total()) && free_space.cols <= widest) {
+  const std::vector<cv::Rect> runs =
+      runs_of_free_blocks(free_space, whole_is_exact ? kWorth * total : kNever, covered);
+  if (whole_is_exact && covered >= kWorth * total) {
     transform(free_space, distance);
+    // Without any obstacle OpenCV reports a large finite sentinel in every cell; with one, no
+    // distance exceeds the map's diagonal, so one cell tells.
+    if (distance.at<float>(0, 0) > std::hypot(free_space.rows, free_space.cols) + 1.0)
+      distance.setTo(std::numeric_limits<float>::infinity());
+    return;
+  }
+  if (cv::countNonZero(free_space) == static_cast<int>(free_space.total())) {
+    distance.setTo(std::numeric_limits<float>::infinity());  // no obstacle: no window would end
     return;
   }
   distance.setTo(0.0f);   // rock, but for the runs
