@@ -90,14 +90,14 @@ class FootprintChecker {
   int edt_verdict(const Placed& placed, double a, double b) const;
   /// The exact test of the body grown by margin + `extra` and then by the sweep.
   bool exact_hit(const Placed& placed, double extra, Sweep sweep = {0.0, 0.0}) const;
-  /// Whether some pose of a motion collides: `pose_at(t)` for t in [0, 1], `sweep_of(t, h)` the
-  /// sweep of the poses within h of t round pose_at(t), and `rate`, how far (m) any point of
-  /// the body moves per unit of t.
   /// The sweep of a body that turns by at most `turn` (rad) while its reference point moves at
   /// most `along` metres along the middle pose's axis and `across` metres across it; `arm` and
   /// `half_width` bound the grown body's points from the reference point (m).
   static Sweep turning_sweep(double along, double across, double turn, double arm,
                              double half_width);
+  /// Whether some pose of a motion collides: `pose_at(t)` for t in [0, 1], `sweep_of(t, h)` the
+  /// sweep of the poses within h of t round pose_at(t), and `rate`, how far (m) any point of
+  /// the body moves per unit of t.
   template <class PoseAt, class SweepOf>
   bool motion_hits(const PoseAt& pose_at, const SweepOf& sweep_of, double rate, double extra,
                    double resolution) const;
