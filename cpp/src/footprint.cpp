@@ -193,7 +193,7 @@ bool FootprintChecker::motion_hits(const PoseAt& pose_at, const SweepOf& sweep_o
     // The sweep is grown by the resolution too: a piece it certifies keeps that clearance
     // throughout, so the search below would have certified it as well, and every answer is
     // the one the pieces alone give.
-    const Sweep swept = sweep_of(tm, 0.5 * (t1 - t0));
+    const Sweep swept = sweep_of(0.5 * (t1 - t0), placed.ux, placed.uy);
     const Sweep narrow{std::min(swept.along, spread) + resolution,
                        std::min(swept.across, spread) + resolution};
     const bool narrower = narrow.along < spread || narrow.across < spread;
@@ -237,10 +237,9 @@ bool FootprintChecker::motion_collides(const Pose& a, const Pose& b, double extr
   const double arm = longest_arm_ + extra,
                half_width = half_width_cells_ * grid_->resolution() + extra;
   // The reference point moves h (dx, dy) either way; its parts along and across the middle
-  // pose's axis.
-  const auto sweep_of = [&](double t, double h) {
-    const double yaw = a.yaw + t * dyaw, c = std::cos(yaw), s = std::sin(yaw);
-    return turning_sweep(h * std::abs(dx * c + dy * s), h * std::abs(dy * c - dx * s),
+  // pose's axis (ux, uy).
+  const auto sweep_of = [&](double h, double ux, double uy) {
+    return turning_sweep(h * std::abs(dx * ux + dy * uy), h * std::abs(dy * ux - dx * uy),
                          h * std::abs(dyaw), arm, half_width);
   };
   const double rate = std::hypot(dx, dy) + std::abs(dyaw) * (reach_ + extra);
@@ -254,7 +253,7 @@ bool FootprintChecker::arc_collides(const Pose& from, double curvature, double d
                half_width = half_width_cells_ * grid_->resolution() + extra;
   // Over s metres of arc the reference point moves |sin(k s) / k| <= s along the middle
   // pose's axis and (1 - cos(k s)) / |k| <= s * |k s| / 2 across it, and turns by |k s|.
-  const auto sweep_of = [&](double, double h) {
+  const auto sweep_of = [&](double h, double, double) {
     const double s = h * std::abs(distance), turn = s * std::abs(curvature);
     return turning_sweep(s, 0.5 * s * turn, turn, arm, half_width);
   };

@@ -95,9 +95,9 @@ class FootprintChecker {
   /// `half_width` bound the grown body's points from the reference point (m).
   static Sweep turning_sweep(double along, double across, double turn, double arm,
                              double half_width);
-  /// Whether some pose of a motion collides: `pose_at(t)` for t in [0, 1], `sweep_of(t, h)` the
-  /// sweep of the poses within h of t round pose_at(t), and `rate`, how far (m) any point of
-  /// the body moves per unit of t.
+  /// Whether some pose of a motion collides: `pose_at(t)` for t in [0, 1], `sweep_of(h, ux, uy)`
+  /// the sweep of the poses within h of a pose whose axis is (ux, uy), round that pose, and
+  /// `rate`, how far (m) any point of the body moves per unit of t.
   template <class PoseAt, class SweepOf>
   bool motion_hits(const PoseAt& pose_at, const SweepOf& sweep_of, double rate, double extra,
                    double resolution) const;
