@@ -299,21 +299,22 @@ void Tree::expand(int index) {
     if (gear_change && node.run < ctx_.s.min_segment - 1e-9) continue;
     for (double curvature : ctx_.curvatures) {
       const double distance = direction * step;
-      if (!ctx_.motion_free(node.pose, curvature, distance)) continue;
       const Pose end = drive(node.pose, curvature, distance);
+      // A motion is kept only if it is free, reaches a bin not yet expanded, and arrives
+      // cheaper than the bin's node: the cheap tests go first, the collision check last.
+      const std::int64_t bin = key(end);
+      const auto found = best_.find(bin);
+      Node* const other = found != best_.end() ? &nodes_[found->second] : nullptr;
+      if (other != nullptr && other->closed) continue;
       double g = node.g + step * (real_direction < 0 ? k.reverse_penalty : 1.0) +
                  k.steer_penalty * std::abs(curvature) * ctx_.s.radius * step +
                  ctx_.safety_cost(end, step);
       if (node.direction != 0)
         g += k.steer_change_penalty * std::abs(curvature - node.curvature) * ctx_.s.radius;
       if (gear_change) g += ctx_.s.gear_penalty;
-      const std::int64_t bin = key(end);
-      const auto found = best_.find(bin);
-      if (found != best_.end()) {
-        Node& other = nodes_[found->second];
-        if (other.closed || other.g <= g) continue;
-        other.closed = true;  // superseded: its open-list entry is skipped
-      }
+      if (other != nullptr && other->g <= g) continue;
+      if (!ctx_.motion_free(node.pose, curvature, distance)) continue;
+      if (other != nullptr) other->closed = true;  // superseded: its open-list entry is skipped
       Node child{end,
                  g,
                  index,
