@@ -215,6 +215,9 @@ class Tree {
   int real(int search_direction) const { return backward_ ? -search_direction : search_direction; }
   bool arrives(int index);
   bool try_shot(int index);
+  /// Whether every segment of a shot driven from `at` is free, and what driving it costs.
+  bool shot_free(Pose at, const CurvePath& path) const;
+  double shot_cost(Pose at, const CurvePath& path) const;
   void expand(int index);
 
   const Context& ctx_;
@@ -258,22 +261,10 @@ bool Tree::try_shot(int index) {
   for (CurvePath& path : ctx_.curve_paths(from, to)) {
     if (path.length > ctx_.s.shot_max_length || !ctx_.runs_ok(path, before, after)) continue;
     if (++checked > kShotCandidates) return false;
-    Pose at = from;
-    bool free = true;
-    double cost = 0.0;
-    for (const auto& seg : path.segments) {
-      if (std::abs(seg.length) <= 1e-12) continue;
-      const double curvature = seg.steer / ctx_.s.radius;
-      if (!ctx_.motion_free(at, curvature, seg.length)) {
-        free = false;
-        break;
-      }
-      cost += ctx_.motion_cost(at, curvature, seg.length);
-      at = drive(at, curvature, seg.length);
-    }
-    if (!free) continue;
+    // Most shots collide: their costs are summed only once every segment is found free.
+    if (!shot_free(from, path)) continue;
     shot_ = std::move(path);
-    cost_ = n.g + cost;
+    cost_ = n.g + shot_cost(from, shot_);
     // Gear changes inside the shot and where it meets the tree.
     Run run = before;
     for (const auto& seg : shot_.segments) {
@@ -286,6 +277,27 @@ bool Tree::try_shot(int index) {
     return true;
   }
   return false;
+}
+
+bool Tree::shot_free(Pose at, const CurvePath& path) const {
+  for (const auto& seg : path.segments) {
+    if (std::abs(seg.length) <= 1e-12) continue;
+    const double curvature = seg.steer / ctx_.s.radius;
+    if (!ctx_.motion_free(at, curvature, seg.length)) return false;
+    at = drive(at, curvature, seg.length);
+  }
+  return true;
+}
+
+double Tree::shot_cost(Pose at, const CurvePath& path) const {
+  double cost = 0.0;
+  for (const auto& seg : path.segments) {
+    if (std::abs(seg.length) <= 1e-12) continue;
+    const double curvature = seg.steer / ctx_.s.radius;
+    cost += ctx_.motion_cost(at, curvature, seg.length);
+    at = drive(at, curvature, seg.length);
+  }
+  return cost;
 }
 
 void Tree::expand(int index) {
