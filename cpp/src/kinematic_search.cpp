@@ -280,6 +280,15 @@ bool Tree::try_shot(int index) {
 }
 
 bool Tree::shot_free(Pose at, const CurvePath& path) const {
+  // A segment's check tests its end pose first: all the ends are tested before any segment is
+  // followed through, so that a shot blocked at a later end costs no check of the segments
+  // before it. The answer is the segments' own.
+  Pose end = at;
+  for (const auto& seg : path.segments) {
+    if (std::abs(seg.length) <= 1e-12) continue;
+    end = drive(end, seg.steer / ctx_.s.radius, seg.length);
+    if (ctx_.fp.collides(end, kSearchSlack)) return false;
+  }
   for (const auto& seg : path.segments) {
     if (std::abs(seg.length) <= 1e-12) continue;
     const double curvature = seg.steer / ctx_.s.radius;
