@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "angles.hpp"
 #include "bevplan/curves.hpp"
@@ -175,6 +176,10 @@ bool FootprintChecker::exact_hit(const Placed& placed, double extra, Sweep sweep
 // pieces whose spread is `resolution`. Cheaper tests first try to certify a whole piece: the body
 // grown by the spread, which holds every pose of the piece, and the body grown by the piece's
 // sweep, which along a wall is much narrower.
+//
+// The motion collides when any piece does, whatever the order they are looked at in: they are
+// taken breadth first, so that a collision in the middle of the motion is met before the pieces
+// on either side of it are certified to the last detail.
 template <class PoseAt, class SweepOf>
 bool FootprintChecker::motion_hits(const PoseAt& pose_at, const SweepOf& sweep_of, double rate,
                                    double extra, double resolution) const {
@@ -183,7 +188,14 @@ bool FootprintChecker::motion_hits(const PoseAt& pose_at, const SweepOf& sweep_o
     return edt_verdict(placed, half_length_cells_ + (extra + by.along) / r,
                        half_width_cells_ + (extra + by.across) / r) > 0;
   };
-  const auto piece_hits = [&](auto&& self, double t0, double t1) -> bool {
+  struct Piece {
+    double t0, t1;
+  };
+  std::vector<Piece> pieces;
+  // What one piece's pose tells: it is free, it collides, or the parts of it its clearance
+  // leaves uncertified go back in the queue.
+  const auto look_at = [&](const Piece piece) -> bool {
+    const double t0 = piece.t0, t1 = piece.t1;
     const double tm = 0.5 * (t0 + t1), spread = 0.5 * (t1 - t0) * rate;
     if (spread <= 1e-12) return false;  // covered by the stretches certified round it
     const Pose p = pose_at(tm);
@@ -208,17 +220,20 @@ bool FootprintChecker::motion_hits(const PoseAt& pose_at, const SweepOf& sweep_o
     if (c >= spread * (1.0 - 1e-9)) return false;
     if (c <= 0.0 || spread <= resolution) return true;
     const double certified = c / rate;
-    return self(self, t0, tm - certified) || self(self, tm + certified, t1);
+    pieces.push_back({t0, tm - certified});
+    pieces.push_back({tm + certified, t1});
+    return false;
   };
   // A motion that collides mostly does so at its end (a primitive driven into the edge of the
   // road): one test there answers what the pieces would reach only after certifying all those
-  // before it. The answer is the same either way, the pieces certify only free poses.
+  // before it.
   if (collides(pose_at(1.0), extra)) return true;
-  const int pieces = std::max(1, ceil_int(rate / (2 * kFirstPieceReach)));
-  for (int i = 0; i < pieces; ++i)
-    if (piece_hits(piece_hits, static_cast<double>(i) / pieces,
-                   static_cast<double>(i + 1) / pieces))
-      return true;
+  const int first = std::max(1, ceil_int(rate / (2 * kFirstPieceReach)));
+  pieces.reserve(static_cast<std::size_t>(4 * first));
+  for (int i = 0; i < first; ++i)
+    pieces.push_back({static_cast<double>(i) / first, static_cast<double>(i + 1) / first});
+  for (std::size_t next = 0; next < pieces.size(); ++next)
+    if (look_at(pieces[next])) return true;  // a copy: look_at may grow the queue
   return false;
 }
 
