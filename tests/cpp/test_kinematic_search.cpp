@@ -106,6 +106,29 @@ TEST(KinematicSearch, DeadEndNeedsReverse) {
   EXPECT_TRUE((r.directions.array() == -1).any());
 }
 
+TEST(KinematicSearch, KeepsTheSameNodesOnCraftedMaps) {
+  // The search's own expansions and costs on two crafted maps, pinned: round a rock, and a dead
+  // end that forward motion alone cannot leave, where both passes expand every bin they reach.
+  // The order in which a primitive's tests run and the motion checks' shortcuts are there for
+  // speed only; a change to them that kept or dropped another node would show here.
+  PlannerConfig config = kinematic();
+  config.max_planning_time = 600.0;  // both end by themselves, however slow the machine (valgrind)
+  Map rock(250, 500, 0.2);
+  rock.block(35, 10, 45, 32);
+  const PlanResult around = Planner(rock.view(), config).plan_pose({8, 20, 0}, {85, 38, 0});
+  ASSERT_EQ(around.status, Status::Success) << around.message;
+  EXPECT_EQ(around.expansions, 146);
+  EXPECT_NEAR(around.cost, 107.884795620766, 1e-9);
+
+  Map dead_end(150, 400, 0.2);
+  dead_end.block(0, 0, 80, 10);
+  dead_end.block(0, 20, 80, 30);
+  dead_end.block(70, 0, 80, 30);
+  const PlanResult stuck = Planner(dead_end.view(), config).plan_pose({40, 15, 0}, {15, 15, 0});
+  EXPECT_EQ(stuck.status, Status::NoPath) << stuck.message;
+  EXPECT_EQ(stuck.expansions, 1520);
+}
+
 TEST(KinematicSearch, EnclosedGoalIsNoPathAndBadPosesThrow) {
   Map map(200, 400, 0.2);
   map.block(50, 5, 52, 35);
