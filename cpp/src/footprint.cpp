@@ -229,7 +229,7 @@ bool FootprintChecker::motion_hits(const PoseAt& pose_at, const SweepOf& sweep_o
   // before it.
   if (collides(pose_at(1.0), extra)) return true;
   const int first = std::max(1, ceil_int(rate / (2 * kFirstPieceReach)));
-  pieces.reserve(static_cast<std::size_t>(4 * first));
+  pieces.reserve(static_cast<std::size_t>(first));
   for (int i = 0; i < first; ++i)
     pieces.push_back({static_cast<double>(i) / first, static_cast<double>(i + 1) / first});
   for (std::size_t next = 0; next < pieces.size(); ++next)
