@@ -320,7 +320,7 @@ def fit_stretch(
             or collision_problem(piece, collides)
         )
         if reason is None:
-            return [Stretch(piece, factor)]
+            return [Stretch(piece, factor, tuple(failures))]
         failures.append(f"{where}, s={factor:g}: {reason}")
     cut = largest_curvature_jump(raw, part) if splits > 0 else None
     if cut is None:

@@ -102,6 +102,21 @@ def test_a_stretch_whose_pinned_samples_change_curvature_is_cut_off_there() -> N
     assert pieces[1].factor == 1.0 and len(pieces) == 2
 
 
+def test_a_stretch_verified_at_a_smaller_factor_tells_the_fits_refused_before() -> None:
+    # An 8 m arc whose limit is 5 % above its curvature: the smoothing spline through the whole
+    # stretch overshoots at every factor; after the cut at the arc's start, the second piece
+    # verifies only at s = 1/256, and says why the four larger factors were refused.
+    curvature = np.zeros(200)
+    curvature[60:140] = 0.05
+    raw = driven(curvature)
+    free = lambda poses: np.zeros(len(poses), dtype=bool)
+    pieces = fit_stretch(raw, slice(0, 200), 1.0, free, 0.0525, deadline=math.inf)
+    assert [piece.factor for piece in pieces] == [1.0, 1.0 / 256]
+    refused = [failure.split(": ")[0].split(", ")[1] for failure in pieces[1].failures]
+    assert refused == ["s=1", "s=0.25", "s=0.0625", "s=0.015625"]
+    assert all("curvature" in failure for failure in pieces[1].failures)
+
+
 def test_the_100_m_road_whose_s_turn_no_factor_fits_is_smoothed_in_pieces() -> None:
     s = scenarios.drivable(0)
     plan = bevplan.Planner(s.grid, PlannerConfig(profile="kinematic")).plan(
