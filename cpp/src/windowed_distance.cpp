@@ -18,11 +18,38 @@ cv::Rect grown(const cv::Rect& r, int halo, const cv::Size& map) {
   return (r - cv::Point(halo, halo) + cv::Size(2 * halo, 2 * halo)) & cv::Rect({0, 0}, map);
 }
 
-/// Consecutive blocks of each row of blocks that all hold a free cell, in cells; the scan stops
-/// once the runs' first windows cover `enough` cells.
-std::vector<cv::Rect> runs_of_free_blocks(const cv::Mat& free_space, double enough,
-                                          double& covered) {
-  std::vector<cv::Rect> runs;
+/// Adds a run of free blocks to the rectangles to transform: joined to the one whose window,
+/// grown to take it in too, saves the most on the two windows apart, else on its own. Runs of
+/// neighbouring rows of blocks along one road overlap, and their windows' halos with them.
+void add_run(std::vector<cv::Rect>& rects, const cv::Rect& run, const cv::Size& map,
+             double& covered) {
+  const auto window = [&](const cv::Rect& r) {
+    return static_cast<double>(grown(r, kFirstHalo, map).area());
+  };
+  double best_saving = 0.0;
+  std::size_t best = rects.size();
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    const double saving = window(rects[i]) + window(run) - window(rects[i] | run);
+    if (saving > best_saving) {
+      best_saving = saving;
+      best = i;
+    }
+  }
+  if (best == rects.size()) {
+    rects.push_back(run);
+    covered += window(run);
+    return;
+  }
+  covered += window(rects[best] | run) - window(rects[best]);
+  rects[best] |= run;
+}
+
+/// Rectangles that hold every block holding a free cell (consecutive such blocks of a row of
+/// blocks form a run; runs are joined by add_run), in cells; the scan stops once their first
+/// windows cover `enough` cells.
+std::vector<cv::Rect> rects_of_free_blocks(const cv::Mat& free_space, double enough,
+                                           double& covered) {
+  std::vector<cv::Rect> rects;
   covered = 0.0;
   const int blocks = (free_space.cols + kBlock - 1) / kBlock;
   for (int top = 0; top < free_space.rows && covered < enough; top += kBlock) {
@@ -35,34 +62,35 @@ std::vector<cv::Rect> runs_of_free_blocks(const cv::Mat& free_space, double enou
                             left, top, std::min(kBlock, free_space.cols - left), height))) > 0;
       if (free && start < 0) start = left;
       if (!free && start >= 0) {
-        runs.emplace_back(start, top, std::min(left, free_space.cols) - start, height);
-        covered += grown(runs.back(), kFirstHalo, free_space.size()).area();
+        const cv::Rect run(start, top, std::min(left, free_space.cols) - start, height);
+        add_run(rects, run, free_space.size(), covered);
         start = -1;
       }
     }
   }
-  return runs;
+  return rects;
 }
 
 void transform(const cv::Mat& free_space, cv::Mat& distance) {
   cv::distanceTransform(free_space, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
 }
 
-/// Transforms `run` into `distance` in windows `halo` wider, growing `halo` until every
+/// Transforms `rect` into `distance` in windows `halo` wider, growing `halo` until every
 /// distance comes out below it or the window is the whole map. On a map wider than `widest` the
-/// run is cut into pieces whose windows are at most that wide, and the halo stops at widest / 4,
-/// where a distance at least that is stored as that.
-void transform_run(const cv::Mat& free_space, const cv::Rect& run, int widest, int& halo,
-                   cv::Mat& distance) {
+/// rectangle is cut into pieces whose windows are at most that wide, and the halo stops at widest /
+/// 4, where a distance at least that is stored as that.
+void transform_rect(const cv::Mat& free_space, const cv::Rect& rect, int widest, int& halo,
+                    cv::Mat& distance) {
   const cv::Rect whole({0, 0}, free_space.size());
   const bool capped = free_space.cols > widest;
   const int farthest = widest / 4;
   cv::Mat window;
   for (;;) {
-    const int longest = capped ? std::max(1, widest - 2 * halo) : run.width;
+    const int longest = capped ? std::max(1, widest - 2 * halo) : rect.width;
     bool exact = true;
-    for (int left = run.x; left < run.x + run.width && exact; left += longest) {
-      const cv::Rect piece(left, run.y, std::min(longest, run.x + run.width - left), run.height);
+    for (int left = rect.x; left < rect.x + rect.width && exact; left += longest) {
+      const cv::Rect piece(left, rect.y, std::min(longest, rect.x + rect.width - left),
+                           rect.height);
       const cv::Rect w = grown(piece, halo, free_space.size());
       transform(free_space(w), window);
       cv::Mat part = window(piece - w.tl());
@@ -95,8 +123,8 @@ void windowed_distance(const cv::Mat& free_space, cv::Mat& distance, int widest)
   // Where the whole map may be transformed at once, the scan stops once it is worth it.
   constexpr double kNever = std::numeric_limits<double>::infinity();
   double covered = 0.0;
-  const std::vector<cv::Rect> runs =
-      runs_of_free_blocks(free_space, whole_is_exact ? kWorth * total : kNever, covered);
+  const std::vector<cv::Rect> rects =
+      rects_of_free_blocks(free_space, whole_is_exact ? kWorth * total : kNever, covered);
   if (whole_is_exact && covered >= kWorth * total) {
     transform(free_space, distance);
     // Without any obstacle OpenCV reports a large finite sentinel in every cell; with one, no
@@ -109,9 +137,10 @@ void windowed_distance(const cv::Mat& free_space, cv::Mat& distance, int widest)
     distance.setTo(std::numeric_limits<float>::infinity());  // no obstacle: no window would end
     return;
   }
-  distance.setTo(0.0f);   // rock, but for the runs
-  int halo = kFirstHalo;  // kept once grown: the next runs are likely as wide
-  for (const cv::Rect& run : runs) transform_run(free_space, run, widest, halo, distance);
+  distance.setTo(0.0f);   // rock, but for the rectangles
+  int halo = kFirstHalo;  // kept once grown: the next rectangles are likely as wide
+  // Rectangles may overlap: a cell in two of them reads the same from either window.
+  for (const cv::Rect& rect : rects) transform_rect(free_space, rect, widest, halo, distance);
 }
 
 }  // namespace bevplan::detail

@@ -16,8 +16,9 @@ constexpr int kWidestExactTransform = 4096;
 /// exact. +inf everywhere when there is no zero cell.
 ///
 /// A haul-road map is mostly rock, whose distance is 0: the map is cut into blocks, and only the
-/// runs of blocks that hold a free cell are transformed, each in a window round it. A window a
-/// halo wider than its run holds every obstacle nearer than the halo to the run; a run whose
+/// runs of blocks that hold a free cell are transformed, each in a window round it (runs joined
+/// into one rectangle where its window is smaller than theirs apart). A window a halo wider
+/// than its rectangle holds every obstacle nearer than the halo to it; a rectangle whose
 /// distances all come out below the halo is therefore exact, and any other is done again with
 /// twice the halo. A map whose windows would cover most of it is transformed whole.
 ///
