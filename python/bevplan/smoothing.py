@@ -139,15 +139,22 @@ def smooth_in_free_space(
     Returns the trajectory and the smoothing factor used: the configured one, a smaller one,
     0.0 (interpolation), or None when even interpolation left free space, or ``deadline``
     (time.perf_counter) passed before a fit was found, and the resampled discrete path was
-    returned instead. ``finish`` (the speed profile) is applied to each fit before it is
-    checked, so that the samples checked are the samples returned.
+    returned instead. ``finish`` (the speed profile) is applied to each fit whose own samples
+    are free, and its samples are checked, so that the samples checked are the samples
+    returned; it must keep every sample it is given (see the loop).
     """
     if len(distinct_points(points)) > MAX_SPLINE_POINTS:
         return finish(polyline(points, spacing)), None
     for factor in factors(smoothing, RETRIES):
         if time.perf_counter() > deadline:
             break
-        traj = finish(bspline(points, factor, spacing, minimum_samples=MIN_SAMPLES))
+        fitted = bspline(points, factor, spacing, minimum_samples=MIN_SAMPLES)
+        # The finished samples hold every fitted one (the speed profile adds stops and
+        # midpoints, never moves a sample): a fit with a sample outside free space is refused
+        # before it is finished.
+        if not samples_free(fitted, occupancy, resolution):
+            continue
+        traj = finish(fitted)
         if samples_free(traj, occupancy, resolution):
             return traj, factor
     return finish(polyline(points, spacing)), None

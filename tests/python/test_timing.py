@@ -71,6 +71,28 @@ def test_a_curvature_jump_is_a_crawl_and_a_stop_when_asked() -> None:
     assert crawl.execution_time < stop.execution_time + 10 * stop.stops
 
 
+def test_the_timed_samples_hold_every_sample_they_were_given() -> None:
+    # The grid profiles' smoothing refuses a fit with a sample outside free space before it is
+    # timed: that is the answer only while timing keeps every sample (adding stops, and the
+    # midpoint of a run of one interval), on gear changes, steering stops, repeats and all.
+    v = VehicleConfig()
+    path = arcs((0.0, 20.0, 1), (v.max_curvature, 15.0, 1), (0.0, 0.1, -1), (0.0, 20.0, 1))
+    repeated = Trajectory(
+        x=np.repeat(path.x, 2),
+        y=np.repeat(path.y, 2),
+        yaw=np.repeat(path.yaw, 2),
+        curvature=np.repeat(path.curvature, 2),
+        s=np.repeat(path.s, 2),
+        direction=np.repeat(path.direction, 2),
+    )
+    for given in (path, repeated):
+        for stop_above in (math.inf, math.radians(1.0)):
+            out = timed(given, v, stop_to_steer_above=stop_above)
+            kept = {(x, y) for x, y in zip(out.x.tolist(), out.y.tolist())}
+            assert all((x, y) in kept for x, y in zip(given.x.tolist(), given.y.tolist()))
+            assert len(out) > len(path)  # the stops, and the one-interval run's midpoint
+
+
 def test_lateral_acceleration_caps_the_speed_on_a_bend() -> None:
     v = VehicleConfig()
     traj = timed(arcs((0.0, 30.0, 1), (v.max_curvature * 0.9, 40.0, 1)), v)
