@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
+from numbers import Real
 
 import numpy as np
 
@@ -48,7 +49,8 @@ class Goal:
             value = getattr(self, name)
             if value is None and name != "approach_length":
                 continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            # As the config takes its numbers: any real (numpy's too), but not a bool.
+            if isinstance(value, bool) or not isinstance(value, Real):
                 raise InvalidConfigError(f"goal.{name} must be a number, got {shown(value)}")
         if isinstance(self.approach_direction, bool) or self.approach_direction not in (1, -1):
             raise InvalidConfigError(

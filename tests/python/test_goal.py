@@ -149,6 +149,21 @@ def test_bad_goals_raise_typed_errors(kwargs: dict, match: str) -> None:
         Goal((1.0, 2.0, 0.0), **kwargs)
 
 
+def test_goal_fields_take_numpy_numbers_as_the_config_does() -> None:
+    goal = Goal(
+        (1.0, 2.0, 0.0),
+        position_tolerance=np.float32(0.25),
+        heading_tolerance_deg=np.int64(3),
+        approach_length=np.float64(2.0),
+        approach_direction=np.int64(-1),
+    )
+    core = goal.to_core()
+    assert (core.position_tolerance, core.heading_tolerance_deg) == (0.25, 3.0)
+    assert (core.approach_length, core.approach_direction) == (2.0, -1)
+    with pytest.raises(bevplan.InvalidConfigError, match="goal.position_tolerance"):
+        Goal((1.0, 2.0, 0.0), position_tolerance=np.bool_(True))
+
+
 def test_bad_goal_poses_and_profiles_are_refused() -> None:
     with pytest.raises(bevplan.InvalidInputError, match="goal"):
         Goal((1.0, 2.0))
