@@ -13,6 +13,7 @@ from bevplan.verified_smoothing import (
     RETRIES,
     STRAIGHT_SAMPLES,
     Endpoints,
+    Stretch,
     check,
     cut_points,
     fit_stretch,
@@ -84,14 +85,20 @@ def driven(curvature: np.ndarray, step: float = 0.1) -> Trajectory:
     return Trajectory(x=x, y=y, yaw=yaw, curvature=np.asarray(curvature, float), s=s)
 
 
+def fit_in_the_open(curvature: np.ndarray, max_curvature: float) -> list[Stretch]:
+    """The path ``driven`` with ``curvature``, fitted as one stretch (smoothing 1) where nothing
+    collides."""
+    free = lambda poses: np.zeros(len(poses), dtype=bool)
+    raw = driven(curvature)
+    return fit_stretch(raw, slice(0, len(raw)), 1.0, free, max_curvature, deadline=math.inf)
+
+
 def test_a_stretch_whose_pinned_samples_change_curvature_is_cut_off_there() -> None:
     # A short turn at full lock, then straight: a spline pinned to the first three samples
     # leaves the start at a heading off the path's, which the start pose would refuse.
     curvature = np.zeros(60)
     curvature[1:3] = 0.5
-    raw = driven(curvature)
-    free = lambda poses: np.zeros(len(poses), dtype=bool)
-    pieces = fit_stretch(raw, slice(0, 60), 1.0, free, 0.6, deadline=math.inf)
+    pieces = fit_in_the_open(curvature, 0.6)
     # Every factor failed: the heading, or the curvature once the spline follows the turn.
     failures = pieces[0].failures
     assert len(failures) == RETRIES + 2 and "first heading" in failures[0]
@@ -108,9 +115,7 @@ def test_a_stretch_verified_at_a_smaller_factor_tells_the_fits_refused_before() 
     # verifies only at s = 1/256, and says why the four larger factors were refused.
     curvature = np.zeros(200)
     curvature[60:140] = 0.05
-    raw = driven(curvature)
-    free = lambda poses: np.zeros(len(poses), dtype=bool)
-    pieces = fit_stretch(raw, slice(0, 200), 1.0, free, 0.0525, deadline=math.inf)
+    pieces = fit_in_the_open(curvature, 0.0525)
     assert [piece.factor for piece in pieces] == [1.0, 1.0 / 256]
     refused = [failure.split(": ")[0].split(", ")[1] for failure in pieces[1].failures]
     assert refused == ["s=1", "s=0.25", "s=0.0625", "s=0.015625"]
