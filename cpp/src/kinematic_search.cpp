@@ -41,6 +41,20 @@ struct Motion {
   double distance = 0.0;
 };
 
+/// Drives the segments of `path` from `at` in turn (those of no length skipped), calling
+/// `visit(from, curvature, length, to)` for each until it returns false; whether none did.
+template <class Visit>
+bool drive_segments(Pose at, const CurvePath& path, double radius, const Visit& visit) {
+  for (const auto& seg : path.segments) {
+    if (std::abs(seg.length) <= 1e-12) continue;
+    const double curvature = seg.steer / radius;
+    const Pose to = drive(at, curvature, seg.length);
+    if (!visit(at, curvature, seg.length, to)) return false;
+    at = to;
+  }
+  return true;
+}
+
 /// What both searches share: the query, the settings and the checks.
 struct Context {
   const GridView& grid;
@@ -283,29 +297,23 @@ bool Tree::shot_free(Pose at, const CurvePath& path) const {
   // A segment's check tests its end pose first: all the ends are tested before any segment is
   // followed through, so that a shot blocked at a later end costs no check of the segments
   // before it. The answer is the segments' own.
-  Pose end = at;
-  for (const auto& seg : path.segments) {
-    if (std::abs(seg.length) <= 1e-12) continue;
-    end = drive(end, seg.steer / ctx_.s.radius, seg.length);
-    if (ctx_.fp.collides(end, kSearchSlack)) return false;
-  }
-  for (const auto& seg : path.segments) {
-    if (std::abs(seg.length) <= 1e-12) continue;
-    const double curvature = seg.steer / ctx_.s.radius;
-    if (!ctx_.motion_free(at, curvature, seg.length)) return false;
-    at = drive(at, curvature, seg.length);
-  }
-  return true;
+  return drive_segments(at, path, ctx_.s.radius,
+                        [&](const Pose&, double, double, const Pose& to) {
+                          return !ctx_.fp.collides(to, kSearchSlack);
+                        }) &&
+         drive_segments(at, path, ctx_.s.radius,
+                        [&](const Pose& from, double curvature, double length, const Pose&) {
+                          return ctx_.motion_free(from, curvature, length);
+                        });
 }
 
 double Tree::shot_cost(Pose at, const CurvePath& path) const {
   double cost = 0.0;
-  for (const auto& seg : path.segments) {
-    if (std::abs(seg.length) <= 1e-12) continue;
-    const double curvature = seg.steer / ctx_.s.radius;
-    cost += ctx_.motion_cost(at, curvature, seg.length);
-    at = drive(at, curvature, seg.length);
-  }
+  drive_segments(at, path, ctx_.s.radius,
+                 [&](const Pose& from, double curvature, double length, const Pose&) {
+                   cost += ctx_.motion_cost(from, curvature, length);
+                   return true;
+                 });
   return cost;
 }
 
@@ -392,11 +400,11 @@ std::vector<Motion> Tree::motions() const {
   std::vector<int> chain;
   for (int i = found_; i >= 0; i = nodes_[i].parent) chain.push_back(i);  // found .. root
   const auto shot = [&](Pose at) {
-    for (const auto& seg : shot_.segments) {
-      if (std::abs(seg.length) <= 1e-12) continue;
-      out.push_back({at, seg.steer / ctx_.s.radius, seg.length});
-      at = drive(at, seg.steer / ctx_.s.radius, seg.length);
-    }
+    drive_segments(at, shot_, ctx_.s.radius,
+                   [&](const Pose& from, double curvature, double length, const Pose&) {
+                     out.push_back({from, curvature, length});
+                     return true;
+                   });
   };
   if (!backward_) {
     for (std::size_t c = chain.size() - 1; c-- > 0;) {
