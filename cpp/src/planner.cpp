@@ -175,35 +175,45 @@ struct Planner::State {
   /// only its cheapest pose, which in a narrow passage can be one that cannot go on. Unless
   /// the primitive length was set, one more pass with primitives (and so bins and the
   /// shortest run between gear changes) half as long searches what the first pruned, within
-  /// what is left of the same budget.
+  /// what is left of the same budget. A limit that stops that pass (or leaves it nothing) is
+  /// a Timeout, not a NoPath: the map may hold a path the finer pass had not reached yet.
   KinematicOutcome finer_pass(KinematicOutcome first, const Pose& start, const ResolvedGoal& goal,
                               SearchLimits limits) {
     if (config.kinematic.step_length) return first;
-    const double step = derive_settings(config, grid.resolution()).step;
-    PlannerConfig finer = config;
-    finer.kinematic.step_length = std::max(0.5 * step, 1.5 * M_SQRT2 * grid.resolution());
-    if (*finer.kinematic.step_length >= step) return first;
-    if (limits.max_expansions > 0) {
-      if (first.expansions >= limits.max_expansions) return first;
-      limits.max_expansions -= first.expansions;
-    }
-    KinematicOutcome second =
-        kinematic_search(grid, checker(), heuristics, finer, start, goal, limits);
-    second.expansions += first.expansions;
     const auto metres = [](double m) {
       char text[32];
       std::snprintf(text, sizeof text, "%.2f m", m);
       return std::string(text);
     };
+    const double step = derive_settings(config, grid.resolution()).step;
+    PlannerConfig finer = config;
+    finer.kinematic.step_length = std::max(0.5 * step, 1.5 * M_SQRT2 * grid.resolution());
+    if (*finer.kinematic.step_length >= step) return first;
+    const std::string first_pass = "a first pass with primitives of " + metres(step) +
+                                   " expanded every bin it reached (" +
+                                   std::to_string(first.expansions) + " expansions)";
+    if (limits.max_expansions > 0) {
+      if (first.expansions >= limits.max_expansions) {
+        first.status = Status::Timeout;
+        first.exhausted = false;
+        first.message = "max_expansions reached: " + first_pass + ", leaving none for a finer pass";
+        return first;
+      }
+      limits.max_expansions -= first.expansions;
+    }
+    KinematicOutcome second =
+        kinematic_search(grid, checker(), heuristics, finer, start, goal, limits);
     if (second.exhausted) {
       second.message += " (so did a first pass with primitives of " + metres(step) + ")";
     } else if (second.status == Status::Timeout) {
-      // The first pass's answer stands; why the finer one did not finish is said.
-      first.message += "; a finer pass with primitives of " + metres(*finer.kinematic.step_length) +
-                       " stopped: " + second.message;
-      first.expansions = second.expansions;
-      return first;
+      const bool counted = limits.max_expansions > 0 && second.expansions >= limits.max_expansions;
+      second.message = std::string(counted ? "max_expansions" : "max_planning_time") +
+                       " reached: " + first_pass +
+                       " without reaching the goal, and a finer pass with primitives of " +
+                       metres(*finer.kinematic.step_length) + " had expanded " +
+                       std::to_string(second.expansions);
     }
+    second.expansions += first.expansions;
     return second;
   }
 

@@ -180,7 +180,8 @@ TEST(Planner, AnExhaustedKinematicSearchTriesOnceMoreWithShorterPrimitives) {
   EXPECT_EQ(stuck.status, Status::NoPath);
   EXPECT_NE(stuck.message.find("primitives of 0.53 m"), std::string::npos) << stuck.message;
   EXPECT_NE(stuck.message.find("a first pass with primitives of 1.06 m"), std::string::npos);
-  // A finer pass stopped by a limit leaves the first pass's answer, and says so.
+  // A finer pass stopped by a limit is a timeout: it might have found a path the first pass's
+  // bins pruned. The message says what each pass did.
   PlannerConfig one_pass = config;
   one_pass.kinematic.step_length = planner.kinematic_settings().step;
   const std::int64_t first = Planner(GridView(cells, rows, cols, 0.2), one_pass)
@@ -190,10 +191,22 @@ TEST(Planner, AnExhaustedKinematicSearchTriesOnceMoreWithShorterPrimitives) {
   limited.max_expansions = first + 5;
   const PlanResult cut = Planner(GridView(cells, rows, cols, 0.2), limited)
                              .plan_pose({40.0, 15.0, 0.0}, Pose{15.0, 15.0, 0.0});
-  EXPECT_EQ(cut.status, Status::NoPath);
+  EXPECT_EQ(cut.status, Status::Timeout);
   EXPECT_EQ(cut.expansions, first + 5);
-  EXPECT_NE(cut.message.find("a finer pass with primitives of 0.53 m stopped: "), std::string::npos)
-      << cut.message;
+  EXPECT_EQ(cut.message,
+            "max_expansions reached: a first pass with primitives of 1.06 m expanded "
+            "every bin it reached (" +
+                std::to_string(first) +
+                " expansions) without reaching the goal, and a finer pass with "
+                "primitives of 0.53 m had expanded 5");
+  // A first pass that uses up max_expansions leaves nothing to a finer one: a timeout too.
+  limited.max_expansions = first;
+  const PlanResult spent = Planner(GridView(cells, rows, cols, 0.2), limited)
+                               .plan_pose({40.0, 15.0, 0.0}, Pose{15.0, 15.0, 0.0});
+  EXPECT_EQ(spent.status, Status::Timeout);
+  EXPECT_EQ(spent.expansions, first);
+  EXPECT_NE(spent.message.find("leaving none for a finer pass"), std::string::npos)
+      << spent.message;
   // A primitive length that was set is kept: one pass.
   config.kinematic.step_length = 1.0;
   const Planner set(GridView(cells, rows, cols, 0.2), config);
