@@ -58,6 +58,7 @@ add_library(bevplan
   cpp/src/goal.cpp
   cpp/src/speed_profile.cpp
   cpp/src/trajectory_check.cpp
+  cpp/src/point_motion.cpp
 )
 add_library(bevplan::bevplan ALIAS bevplan)
 target_compile_features(bevplan PUBLIC cxx_std_17)

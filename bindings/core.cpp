@@ -224,6 +224,29 @@ std::optional<std::string> shape_problem(const DoubleArray& poses, const DoubleA
   return bevplan::shape_problem(path, limits);
 }
 
+/// point_motion_collides over a numpy grid and an N x 2 array of points: a flag for each of
+/// the N - 1 motions between consecutive rows (one row: the point alone).
+py::array_t<bool> point_motions_collide(const py::array& grid, double resolution,
+                                        const DoubleArray& points) {
+  const bevplan::GridView view = view_of(grid, resolution);
+  if (points.ndim() != 2 || points.shape(1) != 2 || points.shape(0) == 0)
+    throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidMap,
+                                "points must be an N x 2 array of (x, y), N >= 1");
+  const auto n = std::max<py::ssize_t>(1, points.shape(0) - 1);
+  const py::ssize_t last = points.shape(0) - 1;
+  py::array_t<bool> out(n);
+  auto p = points.unchecked<2>();
+  auto o = out.mutable_unchecked<1>();
+  {
+    const py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const py::ssize_t j = std::min(i + 1, last);
+      o(i) = bevplan::point_motion_collides(view, {p(i, 0), p(i, 1)}, {p(j, 0), p(j, 1)});
+    }
+  }
+  return out;
+}
+
 /// time_parameterize over numpy arrays: N x 3 poses and N directions in; the timed samples
 /// (poses, directions, t, v, steering, the input index of each) and the totals out.
 py::tuple time_parameterize(const DoubleArray& poses, const IntArray& directions,
@@ -272,6 +295,11 @@ void bind_shape_checks(py::module_& m) {
         py::arg("directions"), py::arg("limits"),
         "The first reason samples (N x 3 poses, N curvatures, N directions) are not drivable "
         "as a shape (spacing, curvature, sampled curvature, heading jumps), or None.");
+  m.def("point_motions_collide", &point_motions_collide, py::arg("grid"), py::arg("resolution"),
+        py::arg("points"),
+        "For each straight motion between consecutive (x, y) rows (grid-frame metres; one row: "
+        "the point alone): does it touch an obstacle cell (a closed square round its centre) or "
+        "leave the map?");
 }
 
 void bind_goal_and_results(py::module_& m) {

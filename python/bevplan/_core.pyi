@@ -187,3 +187,6 @@ def shape_problem(
     directions: NDArray[np.int8],
     limits: ShapeLimits,
 ) -> str | None: ...
+def point_motions_collide(
+    grid: NDArray[np.uint8] | NDArray[np.bool_], resolution: float, points: NDArray[np.float64]
+) -> NDArray[np.bool_]: ...

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import splev, splprep
 
+from . import _core
 from .trajectory import Trajectory, arc_length, sample_count
 
 #: Each retry divides the smoothing factor by this, before the last try at interpolation (s = 0).
@@ -93,11 +94,22 @@ def bspline(
 
 
 def polyline(points: NDArray[np.float64], spacing: float) -> Trajectory:
-    """The discrete path itself, resampled: feasible whenever the path is."""
+    """The discrete path itself, resampled, its corners among the samples: every motion between
+    samples lies on one of the path's segments, so the trajectory is free wherever the path is.
+    """
     pts = distinct_points(points)
     s_nodes = arc_length(pts[:, 0], pts[:, 1])
     n = sample_count(float(s_nodes[-1]), spacing, MIN_SAMPLES) if len(pts) > 1 else 1
     s = np.linspace(0.0, s_nodes[-1], n)
+    if len(pts) > 2:
+        # A sample a hair from a corner would leave a step too short to carry a heading.
+        corners = s_nodes[1:-1]
+        above = np.clip(np.searchsorted(corners, s), 0, len(corners) - 1)
+        below = np.maximum(above - 1, 0)
+        gap = np.minimum(np.abs(s - corners[above]), np.abs(s - corners[below]))
+        keep = gap >= 1e-6 * spacing
+        keep[[0, -1]] = True  # the path's ends
+        s = np.union1d(s[keep], corners)
     x = np.interp(s, s_nodes, pts[:, 0])
     y = np.interp(s, s_nodes, pts[:, 1])
     if len(pts) == 1:
@@ -107,18 +119,15 @@ def polyline(points: NDArray[np.float64], spacing: float) -> Trajectory:
     segment = np.clip(np.searchsorted(s_nodes, s, side="right") - 1, 0, len(pts) - 2)
     seg_yaw = np.arctan2(np.diff(pts[:, 1]), np.diff(pts[:, 0]))
     yaw = seg_yaw[segment]
-    curvature = np.gradient(np.unwrap(yaw), s) if n > 1 else np.zeros(n)
+    curvature = np.gradient(np.unwrap(yaw), s) if len(s) > 1 else np.zeros(len(s))
     return Trajectory(x=x, y=y, yaw=yaw, curvature=curvature, s=s)
 
 
-def samples_free(traj: Trajectory, occupancy: NDArray[np.uint8], resolution: float) -> bool:
-    """True when every sample lies in a free cell inside the map."""
-    rows = np.rint(traj.y / resolution).astype(np.int64)
-    cols = np.rint(traj.x / resolution).astype(np.int64)
-    inside = (rows >= 0) & (cols >= 0) & (rows < occupancy.shape[0]) & (cols < occupancy.shape[1])
-    if not inside.all():
-        return False
-    return not occupancy[rows, cols].any()
+def motions_free(traj: Trajectory, occupancy: NDArray[np.uint8], resolution: float) -> bool:
+    """True when the point's straight motion between consecutive samples (its samples included)
+    keeps off every obstacle cell inside the map: the core's point_motion_collides, which
+    releases the GIL."""
+    return not _core.point_motions_collide(occupancy, resolution, traj.points).any()
 
 
 def _unchanged(trajectory: Trajectory) -> Trajectory:
@@ -134,14 +143,16 @@ def smooth_in_free_space(
     deadline: float = math.inf,
     finish: Callable[[Trajectory], Trajectory] = _unchanged,
 ) -> tuple[Trajectory, float | None]:
-    """Smooth as much as ``smoothing`` allows while every sample stays in a free cell.
+    """Smooth as much as ``smoothing`` allows while the point's motion between samples stays off
+    every obstacle cell (``motions_free``).
 
     Returns the trajectory and the smoothing factor used: the configured one, a smaller one,
     0.0 (interpolation), or None when even interpolation left free space, or ``deadline``
-    (time.perf_counter) passed before a fit was found, and the resampled discrete path was
-    returned instead. ``finish`` (the speed profile) is applied to each fit whose own samples
-    are free, and its samples are checked, so that the samples checked are the samples
-    returned; it must keep every sample it is given (see the loop).
+    (time.perf_counter) passed before a fit was found, and the resampled discrete path (free
+    wherever the path is: see ``polyline``) was returned instead. ``finish`` (the speed
+    profile) is applied to each fit whose own motions are free, and its samples are checked,
+    so that the samples checked are the samples returned; it must keep every sample it is
+    given (see the loop).
     """
     if len(distinct_points(points)) > MAX_SPLINE_POINTS:
         return finish(polyline(points, spacing)), None
@@ -150,11 +161,11 @@ def smooth_in_free_space(
             break
         fitted = bspline(points, factor, spacing, minimum_samples=MIN_SAMPLES)
         # The finished samples hold every fitted one (the speed profile adds stops and
-        # midpoints, never moves a sample): a fit with a sample outside free space is refused
-        # before it is finished.
-        if not samples_free(fitted, occupancy, resolution):
+        # chords' midpoints, never moves a sample), so their motions cover the same chords: a
+        # fit whose motions collide is refused before it is finished.
+        if not motions_free(fitted, occupancy, resolution):
             continue
         traj = finish(fitted)
-        if samples_free(traj, occupancy, resolution):
+        if motions_free(traj, occupancy, resolution):
             return traj, factor
     return finish(polyline(points, spacing)), None

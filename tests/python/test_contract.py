@@ -164,7 +164,10 @@ def test_ctrl_c_stops_a_plan_within_a_tenth_of_a_second(tmp_path: Path) -> None:
         planner = bevplan.Planner(grid, bevplan.PlannerConfig(max_planning_time=60))
         print("ready", flush=True)
         try:
-            planner.plan((0, 0), (side - 2, side - 1))
+            # A plan takes about half a second here, and the signal comes after that: plan
+            # after plan, so that it meets one running however fast the search gets.
+            for _ in range(200):
+                planner.plan((0, 0), (side - 2, side - 1))
         except KeyboardInterrupt:
             print("interrupted", time.perf_counter(), flush=True)
             sys.exit(3)

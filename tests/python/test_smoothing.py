@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 import bevplan
-from bevplan import PlannerConfig
-from bevplan.smoothing import bspline, distinct_points, samples_free, smooth_in_free_space
+from bevplan import PlannerConfig, scenarios
+from bevplan.smoothing import bspline, distinct_points, motions_free, polyline, smooth_in_free_space
+from point_motion_reference import motions_hit
 
 
 def test_duplicates_removed() -> None:
@@ -60,10 +61,10 @@ def test_smoothing_factor_is_reduced_until_samples_are_free() -> None:
     grid = corner_map()
     pts = np.array([(c, 5) for c in range(5, 25)] + [(24, r) for r in range(6, 25)], float) * 0.1
     traj, factor = smooth_in_free_space(pts, grid.view(np.uint8), 0.1, 5.0, 0.05)
-    assert samples_free(traj, grid.view(np.uint8), 0.1)
+    assert motions_free(traj, grid.view(np.uint8), 0.1)
     assert factor is None or factor < 5.0
     # With generous smoothing the first try would have left the corridor.
-    assert not samples_free(bspline(pts, 5.0, 0.05), grid.view(np.uint8), 0.1)
+    assert not motions_free(bspline(pts, 5.0, 0.05), grid.view(np.uint8), 0.1)
 
 
 def test_plans_report_the_factor_and_stay_free() -> None:
@@ -114,3 +115,35 @@ def test_smoothing_whose_deadline_has_passed_returns_the_path_itself() -> None:
     np.testing.assert_allclose(trajectory.points[[0, -1]], points[[0, -1]])
     _, factor = smooth_in_free_space(points, grid, 0.1, 1.0, 0.05)
     assert factor is not None
+
+
+def test_grid_trajectories_keep_the_motion_between_samples_off_obstacle_cells() -> None:
+    # astar hugs the obstacles: a spline through its cells can cut an obstacle cell's corner
+    # between two samples that both lie in free cells.
+    # Sparse samples (0.5 m) cut more: the fallback keeps the path's corners among its samples.
+    for seed in range(12):
+        s = scenarios.generate(seed, size=300)
+        for profile, spacing in (("astar", 0.1), ("paper", 0.1), ("astar", 0.5)):
+            config = PlannerConfig(profile=profile, sample_spacing=spacing)
+            plan = bevplan.plan(s.grid, s.start, s.goal, config)
+            assert plan.ok, (seed, profile, plan.message)
+            hits = motions_hit(s.grid, s.resolution, plan.trajectory.points)
+            assert not hits.any(), (seed, profile, spacing, np.flatnonzero(hits))
+
+
+def test_the_motion_check_agrees_with_the_reference_and_can_fail() -> None:
+    grid = corner_map()
+    pts = np.array([(c, 5) for c in range(5, 25)] + [(24, r) for r in range(6, 25)], float) * 0.1
+    for factor in (5.0, 0.5, 0.05, 0.0):
+        fitted = bspline(pts, factor, 0.05)
+        expected = motions_hit(grid, 0.1, fitted.points)
+        found = bevplan._core.point_motions_collide(grid, 0.1, fitted.points)
+        np.testing.assert_array_equal(found, expected)
+    assert motions_hit(grid, 0.1, bspline(pts, 5.0, 0.05).points).any()
+    # The path's own cells, resampled with its corner among the samples, are free.
+    path = polyline(pts, 0.05)
+    assert np.any(np.all(np.isclose(path.points, pts[19]), axis=1))
+    assert not motions_hit(grid, 0.1, path.points).any()
+    # Without it, a chord across the corner from the cells either side touches the wall cell
+    # inside the turn.
+    assert motions_hit(grid, 0.1, np.array([pts[19] - (0.1, 0), pts[19] + (0, 0.1)])).any()

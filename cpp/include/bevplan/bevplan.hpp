@@ -6,6 +6,7 @@
 #include "bevplan/grid_view.hpp"
 #include "bevplan/plan_result.hpp"
 #include "bevplan/planner.hpp"
+#include "bevplan/point_motion.hpp"
 #include "bevplan/safety_field.hpp"
 #include "bevplan/speed_profile.hpp"
 #include "bevplan/trajectory_check.hpp"
