@@ -127,7 +127,12 @@ TEST(Planner, CancelFromAnotherThreadStopsTheQueryAtOnce) {
   std::atomic<bool> calling{false};
   std::thread worker([&] {
     calling = true;
-    result = planner.plan({0, 0}, {side - 1, side - 1});
+    // Plan after plan (each about half a second here), so that the cancel meets one running
+    // however fast the search gets, under a sanitizer's time scale too.
+    for (int plans = 0; plans < 1000; ++plans) {
+      result = planner.plan({0, 0}, {side - 1, side - 1});
+      if (result.status != Status::Success) break;
+    }
   });
   // A cancel before the query begins does not reach it. The thread is waited for first, so that
   // a slow start on a loaded machine is not mistaken for the query's; then long enough for the

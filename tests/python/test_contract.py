@@ -194,10 +194,25 @@ def test_cancel_from_another_thread_returns_cancelled() -> None:
         if k % 2:
             grid[r, 5:] = True
     planner = bevplan.Planner(grid, PlannerConfig(max_planning_time=60))
-    timer = threading.Timer(0.3, planner.cancel)
-    timer.start()
-    plan = planner.plan((0, 0), (side - 2, side - 1))
-    assert plan.status is Status.CANCELLED and "cancel" in plan.message
+    done = threading.Event()
+
+    def cancel_until_done() -> None:
+        # A cancel reaches only the queries running then: it is repeated, and the plans follow
+        # one another, so that one meets it however fast the search gets (about 0.5 s here).
+        while not done.wait(0.05):
+            planner.cancel()
+
+    canceller = threading.Thread(target=cancel_until_done)
+    canceller.start()
+    try:
+        statuses = []
+        while not statuses or (statuses[-1] is Status.SUCCESS and len(statuses) < 100):
+            plan = planner.plan((0, 0), (side - 2, side - 1))
+            statuses.append(plan.status)
+    finally:
+        done.set()
+        canceller.join()
+    assert plan.status is Status.CANCELLED and "cancel" in plan.message, statuses
 
 
 @pytest.mark.parametrize(
