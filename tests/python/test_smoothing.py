@@ -57,9 +57,14 @@ def corner_map() -> np.ndarray:
     return grid
 
 
-def test_smoothing_factor_is_reduced_until_samples_are_free() -> None:
+def corner_path() -> np.ndarray:
+    """The cell centres (metres) along corner_map's corridor; the corner is the 20th."""
+    return np.array([(c, 5) for c in range(5, 25)] + [(24, r) for r in range(6, 25)], float) * 0.1
+
+
+def test_smoothing_factor_is_reduced_until_its_motions_are_free() -> None:
     grid = corner_map()
-    pts = np.array([(c, 5) for c in range(5, 25)] + [(24, r) for r in range(6, 25)], float) * 0.1
+    pts = corner_path()
     traj, factor = smooth_in_free_space(pts, grid.view(np.uint8), 0.1, 5.0, 0.05)
     assert motions_free(traj, grid.view(np.uint8), 0.1)
     assert factor is None or factor < 5.0
@@ -119,8 +124,8 @@ def test_smoothing_whose_deadline_has_passed_returns_the_path_itself() -> None:
 
 def test_grid_trajectories_keep_the_motion_between_samples_off_obstacle_cells() -> None:
     # astar hugs the obstacles: a spline through its cells can cut an obstacle cell's corner
-    # between two samples that both lie in free cells.
-    # Sparse samples (0.5 m) cut more: the fallback keeps the path's corners among its samples.
+    # between two samples that both lie in free cells. Sparse samples (0.5 m) cut more, and the
+    # fallback keeps the path's corners among its samples.
     for seed in range(12):
         s = scenarios.generate(seed, size=300)
         for profile, spacing in (("astar", 0.1), ("paper", 0.1), ("astar", 0.5)):
@@ -133,7 +138,7 @@ def test_grid_trajectories_keep_the_motion_between_samples_off_obstacle_cells() 
 
 def test_the_motion_check_agrees_with_the_reference_and_can_fail() -> None:
     grid = corner_map()
-    pts = np.array([(c, 5) for c in range(5, 25)] + [(24, r) for r in range(6, 25)], float) * 0.1
+    pts = corner_path()
     for factor in (5.0, 0.5, 0.05, 0.0):
         fitted = bspline(pts, factor, 0.05)
         expected = motions_hit(grid, 0.1, fitted.points)
