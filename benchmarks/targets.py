@@ -40,10 +40,25 @@ class Row:
     spread: str
     met: bool
     note: str = ""
+    gap: str = ""  # how far a missed target is, as a share of it
 
     def line(self) -> str:
-        verdict = "met" if self.met else "**missed**"
+        verdict = "met" if self.met else f"**missed** ({self.gap})" if self.gap else "**missed**"
         return f"| {self.target} | {self.measured} | {self.spread} | {verdict} | {self.note} |"
+
+
+def over(measured: float, ceiling: float) -> str:
+    """How far a figure that should be at most ``ceiling`` is, as a multiple of it."""
+    return f"{measured / ceiling:.2f}x the target"
+
+
+def reached(measured: float, floor: float) -> str:
+    """How far a figure that should be at least ``floor`` got, as a share of it."""
+    return f"{measured / floor:.0%} of the target"
+
+
+def median_and_p95_over(median: float, p95: float, median_target: float, p95_target: float) -> str:
+    return f"median {median / median_target:.2f}x, p95 {p95 / p95_target:.2f}x the target"
 
 
 def timed_call(fn: Callable[[], object]) -> float:
@@ -113,6 +128,7 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
             spread(path_only),
             statistics.median(path_only) <= 1.0,
             "no safety field, no smoothing, no metrics until they are read",
+            over(statistics.median(path_only), 1.0),
         ),
         Row(
             "`astar` with `.trajectory` and `.metrics` read / pyastar2d ≤ 2x",
@@ -123,6 +139,7 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
             f"the default s leaves FITPACK nearly a knot per cell (on maze512: {maze}); then "
             "the speed profile, and the truck's footprint along every trajectory sample; "
             "pyastar2d returns the cells alone (stages.md)",
+            over(statistics.median(with_all), 2.0),
         ),
     ]
 
@@ -155,6 +172,7 @@ def paper_rows(repeats: int) -> list[Row]:
             spreads[2000],
             medians[2000] <= 0.1,
             f"the field and the search alone take longer: {stages[2000]} (stages.md)",
+            over(medians[2000], 0.1),
         ),
         Row(
             "`paper` one-shot at 2000² on the paper's three road styles (a: gently winding, "
@@ -163,6 +181,7 @@ def paper_rows(repeats: int) -> list[Row]:
             f"medians of {repeats} runs each",
             max(styles.values()) <= 0.1,
             "the search expands more on the winding roads than on the default one",
+            f"the slowest style {over(max(styles.values()), 0.1)}",
         ),
         Row(
             "`paper` one-shot at 4000² ≤ 400 ms",
@@ -170,18 +189,21 @@ def paper_rows(repeats: int) -> list[Row]:
             spreads[4000],
             medians[4000] <= 0.4,
             f"as at 2000²: {stages[4000]}",
+            over(medians[4000], 0.4),
         ),
         Row(
             "`paper` growth exponent in cells (400²-4000²) ≤ 1.1",
             f"{exponent:.2f}",
             ", ".join(f"{n}²: {1e3 * medians[n]:.0f} ms" for n in sizes),
             exponent <= 1.1,
+            gap=over(exponent, 1.1),
         ),
         Row(
             "`paper` whole call ≥ 100x the pure-Python algorithm (400²)",
             f"{speedup:.0f}x",
             f"pure Python {python_time:.1f} s (one run)",
             speedup >= 100,
+            gap=reached(speedup, 100),
         ),
     ]
 
@@ -216,6 +238,7 @@ def kinematic_rows(count_100: int, count_200: int) -> list[Row]:
                 f"{1e3 * min(times):.0f}-{1e3 * max(times):.0f} ms over {count} roads",
                 median <= median_target and p95 <= p95_target,
                 kinematic_reason(parts, times),
+                median_and_p95_over(median, p95, median_target, p95_target),
             ),
             Row(
                 f"`kinematic` on {road}: every success verified between samples"
@@ -257,6 +280,7 @@ def tpcap_rows(repeats: int) -> list[Row]:
             median <= 0.012 and p95 <= 0.030,
             "parking with reverse: the search expands hundreds to thousands of bins near the car "
             "(tight-manoeuvres.md gives each case); an unsolved case runs to the 1 s budget",
+            median_and_p95_over(median, p95, 0.012, 0.030),
         )
     ]
 
@@ -329,6 +353,7 @@ def thread_rows(plans: int) -> list[Row]:
                     f"{min(ratios):.2f}-{max(ratios):.2f}",
                     ratio >= 1.8,
                     thread_reason(profile, share) if ratio < 1.8 else "",
+                    reached(ratio, 1.8),
                 )
             )
     return rows
@@ -353,6 +378,7 @@ def memory_rows() -> list[Row]:
                 f"{per_cell:.0f} B/cell",
                 "one fresh process" + ("" if result["ok"] else ", the plan failed"),
                 per_cell <= 64,
+                gap=over(per_cell, 64),
             )
         )
     return rows
