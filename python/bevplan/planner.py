@@ -60,7 +60,10 @@ def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[i
     cell = []
     for v in (row, col):
         if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
-            raise InvalidInputError(f"{name} must be two integers (row, col), got {shown(value)}")
+            raise InvalidInputError(
+                f"{name} must be two integers (row, col), got {shown(value)}; positions in "
+                "metres go to plan_pose as (x, y, yaw)"
+            )
         if abs(int(v)) > _INT32_MAX:
             raise OutOfBoundsError(f"{name} ({row}, {col}) is outside the map")
         cell.append(int(v))

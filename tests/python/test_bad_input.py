@@ -62,6 +62,7 @@ def test_core_refuses_a_strided_grid_the_package_copies_it() -> None:
         ((4, 4), (9, 11), OccupiedError, r"start \(4, 4\) is on an obstacle"),
         ((0, 0), (4, 4), OccupiedError, r"goal \(4, 4\) is on an obstacle"),
         ((0.5, 0), (9, 11), InvalidInputError, "two integers"),
+        ((0.5, 0), (9, 11), InvalidInputError, r"metres go to plan_pose as \(x, y, yaw\)"),
         ((0, 0, 0), (9, 11), InvalidInputError, r"\(row, col\) pair"),
         ("ab", (9, 11), InvalidInputError, "two integers"),
         (None, (9, 11), InvalidInputError, "pair"),
@@ -70,6 +71,12 @@ def test_core_refuses_a_strided_grid_the_package_copies_it() -> None:
 def test_bad_endpoints(start: object, goal: object, error: type, problem: str) -> None:
     with pytest.raises(error, match=problem):
         bevplan.plan(GRID, start, goal)
+
+
+def test_a_kinematic_plan_given_a_pose_in_metres_names_plan_pose() -> None:
+    planner = bevplan.Planner(np.zeros((40, 40), bool), PlannerConfig(profile="kinematic"))
+    with pytest.raises(InvalidInputError, match=r"got \(1.5, 2.0\); positions in metres go to "):
+        planner.plan((1.5, 2.0, 0.0), (30, 30, 0.0))
 
 
 def test_error_hierarchy() -> None:
