@@ -1,6 +1,7 @@
 #include "bevplan/config.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "bevplan/errors.hpp"
 
@@ -79,8 +80,8 @@ void VehicleConfig::validate() const {
 }
 
 void KinematicConfig::validate() const {
-  require(heading_bins >= 8 && heading_bins <= 720, "kinematic.heading_bins", heading_bins,
-          "an integer in [8, 720]");
+  require(heading_bins >= 8 && heading_bins <= kMaxHeadingBins, "kinematic.heading_bins",
+          heading_bins, ("an integer in [8, " + std::to_string(kMaxHeadingBins) + "]").c_str());
   require(steering_samples >= 0 && steering_samples <= 10, "kinematic.steering_samples",
           steering_samples, "an integer in [0, 10]");
   require(std::isfinite(steer_fraction) && steer_fraction > 0.0 && steer_fraction <= 1.0,

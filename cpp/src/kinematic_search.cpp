@@ -455,6 +455,30 @@ std::string fixed(double v, int digits = 2) {
   return buffer;
 }
 
+/// Why a search with a short step_length may find nothing: a primitive shorter than a bin's
+/// diagonal can end in the bin it left, and one that turns less than half a heading bin mostly
+/// ends in the bin of the straight primitive from the same pose, where the cheaper straight is
+/// kept. The derived step leaves its bin and turns one heading bin (the finer pass's half a
+/// bin). Empty when neither applies.
+std::string short_primitive_hint(const KinematicSettings& s) {
+  const double heading_bin = 2 * M_PI / s.heading_bins;
+  const double turn = s.step / s.radius;  // a full-lock primitive's heading change
+  const bool stays = s.step < M_SQRT2 * s.bin_size * (1.0 - 1e-9);
+  const bool straightens = turn < 0.5 * heading_bin * (1.0 - 1e-9);
+  if (!stays && !straightens) return "";
+  std::string why = ". Its primitives of " + fixed(s.step) + " m";
+  if (stays)
+    why += " are shorter than a " + fixed(s.bin_size) +
+           " m bin's diagonal, so a move can end in the bin it left";
+  if (stays && straightens) why += ", and";
+  if (straightens)
+    why += " turn only " + fixed(turn / heading_bin) +
+           " of a heading bin at the planning turn, so a turn mostly ends in the bin of the "
+           "straight move, which keeps the cheaper straight";
+  const double enough = std::max(M_SQRT2 * s.bin_size, 0.5 * heading_bin * s.radius);
+  return why + ": a step_length of at least " + fixed(enough) + " m lets the search move on";
+}
+
 }  // namespace
 
 std::string KinematicSettings::describe() const {
@@ -546,7 +570,7 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
       ". The binning and the limits prune motions; a finer bin_size, a shorter "
       "min_segment_length" +
       std::string(config.kinematic.allow_reverse ? "" : ", allow_reverse") +
-      " or a smaller footprint_margin may find one";
+      " or a smaller footprint_margin may find one" + short_primitive_hint(ctx.s);
   out.expansions = limit.expansions();
   return out;
 }

@@ -212,7 +212,9 @@ class KinematicConfig:
     (one heading bin at the tightest planning turn), ``bin_size`` (half a step),
     ``min_segment_length`` (one step), ``gear_switch_penalty`` (the wheelbase) and
     ``analytic_max_length`` (8 planning radii, at least 30 m);
-    :meth:`bevplan.Planner.kinematic_settings` gives the values used."""
+    :meth:`bevplan.Planner.kinematic_settings` gives the values used. A ``step_length`` shorter
+    than a bin's diagonal, or turning less than half a heading bin, holds the search in its bins
+    (a NO_PATH then says so)."""
 
     heading_bins: int = _KINEMATIC.heading_bins
     steering_samples: int = _KINEMATIC.steering_samples

@@ -87,6 +87,38 @@ TEST(KinematicSearch, AroundARockIntoAnOffsetLane) {
   EXPECT_GT(r.expansions, 1);
 }
 
+TEST(KinematicSearch, NoPathWithShortPrimitivesSaysWhyAndWhatStepMovesOn) {
+  Map map(250, 500, 0.2);  // the rock before the offset lane, as above
+  map.block(35, 10, 45, 32);
+  const Pose start{8, 20, 0}, goal{85, 38, 0};
+  const auto plan_with = [&](double step, int heading_bins) {
+    PlannerConfig c = kinematic();
+    c.kinematic.step_length = step;
+    c.kinematic.heading_bins = heading_bins;
+    return Planner(map.view(), c).plan_pose(start, goal);
+  };
+  // 0.1 m stays within a 0.2 m bin's diagonal and turns 0.1 / 12.16 rad, 0.09 of a 5° bin.
+  const PlanResult both = plan_with(0.1, 72);
+  ASSERT_EQ(both.status, Status::NoPath);
+  EXPECT_NE(both.message.find(". Its primitives of 0.10 m are shorter than a 0.20 m bin's "
+                              "diagonal, so a move can end in the bin it left, and turn only "
+                              "0.09 of a heading bin at the planning turn"),
+            std::string::npos)
+      << both.message;
+  EXPECT_NE(both.message.find("a step_length of at least 0.53 m lets the search move on"),
+            std::string::npos)
+      << both.message;
+  EXPECT_EQ(plan_with(0.53, 72).status, Status::Success);
+  // At 600 headings 0.1 m turns 0.79 of a bin: only the bin's diagonal holds it back.
+  const PlanResult stays = plan_with(0.1, 600);
+  ASSERT_EQ(stays.status, Status::NoPath);
+  EXPECT_NE(stays.message.find("can end in the bin it left: a step_length of at least 0.28 m"),
+            std::string::npos)
+      << stays.message;
+  EXPECT_EQ(stays.message.find("heading bin at"), std::string::npos) << stays.message;
+  EXPECT_EQ(plan_with(0.29, 600).status, Status::Success);
+}
+
 TEST(KinematicSearch, DeadEndNeedsReverse) {
   // A 10 m wide corridor closed at the far end: the truck cannot turn round in it.
   Map map(150, 400, 0.2);  // 80 m x 30 m
@@ -97,7 +129,9 @@ TEST(KinematicSearch, DeadEndNeedsReverse) {
   forward.max_planning_time = 2.0;
   const Pose start{40, 15, 0}, goal{15, 15, 0};
   const Planner forward_only(map.view(), forward);
-  EXPECT_NE(forward_only.plan_pose(start, goal).status, Status::Success);
+  const PlanResult stuck = forward_only.plan_pose(start, goal);
+  EXPECT_NE(stuck.status, Status::Success);
+  EXPECT_EQ(stuck.message.find("Its primitives"), std::string::npos) << stuck.message;
   PlannerConfig both = forward;
   both.kinematic.allow_reverse = true;
   const Planner with_reverse(map.view(), both);

@@ -6,12 +6,15 @@
 namespace bevplan {
 
 struct KinematicConfig {
-  int heading_bins = 72;     ///< heading discretisation of the state bins
+  static constexpr int kMaxHeadingBins = 720;  ///< the finest heading_bins accepted
+  int heading_bins = 72;                       ///< heading discretisation of the state bins
   int steering_samples = 1;  ///< steering values per side besides full lock (0 = full lock only)
   double steer_fraction = 0.85;  ///< the search steers at most this share of full lock, leaving
                                  ///< headroom so that the smoothed curve stays within 1/R
   std::optional<double> step_length;  ///< primitive arc length (m); unset: one heading bin at the
-                                      ///< tightest planning turn, at least 1.5 cell diagonals
+                                      ///< tightest planning turn, at least 1.5 cell diagonals.
+                                      ///< Shorter than a bin's diagonal, or turning less than
+                                      ///< half a heading bin, it holds the search in its bins
   std::optional<double> bin_size;     ///< side (m) of a state bin; unset: half a primitive, at
                                       ///< least a cell
   bool allow_reverse = false;
