@@ -271,7 +271,11 @@ SearchOutcome PaperSearch::run() {
   }
   out.status = Status::NoPath;
   out.message = "goal is not reachable from start under the steering limit of " +
-                shown(config_.max_steer_diff_deg) + " degrees per step";
+                shown(config_.max_steer_diff_deg) + " degrees per step" +
+                (tables_.max_delta == 0
+                     ? " (headings change in steps of 45 degrees, so a limit below 45 allows no "
+                       "turn)"
+                     : "");
   out.expansions = limit_.expansions();
   return out;
 }

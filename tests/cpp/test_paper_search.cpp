@@ -97,14 +97,21 @@ TEST(PaperSearch, ZeroSteeringLimitAllowsOnlyStraightLines) {
   EXPECT_EQ(run(map, {0, 0}, {2, 2}, config).status, Status::Success);
   const auto out = run(map, {0, 0}, {1, 2}, config);
   EXPECT_EQ(out.status, Status::NoPath);
-  EXPECT_NE(out.message.find("steering"), std::string::npos);
+  EXPECT_EQ(out.message,
+            "goal is not reachable from start under the steering limit of 0 degrees per step "
+            "(headings change in steps of 45 degrees, so a limit below 45 allows no turn)");
+  config.max_steer_diff_deg = 45.0;  // one turn of 45 degrees may now come at each step
+  EXPECT_EQ(run(map, {0, 0}, {1, 2}, config).status, Status::Success);
 }
 
 TEST(PaperSearch, PruningForbidsRightAngleTurnsInACorner) {
   // An L-shaped corridor one cell wide: the only way round is a 90-degree turn at (0,2),
   // which the 45-degree limit prunes; a wider corner lets the path cut in at 45 degrees.
   const TextMap narrow({"...", "##.", "##."});
-  EXPECT_EQ(run(narrow, {0, 0}, {2, 2}).status, Status::NoPath);
+  const auto pruned = run(narrow, {0, 0}, {2, 2});
+  EXPECT_EQ(pruned.status, Status::NoPath);
+  EXPECT_EQ(pruned.message,  // a limit that allows turns: no word about steps of 45 degrees
+            "goal is not reachable from start under the steering limit of 45 degrees per step");
   const TextMap wide({"....", "....", "##..", "##.."});
   const auto out = run(wide, {0, 0}, {3, 3});
   ASSERT_EQ(out.status, Status::Success);
