@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,12 +55,16 @@ class PyPlanner {
   PyPlanner(const py::array& grid, double resolution, const bevplan::PlannerConfig& config)
       : planner_(view_of(grid, resolution), config) {}
 
-  bevplan::PlanResult plan(std::array<int, 2> start, std::array<int, 2> goal) const {
-    return planner_.plan({start[0], start[1]}, {goal[0], goal[1]});
+  bevplan::PlanResult plan(std::array<int, 2> start, std::array<int, 2> goal,
+                           std::optional<double> max_planning_time) const {
+    return planner_.plan({start[0], start[1]}, {goal[0], goal[1]},
+                         max_planning_time.value_or(planner_.config().max_planning_time));
   }
 
-  bevplan::PlanResult plan_pose(std::array<double, 3> start, const bevplan::Goal& goal) const {
-    return planner_.plan_pose({start[0], start[1], start[2]}, goal);
+  bevplan::PlanResult plan_pose(std::array<double, 3> start, const bevplan::Goal& goal,
+                                std::optional<double> max_planning_time) const {
+    return planner_.plan_pose({start[0], start[1], start[2]}, goal,
+                              max_planning_time.value_or(planner_.config().max_planning_time));
   }
 
   /// For each of the N - 1 motions between consecutive rows of an N x 3 array: does the grown
@@ -405,16 +410,18 @@ Raises
 InvalidMapError, InvalidConfigError
 )doc")
       .def("plan", &PyPlanner::plan, py::arg("start"), py::arg("goal"),
-           py::call_guard<py::gil_scoped_release>(),
-           R"doc(Plan from ``start`` to ``goal``, each (row, col). The GIL is released.
+           py::arg("max_planning_time") = py::none(), py::call_guard<py::gil_scoped_release>(),
+           R"doc(Plan from ``start`` to ``goal``, each (row, col), within ``max_planning_time``
+seconds (None: the configured budget). The GIL is released.
 
 Raises
 ------
 OutOfBoundsError, OccupiedError
 )doc")
       .def("plan_pose", &PyPlanner::plan_pose, py::arg("start"), py::arg("goal"),
-           py::call_guard<py::gil_scoped_release>(),
-           R"doc(Plan between grid-frame poses (x, y, yaw), metres and radians. The GIL is released.
+           py::arg("max_planning_time") = py::none(), py::call_guard<py::gil_scoped_release>(),
+           R"doc(Plan between grid-frame poses (x, y, yaw), metres and radians, within
+``max_planning_time`` seconds (None: the configured budget). The GIL is released.
 
 Raises
 ------

@@ -139,13 +139,17 @@ struct Planner::State {
     return *footprint;
   }
 
-  SearchLimits limits_from_now() const {
+  /// A query's limits: `budget` seconds from now (at 0, the first look at the clock stops it).
+  SearchLimits limits_from_now(double budget) const {
+    if (!(std::isfinite(budget) && budget >= 0.0))
+      throw InvalidConfig("a query's max_planning_time must be finite and >= 0 seconds, got " +
+                          shown(budget));
     SearchLimits limits;
     limits.max_expansions = config.max_expansions;
     // A budget beyond kUnlimitedTime is no limit: the clock's nanoseconds would overflow.
-    if (config.max_planning_time < kUnlimitedTime)
+    if (budget < kUnlimitedTime)
       limits.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(config.max_planning_time));
+                                           std::chrono::duration<double>(budget));
     limits.cancel = &cancel_epoch;
     limits.cancel_epoch = cancel_epoch.load();
     return limits;
@@ -290,13 +294,17 @@ KinematicSettings Planner::kinematic_settings() const {
 }
 
 PlanResult Planner::plan(Cell start, Cell goal) const {
+  return plan(start, goal, state_->config.max_planning_time);
+}
+
+PlanResult Planner::plan(Cell start, Cell goal, double max_planning_time) const {
   State& s = *state_;
   if (s.config.profile == Profile::Kinematic)
     throw InvalidConfig("the kinematic profile plans between poses (x, y, yaw): use plan_pose");
   s.check_endpoint(start, "start");
   s.check_endpoint(goal, "goal");
   const auto t0 = Clock::now();
-  const SearchLimits limits = s.limits_from_now();  // waiting for a turn counts too
+  const SearchLimits limits = s.limits_from_now(max_planning_time);  // waiting counts too
   SearchOutcome outcome;
   {
     const std::lock_guard<std::mutex> lock(s.workspace_mutex);
@@ -312,6 +320,10 @@ PlanResult Planner::plan(Cell start, Cell goal) const {
 }
 
 PlanResult Planner::plan_pose(const Pose& start, const Goal& goal) const {
+  return plan_pose(start, goal, state_->config.max_planning_time);
+}
+
+PlanResult Planner::plan_pose(const Pose& start, const Goal& goal, double max_planning_time) const {
   State& s = *state_;
   goal.validate();
   const Cell start_cell = s.cell_of(start, "start");
@@ -319,7 +331,7 @@ PlanResult Planner::plan_pose(const Pose& start, const Goal& goal) const {
   if (s.config.profile != Profile::Kinematic) {
     if (goal.approach_length > 0)
       throw InvalidConfig("goal.approach_length needs the kinematic profile");
-    return plan(start_cell, goal_cell);
+    return plan(start_cell, goal_cell, max_planning_time);
   }
   s.check_pose(start, "start");
   s.check_pose(goal.pose, "goal");
@@ -328,7 +340,7 @@ PlanResult Planner::plan_pose(const Pose& start, const Goal& goal) const {
       goal, goal.position_tolerance.value_or(k.goal_position_tolerance),
       goal.heading_tolerance_deg.value_or(k.goal_heading_tolerance_deg) * M_PI / 180.0};
   const auto t0 = Clock::now();
-  const SearchLimits limits = s.limits_from_now();
+  const SearchLimits limits = s.limits_from_now(max_planning_time);
   KinematicOutcome outcome;
   {
     const std::lock_guard<std::mutex> lock(s.workspace_mutex);

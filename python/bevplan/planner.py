@@ -14,8 +14,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._core import InvalidInputError, InvalidMapError, OutOfBoundsError, Status
-from .config import PlannerConfig
+from ._core import InvalidConfigError, InvalidInputError, InvalidMapError, OutOfBoundsError, Status
+from .config import PlannerConfig, config_float
 from .goal import Goal, as_goal, as_pose, as_yaw
 from .metrics import PathMetrics, evaluate
 from .plan import Derived, Finished, Plan
@@ -68,6 +68,18 @@ def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[i
             raise OutOfBoundsError(f"{name} ({row}, {col}) is outside the map")
         cell.append(int(v))
     return cell[0], cell[1]
+
+
+def as_budget(value: object, configured: float) -> float:
+    """A query's own max_planning_time (None: ``configured``): a number of seconds, whose range
+    (finite, >= 0) the core checks before any stage reads it."""
+    if value is None:
+        return configured
+    if isinstance(value, (bool, np.bool_)) or not isinstance(
+        value, (int, float, np.integer, np.floating)
+    ):
+        raise InvalidConfigError(f"max_planning_time must be seconds, got {shown(value)}")
+    return config_float("max_planning_time", value)
 
 
 def _rows(values: ArrayLike, width: int, what: str) -> NDArray[np.float64]:
@@ -225,15 +237,24 @@ class Planner:
             raise box["error"]
         return box["result"]
 
-    def plan(self, start: Sequence[float], goal: Sequence[float]) -> Plan:
+    def plan(
+        self,
+        start: Sequence[float],
+        goal: Sequence[float],
+        *,
+        max_planning_time: float | None = None,
+    ) -> Plan:
         """Plan from ``start`` to ``goal``: (row, col) cells for ``astar`` and ``paper``;
-        (row, col, yaw) for ``kinematic`` (the cell centre, yaw in radians in the grid frame)."""
+        (row, col, yaw) for ``kinematic`` (the cell centre, yaw in radians in the grid frame).
+        ``max_planning_time`` (seconds, >= 0) is this query's budget instead of the configured
+        one: what is left of a cycle, for instance."""
+        budget = as_budget(max_planning_time, self.config.max_planning_time)
         if not self.config.profile.kinematic:
             t0 = time.perf_counter()
             raw = self._interruptible(
-                self._core.plan, as_cell(start, "start"), as_cell(goal, "goal")
+                self._core.plan, as_cell(start, "start"), as_cell(goal, "goal"), budget
             )
-            return self._finish(raw, t0)
+            return self._finish(raw, t0, budget)
         r = self.config.resolution
         poses = []
         for value, name in ((start, "start"), (goal, "goal")):
@@ -246,22 +267,30 @@ class Planner:
             row, col, yaw = value
             cell = as_cell((row, col), name)
             poses.append((cell[1] * r, cell[0] * r, as_yaw(yaw, name)))
-        return self.plan_pose(poses[0], poses[1])
+        return self.plan_pose(poses[0], poses[1], max_planning_time=budget)
 
-    def plan_pose(self, start: Sequence[float], goal: Goal | Sequence[float]) -> Plan:
+    def plan_pose(
+        self,
+        start: Sequence[float],
+        goal: Goal | Sequence[float],
+        *,
+        max_planning_time: float | None = None,
+    ) -> Plan:
         """Plan between grid-frame poses (x, y, yaw): metres with x = col * r, y = row * r.
         ``goal`` is an (x, y, yaw) pose (with the configured tolerances) or a :class:`Goal`
         with its own tolerances and approach. The grid profiles plan between the cells
-        containing the positions."""
+        containing the positions. ``max_planning_time`` as for :meth:`plan`."""
+        budget = as_budget(max_planning_time, self.config.max_planning_time)
         t0 = time.perf_counter()
         start_pose, goal_spec = as_pose(start, "start"), as_goal(goal)
-        raw = self._interruptible(self._core.plan_pose, start_pose, goal_spec.to_core())
-        return self._finish(raw, t0, start_pose, goal_spec)
+        raw = self._interruptible(self._core.plan_pose, start_pose, goal_spec.to_core(), budget)
+        return self._finish(raw, t0, budget, start_pose, goal_spec)
 
     def _finish(
         self,
         raw: _core.PlanResult,
         t0: float,
+        budget: float,
         start: tuple[float, float, float] | None = None,
         goal: Goal | None = None,
     ) -> Plan:
@@ -281,9 +310,9 @@ class Planner:
         finished = Finished(raw.status, raw.message)
         if ok and kinematic:
             assert start is not None and goal is not None and raw_path is not None
-            finished = self._verified(raw_path, start, goal, t0, timings)
+            finished = self._verified(raw_path, start, goal, t0 + budget, timings)
         derived = (
-            Derived(lambda: self._smoothed(raw, timings), measure)
+            Derived(lambda: self._smoothed(raw, timings, budget), measure)
             if ok and not kinematic
             else Derived.ready(finished, measure)
         )
@@ -307,11 +336,11 @@ class Planner:
         raw_path: Trajectory,
         start: tuple[float, float, float],
         goal: Goal,
-        t0: float,
+        deadline: float,
         timings: dict[str, float],
     ) -> Finished:
-        """The kinematic path made drivable and timed, within the query's budget."""
-        deadline = t0 + self.config.max_planning_time
+        """The kinematic path made drivable and timed by ``deadline`` (time.perf_counter), the
+        end of the query's budget."""
         if time.perf_counter() > deadline:
             return Finished(Status.TIMEOUT, "max_planning_time ran out before smoothing")
         t1 = time.perf_counter()
@@ -373,9 +402,11 @@ class Planner:
             Status.SUCCESS, "", result.trajectory, result.smoothing_factor, result.source, attempts
         )
 
-    def _smoothed(self, raw: _core.PlanResult, timings: dict[str, float]) -> Finished:
+    def _smoothed(
+        self, raw: _core.PlanResult, timings: dict[str, float], budget: float
+    ) -> Finished:
         """The grid path as a B-spline kept in free space (else the path itself, resampled),
-        timed; its retries end when max_planning_time has passed since it began."""
+        timed; its retries end when the query's budget has passed since it began."""
         config = self.config
         t1 = time.perf_counter()
         trajectory, factor = smooth_in_free_space(
@@ -384,7 +415,7 @@ class Planner:
             config.resolution,
             config.smoothing,
             config.sample_spacing,
-            deadline=t1 + config.max_planning_time,
+            deadline=t1 + budget,
             finish=lambda candidate: timed(candidate, config.vehicle),
         )
         timings["smoothing"] = time.perf_counter() - t1
@@ -427,5 +458,20 @@ def plan(
     goal: Sequence[float],
     config: PlannerConfig | None = None,
 ) -> Plan:
-    """Plan once on ``grid`` from ``start`` to ``goal``. See :meth:`Planner.plan`."""
-    return Planner(grid, config).plan(start, goal)
+    """Plan once on ``grid`` from ``start`` to ``goal``. See :meth:`Planner.plan`. The planner's
+    set-up counts in ``max_planning_time``: the query gets what the set-up left of it, and when
+    the set-up took it all the plan is a TIMEOUT saying so (the set-up itself, the safety
+    field's distance transform, cannot be stopped)."""
+    t0 = time.perf_counter()
+    planner = Planner(grid, config)
+    budget = planner.config.max_planning_time
+    set_up = time.perf_counter() - t0
+    left = max(0.0, budget - set_up)
+    result = planner.plan(start, goal, max_planning_time=left)
+    if left == 0.0 and result.status is Status.TIMEOUT:
+        return dataclasses.replace(
+            result,
+            message=f"max_planning_time ({budget:g} s) ran out while the planner was set up on "
+            f"the map ({set_up:.3f} s)",
+        )
+    return result

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <thread>
 
@@ -151,6 +152,28 @@ TEST(Planner, CancelFromAnotherThreadStopsTheQueryAtOnce) {
             5.0 * time_scale());
   // A later query is not affected.
   EXPECT_EQ(planner.plan({0, 0}, {2, 7}).status, Status::Success);
+}
+
+TEST(Planner, AQueryMayBringItsOwnBudget) {
+  const Planner planner(kRoom.view());  // the configured budget: 5 s
+  // At 0 the search stops at its first look at the clock, before any expansion.
+  const PlanResult none = planner.plan({0, 0}, {5, 9}, 0.0);
+  EXPECT_EQ(none.status, Status::Timeout);
+  EXPECT_EQ(none.message, "max_planning_time reached after 0 expansions");
+  EXPECT_EQ(none.expansions, 0);
+  EXPECT_EQ(planner.plan_pose({0.0, 0.0, 0.0}, Pose{0.9, 0.5, 0.0}, 0.0).status, Status::Timeout);
+  EXPECT_EQ(planner.plan({0, 0}, {5, 9}, 1.0).status, Status::Success);
+  EXPECT_EQ(planner.plan({0, 0}, {5, 9}).status, Status::Success);
+  for (const double bad : {-1.0, std::nan(""), HUGE_VAL})
+    EXPECT_THROW(planner.plan({0, 0}, {5, 9}, bad), InvalidConfig) << bad;
+
+  std::vector<std::uint8_t> yard(200 * 200, 0);  // 40 m x 40 m at 0.2 m
+  PlannerConfig truck;
+  truck.profile = Profile::Kinematic;
+  const Planner kinematic(GridView(yard, 200, 200, 0.2), truck);
+  const PlanResult cut = kinematic.plan_pose({10, 20, 0}, Pose{30, 20, 0}, 0.0);
+  EXPECT_EQ(cut.status, Status::Timeout) << cut.message;
+  EXPECT_EQ(kinematic.plan_pose({10, 20, 0}, Pose{30, 20, 0}).status, Status::Success);
 }
 
 TEST(Planner, AHugeBudgetIsNoLimit) {

@@ -118,3 +118,65 @@ def test_expansion_budget_is_exact(profile) -> None:
         s.grid, s.start, s.goal, PlannerConfig(profile=profile, max_expansions=budget)
     )
     assert result.status is Status.TIMEOUT and result.expansions == budget
+
+
+def test_a_query_may_bring_its_own_budget() -> None:
+    s = scenarios.generate(0, size=4000)
+    planner = bevplan.Planner(s.grid)  # the configured budget: 5 s, ample for this road
+    result = planner.plan(s.start, s.goal, max_planning_time=BUDGET)
+    assert result.status is Status.TIMEOUT and within_budget(result)
+    # At 0 the search stops at its first look at the clock, before any expansion.
+    none = planner.plan(s.start, s.goal, max_planning_time=0.0)
+    assert none.status is Status.TIMEOUT and none.expansions == 0
+    assert none.message == "max_planning_time reached after 0 expansions"
+
+
+def test_a_kinematic_query_may_bring_its_own_budget() -> None:
+    config = PlannerConfig(
+        profile="kinematic", resolution=0.2, max_planning_time=UNREACHABLE_BUDGET
+    )
+    planner = bevplan.Planner(wall_with_gap(6.0), config)
+    result = planner.plan_pose((20.0, 50.0, 0.0), (80.0, 50.0, 0.0), max_planning_time=BUDGET)
+    assert result.status is Status.TIMEOUT and within_budget(result)
+
+
+@pytest.mark.parametrize("budget", [-1.0, float("nan"), float("inf"), "1", True])
+def test_a_bad_query_budget_is_a_typed_error(budget: object) -> None:
+    planner = bevplan.Planner(np.zeros((10, 10), dtype=bool))
+    with pytest.raises(bevplan.InvalidConfigError, match="max_planning_time"):
+        planner.plan((0, 0), (9, 9), max_planning_time=budget)  # type: ignore[arg-type]
+
+
+def wide_serpentine(n: int = 3000, pitch: int = 20) -> np.ndarray:
+    """Walls every ``pitch`` rows with a gap at alternate ends: a corridor wide enough for the
+    paper search's turns, hundreds of thousands of cells long."""
+    grid = np.zeros((n, n), dtype=bool)
+    for k, row in enumerate(range(pitch, n - 1, pitch)):
+        if k % 2 == 0:
+            grid[row, : n - pitch] = True  # the gap at the right end
+        else:
+            grid[row, pitch:] = True  # at the left end
+    return grid
+
+
+def test_a_one_shot_plan_counts_its_set_up_in_the_budget() -> None:
+    budget = 0.5  # the search needs far longer
+    result = bevplan.plan(
+        wide_serpentine(), (0, 0), (2999, 2999), PlannerConfig(max_planning_time=budget)
+    )
+    assert result.status is Status.TIMEOUT
+    # The safety field of 3000² takes a good share of the budget (else a query given the whole
+    # budget would keep to the bound below too); the query had what the set-up left, and
+    # together they keep to the search's own tolerance.
+    assert 0.1 * budget < result.timings["field"] < budget
+    spent = result.timings["field"] + result.timings["search"]
+    assert spent <= max(1.1 * budget, budget + 0.005)
+
+
+def test_a_one_shot_whose_set_up_takes_the_whole_budget_is_a_timeout_saying_so() -> None:
+    s = scenarios.generate(0, size=2000)  # its safety field alone takes milliseconds
+    result = bevplan.plan(s.grid, s.start, s.goal, PlannerConfig(max_planning_time=1e-4))
+    assert result.status is Status.TIMEOUT and result.expansions == 0
+    assert result.message.startswith(
+        "max_planning_time (0.0001 s) ran out while the planner was set up on the map ("
+    )

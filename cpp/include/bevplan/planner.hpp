@@ -36,6 +36,12 @@ class Planner {
   PlanResult plan_pose(const Pose& start, const Pose& goal) const {
     return plan_pose(start, Goal(goal));
   }
+  /// plan and plan_pose within this query's own budget instead of config().max_planning_time:
+  /// seconds >= 0 (0: the search stops at its first look at the clock; kUnlimitedTime or more:
+  /// no limit), what is left of a control cycle for instance. Throws InvalidConfig for a
+  /// negative or non-finite budget.
+  PlanResult plan(Cell start, Cell goal, double max_planning_time) const;
+  PlanResult plan_pose(const Pose& start, const Goal& goal, double max_planning_time) const;
   /// Stops every query of this planner running (or waiting for its turn) now: each returns
   /// Status::Cancelled within about a millisecond. Queries that start later are not affected.
   /// Safe to call from any thread.
