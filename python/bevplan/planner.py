@@ -452,22 +452,19 @@ def _raw_path(raw: _core.PlanResult, poses: NDArray[np.float64]) -> Trajectory:
     )
 
 
-def plan(
-    grid: ArrayLike,
-    start: Sequence[float],
-    goal: Sequence[float],
-    config: PlannerConfig | None = None,
+def plan_once(
+    grid: ArrayLike, config: PlannerConfig | None, query: Callable[[Planner, float], Plan]
 ) -> Plan:
-    """Plan once on ``grid`` from ``start`` to ``goal``. See :meth:`Planner.plan`. The planner's
-    set-up counts in ``max_planning_time``: the query gets what the set-up left of it, and when
-    the set-up took it all the plan is a TIMEOUT saying so (the set-up itself, the safety
-    field's distance transform, cannot be stopped)."""
+    """A planner built on ``grid`` and one ``query(planner, budget)`` on it, the planner's
+    set-up counted in ``max_planning_time``: the query's budget is what the set-up left of it,
+    and when the set-up took it all the plan is a TIMEOUT saying so (the set-up itself, the
+    safety field's distance transform, cannot be stopped)."""
     t0 = time.perf_counter()
     planner = Planner(grid, config)
     budget = planner.config.max_planning_time
     set_up = time.perf_counter() - t0
     left = max(0.0, budget - set_up)
-    result = planner.plan(start, goal, max_planning_time=left)
+    result = query(planner, left)
     if left == 0.0 and result.status is Status.TIMEOUT:
         return dataclasses.replace(
             result,
@@ -475,3 +472,16 @@ def plan(
             f"the map ({set_up:.3f} s)",
         )
     return result
+
+
+def plan(
+    grid: ArrayLike,
+    start: Sequence[float],
+    goal: Sequence[float],
+    config: PlannerConfig | None = None,
+) -> Plan:
+    """Plan once on ``grid`` from ``start`` to ``goal`` (see :meth:`Planner.plan`), within
+    ``max_planning_time`` for the planner's set-up and the query together (see ``plan_once``)."""
+    return plan_once(
+        grid, config, lambda planner, left: planner.plan(start, goal, max_planning_time=left)
+    )

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from bevplan import InvalidInputError, OccupiedError, OutOfBoundsError, PlannerConfig
+from bevplan import InvalidInputError, OccupiedError, OutOfBoundsError, PlannerConfig, Status
 from bevplan.maps import GridMap
 
 
@@ -80,3 +80,12 @@ def test_start_on_an_obstacle_is_named_in_metres() -> None:
     m = make_map()
     with pytest.raises(OccupiedError, match=r"start \(-0\.475, 3\.975\) lies in cell \(20, 30\)"):
         m.plan(m.to_world(20, 30), m.to_world(20, 55))
+
+
+@pytest.mark.parametrize("profile", ["paper", "kinematic"])
+def test_a_map_frame_plan_counts_its_set_up_in_the_budget(profile: str) -> None:
+    m = GridMap(occupancy=np.zeros((2000, 2000), dtype=bool), resolution=0.05)
+    config = PlannerConfig(profile=profile, max_planning_time=1e-4)  # the set-up takes longer
+    result = m.plan((10.0, 10.0, 0.0), (90.0, 10.0, 0.0), config)
+    assert result.status is Status.TIMEOUT
+    assert "ran out while the planner was set up on the map" in result.message

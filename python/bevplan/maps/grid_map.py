@@ -99,25 +99,34 @@ class GridMap:
         the map frame. (The grid profiles do not use the yaws.)"""
         from ..config import PlannerConfig
         from ..goal import Goal
-        from ..planner import Planner
+        from ..planner import plan_once
         from .world_plan import to_map_frame
 
         config = (config or PlannerConfig()).replace(resolution=self.resolution)
         if config.profile.kinematic:
-            planner = Planner(self.occupancy, config)
+            start_pose = self.to_grid_pose(start, "start")
             target = (
                 dataclasses.replace(goal, pose=self.to_grid_pose(goal.pose, "goal"))
                 if isinstance(goal, Goal)
                 else self.to_grid_pose(goal, "goal")
             )
-            return to_map_frame(planner.plan_pose(self.to_grid_pose(start, "start"), target), self)
+            plan = plan_once(
+                self.occupancy,
+                config,
+                lambda planner, left: planner.plan_pose(start_pose, target, max_planning_time=left),
+            )
+            return to_map_frame(plan, self)
         if isinstance(goal, Goal):
             if goal.approach_length > 0:
                 raise InvalidInputError("goal.approach_length needs the kinematic profile")
             goal = goal.pose
         start_cell = self._free_cell(start, "start")
         goal_cell = self._free_cell(goal, "goal")
-        plan = Planner(self.occupancy, config).plan(start_cell, goal_cell)
+        plan = plan_once(
+            self.occupancy,
+            config,
+            lambda planner, left: planner.plan(start_cell, goal_cell, max_planning_time=left),
+        )
         return to_map_frame(plan, self)
 
     def to_grid_pose(self, pose: Sequence[float], name: str = "pose") -> tuple[float, float, float]:
