@@ -116,7 +116,7 @@ class Plan:
     On a non-success ``message`` says why and trajectory and metrics are None.
 
     The grid profiles smooth their path when ``trajectory`` (or anything made from it) is
-    first read, within a budget of the query's own length, and record the time in
+    first read, within a budget as long as the query's, and record the time in
     ``timings["smoothing"]``; the kinematic profile smooths and verifies within the query's
     budget, since whether a trajectory verifies decides the status. ``metrics`` are measured
     when first read.
