@@ -25,6 +25,9 @@ using detail::kNoParent;
 constexpr std::int64_t kOverlapCells = std::int64_t{1} << 20;
 /// Forward expansions between the forward search's looks at the helper's progress.
 constexpr std::int64_t kForwardRound = 16384;
+constexpr const char* kDisconnected =
+    "goal is not reachable from start: no path of free cells joins them (8-connected moves "
+    "that do not cut corners)";
 
 /// The moves a heading may take and what each costs: fixed for one query.
 struct MoveTables {
@@ -50,6 +53,33 @@ struct MoveTables {
                       (d == kNoParent ? 0.0 : config.steer_weight * moves::heading_delta(d, d2));
   }
 };
+
+/// Whether a goal cell is reachable from `start` by moves between free cells (8-connected,
+/// without cutting corners), the steering limit aside: a flood fill, for a search that ran dry
+/// before its relaxed cost-to-go was known. A limit that stops it leaves the answer open (true:
+/// the steering limit is not ruled out).
+bool reachable_ignoring_steering(const GridView& grid, Cell start, const detail::GoalTest& at_goal,
+                                 const SearchLimits& limits) {
+  const int cols = grid.cols();
+  std::vector<bool> seen(static_cast<std::size_t>(grid.cell_count()), false);
+  std::vector<std::uint32_t> queue{static_cast<std::uint32_t>(start.row * cols + start.col)};
+  seen[queue.front()] = true;
+  for (std::size_t next = 0; next < queue.size(); ++next) {
+    if ((next & 4095) == 4095 && limits.expired()) return true;
+    const int row = static_cast<int>(queue[next]) / cols,
+              col = static_cast<int>(queue[next]) % cols;
+    if (at_goal(row, col)) return true;
+    for (unsigned m = moves::free_moves(grid, row, col); m != 0; m &= m - 1) {
+      const int d = __builtin_ctz(m);
+      const auto cell =
+          static_cast<std::uint32_t>((row + moves::kRow[d]) * cols + col + moves::kCol[d]);
+      if (seen[cell]) continue;
+      seen[cell] = true;
+      queue.push_back(cell);
+    }
+  }
+  return false;
+}
 
 /// One query of the paper search: an exact A* whose heuristic is the relaxed cost-to-go (the
 /// same problem without steering), found by a backward search that resumes when asked.
@@ -106,6 +136,7 @@ class PaperSearch {
   void rekey_open_states(std::uint32_t popped);
   void walk_back(std::uint32_t state, SearchOutcome& out) const;
   SearchOutcome timed_out() const;
+  SearchOutcome no_path();
 
   const GridView& grid_;
   const SafetyField& field_;
@@ -269,14 +300,33 @@ SearchOutcome PaperSearch::run() {
     if (limit_.stopped(out)) return out;
     expand(cell, dir, n);
   }
+  return no_path();
+}
+
+// Why the search ran dry: the map itself, when no path of free cells joins the start to the
+// goal (the relaxed cost-to-go of the start says so, or a flood fill while the helper had not
+// finished), else the steering limit.
+SearchOutcome PaperSearch::no_path() {
+  SearchOutcome out;
   out.status = Status::NoPath;
+  out.expansions = limit_.expansions();
+  if (phase1_) {
+    background_.reset();  // its search is not needed any more
+    phase1_ = false;
+    if (!reachable_ignoring_steering(grid_, start_, at_goal_, limit_.limits())) {
+      out.message = kDisconnected;
+      return out;
+    }
+  } else if (std::isinf(heuristic_(start_cell()))) {
+    out.message = kDisconnected;
+    return out;
+  }
   out.message = "goal is not reachable from start under the steering limit of " +
                 shown(config_.max_steer_diff_deg) + " degrees per step" +
                 (tables_.max_delta == 0
                      ? " (headings change in steps of 45 degrees, so a limit below 45 allows no "
                        "turn)"
                      : "");
-  out.expansions = limit_.expansions();
   return out;
 }
 

@@ -87,6 +87,7 @@ class LimitCheck {
     return check(reason);
   }
   std::int64_t expansions() const { return expansions_; }
+  const SearchLimits& limits() const { return limits_; }
   /// exhausted(), and if so `out` says Timeout, why, and the expansions made: a search's
   /// `if (limit.stopped(out)) return out;` before each expansion.
   template <class Outcome>

@@ -282,8 +282,48 @@ TEST(PaperSearchTwoThreads, AnUnreachableGoalIsNoPath) {
   // Wall the road off across its whole width at column 600.
   for (int row = 0; row < BigRoad::kSide; ++row) road.cells[row * BigRoad::kSide + 600] = 1;
   PaperWorkspace ws;
-  const SearchOutcome two = run_big(road, ws, BigRoad::at(2), BigRoad::at(1020), 2);
-  EXPECT_EQ(two.status, Status::NoPath);
+  const std::string disconnected =
+      "goal is not reachable from start: no path of free cells joins them (8-connected moves "
+      "that do not cut corners)";
+  for (const int threads : {1, 2}) {
+    const SearchOutcome r = run_big(road, ws, BigRoad::at(2), BigRoad::at(1020), threads);
+    EXPECT_EQ(r.status, Status::NoPath) << threads;
+    EXPECT_EQ(r.message, disconnected) << threads;
+  }
+  // Walled in near the start: the search runs dry in its first round, while the helper is still
+  // busy on the far side, and a flood fill from the start tells why.
+  BigRoad pocket;
+  const Cell s = BigRoad::at(300);
+  for (int row = s.row - 60; row <= s.row + 60; ++row) {  // across the road's 81 rows
+    pocket.cells[row * BigRoad::kSide + s.col - 3] = 1;
+    pocket.cells[row * BigRoad::kSide + s.col + 3] = 1;
+  }
+  const SearchOutcome walled = run_big(pocket, ws, s, BigRoad::at(1020), 2);
+  EXPECT_EQ(walled.status, Status::NoPath);
+  EXPECT_LT(walled.expansions, 16384);  // within the first round: the flood fill's case
+  EXPECT_EQ(walled.message, disconnected);
+  // Reachable but for the steering limit: the steering is named.
+  PlannerConfig straight;
+  straight.search_threads = 2;
+  straight.max_steer_diff_deg = 0.0;
+  const BigRoad open_road;
+  const GridView view = open_road.view();
+  const SafetyField field(view, 1.0, 1.0);
+  const SearchOutcome bent =
+      paper_search(view, field, straight, BigRoad::at(2), BigRoad::at(1020), {}, ws);
+  EXPECT_EQ(bent.status, Status::NoPath);
+  EXPECT_NE(bent.message.find("under the steering limit of 0 degrees"), std::string::npos)
+      << bent.message;
+}
+
+TEST(PaperSearch, NoPathSaysWhetherTheMapOrTheSteeringLimitIsWhy) {
+  // A wall across the room: no path of free cells; the 45-degree limit in a one-cell corner.
+  const TextMap split({"..#..", "..#..", "..#.."});
+  const auto apart = run(split, {0, 0}, {2, 4});
+  EXPECT_EQ(apart.status, Status::NoPath);
+  EXPECT_EQ(apart.message,
+            "goal is not reachable from start: no path of free cells joins them (8-connected "
+            "moves that do not cut corners)");
 }
 
 TEST(PaperWorkspace, RecordsAreCacheLineAligned) {
