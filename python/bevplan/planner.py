@@ -15,10 +15,11 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 from ._core import InvalidConfigError, InvalidInputError, InvalidMapError, OutOfBoundsError, Status
-from .config import PlannerConfig, config_float
+from .config import PlannerConfig
 from .goal import Goal, as_goal, as_pose, as_yaw
 from .metrics import PathMetrics, evaluate
 from .plan import Derived, Finished, Plan
+from .scenarios import is_real
 from .shown import shown
 from .smoothing import smooth_in_free_space
 from .timing import timed
@@ -71,15 +72,15 @@ def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[i
 
 
 def as_budget(value: object, configured: float) -> float:
-    """A query's own max_planning_time (None: ``configured``): a number of seconds, whose range
-    (finite, >= 0) the core checks before any stage reads it."""
+    """A query's own max_planning_time (None: ``configured``): a finite number of seconds,
+    whose sign the core checks before any stage reads it."""
     if value is None:
         return configured
-    if isinstance(value, (bool, np.bool_)) or not isinstance(
-        value, (int, float, np.integer, np.floating)
-    ):
-        raise InvalidConfigError(f"max_planning_time must be seconds, got {shown(value)}")
-    return config_float("max_planning_time", value)
+    if not is_real(value):
+        raise InvalidConfigError(
+            f"max_planning_time must be a finite number of seconds, got {shown(value)}"
+        )
+    return float(value)  # type: ignore[arg-type]
 
 
 def _rows(values: ArrayLike, width: int, what: str) -> NDArray[np.float64]:

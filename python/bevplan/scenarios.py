@@ -78,8 +78,14 @@ def check_seed(seed: object) -> None:
 
 
 def is_real(value: object) -> bool:
-    """A finite real number of any kind (numpy's float32 too), but not a bool."""
-    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
+    """A finite real number of any kind (numpy's float32 too), but not a bool; an integer too
+    large for a float is not finite."""
+    if not isinstance(value, numbers.Real) or isinstance(value, bool):
+        return False
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
 
 
 def _check_arguments(seed: object, size: object, resolution: object) -> None:

@@ -118,6 +118,7 @@ def test_tiny_budgets_give_timeout() -> None:
         ({"size": 100}, "size must be"),
         ({"size": 5000}, "size must be"),
         ({"size": 400, "resolution": 0.0}, "resolution"),
+        ({"size": 400, "resolution": 10**400}, "resolution must be positive and finite"),
         ({"size": 200, "resolution": 0.05}, "haul road needs"),  # 10 m
     ],
 )

@@ -140,7 +140,7 @@ def test_a_kinematic_query_may_bring_its_own_budget() -> None:
     assert result.status is Status.TIMEOUT and within_budget(result)
 
 
-@pytest.mark.parametrize("budget", [-1.0, float("nan"), float("inf"), "1", True])
+@pytest.mark.parametrize("budget", [-1.0, float("nan"), float("inf"), 10**400, "1", True])
 def test_a_bad_query_budget_is_a_typed_error(budget: object) -> None:
     planner = bevplan.Planner(np.zeros((10, 10), dtype=bool))
     with pytest.raises(bevplan.InvalidConfigError, match="max_planning_time"):
