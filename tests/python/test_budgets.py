@@ -3,6 +3,9 @@ build. The time contract (the search stops within T + 10 %, or T + 5 ms) is meas
 planner's own clock. Each timing case is built so that the search really needs longer than its
 budget (it must end in TIMEOUT), and each unreachable case must be answered within the budget."""
 
+import time
+from collections.abc import Callable
+
 import numpy as np
 import pytest
 
@@ -17,6 +20,12 @@ UNREACHABLE_BUDGET = 1.0
 
 def within_budget(result: bevplan.Plan, budget: float = BUDGET) -> bool:
     return result.timings["search"] <= max(1.1 * budget, budget + 0.005)
+
+
+def timed(call: Callable[[], object]) -> float:
+    t = time.perf_counter()
+    call()
+    return time.perf_counter() - t
 
 
 def maze(n: int = 401) -> np.ndarray:
@@ -160,14 +169,14 @@ def wide_serpentine(n: int = 3000, pitch: int = 20) -> np.ndarray:
 
 
 def test_a_one_shot_plan_counts_its_set_up_in_the_budget() -> None:
-    budget = 0.5  # the search needs far longer
-    result = bevplan.plan(
-        wide_serpentine(), (0, 0), (2999, 2999), PlannerConfig(max_planning_time=budget)
-    )
+    grid = wide_serpentine()
+    # The budget is a few times this machine's set-up (the safety field of 3000²), so the
+    # set-up is a third of it on a fast machine and a slow one alike; the search needs far
+    # longer. Had the query been given the whole budget, the call would spend about 1.3 times it.
+    set_up = min(timed(lambda: bevplan.Planner(grid, PlannerConfig())) for _ in range(2))
+    budget = 3 * set_up
+    result = bevplan.plan(grid, (0, 0), (2999, 2999), PlannerConfig(max_planning_time=budget))
     assert result.status is Status.TIMEOUT
-    # The safety field of 3000² takes a good share of the budget (else a query given the whole
-    # budget would keep to the bound below too); the query had what the set-up left, and
-    # together they keep to the search's own tolerance.
     assert 0.1 * budget < result.timings["field"] < budget
     spent = result.timings["field"] + result.timings["search"]
     assert spent <= max(1.1 * budget, budget + 0.005)
