@@ -1,6 +1,6 @@
 """What the benchmark scripts share: peak memory of a plan in a fresh process, plans per second
-on one and two threads (a planner each), the time spent in scipy's GIL-holding fit, and writing
-a report."""
+on one and two threads (a planner each), the time spent in scipy's GIL-holding fit and in the
+core's GIL-releasing calls, and writing a report."""
 
 from __future__ import annotations
 
@@ -131,6 +131,54 @@ def fitpack_share(work: Callable[[int], bool], count: int) -> float | None:
         total = time.perf_counter() - t
     finally:
         module._parcur = fit
+    return spent / total
+
+
+#: The core's calls that release the GIL while they work: the Planner's methods and the
+#: module's functions.
+GIL_RELEASING_METHODS = (
+    "plan",
+    "plan_pose",
+    "footprint_collides",
+    "footprint_clearance",
+    "footprint_min_clearance",
+    "footprint_motion_collides",
+    "min_clearance_along",
+)
+GIL_RELEASING_FUNCTIONS = ("point_motions_collide", "shape_problem", "time_parameterize")
+
+
+def released_share(work: Callable[[int], bool], count: int) -> float:
+    """The share of one thread's time ``work`` spends inside the core's GIL-releasing calls
+    (their conversions of arguments and results, which hold it, included): what is left holds
+    the GIL, so two threads' throughput is at most 1 / (1 - share) times one thread's."""
+    from bevplan import _core
+
+    spent = 0.0
+
+    def timed(call: Callable[..., object]) -> Callable[..., object]:
+        def wrapper(*args: object, **kwargs: object) -> object:
+            nonlocal spent
+            t = time.perf_counter()
+            try:
+                return call(*args, **kwargs)
+            finally:
+                spent += time.perf_counter() - t
+
+        return wrapper
+
+    originals = [(_core.Planner, name) for name in GIL_RELEASING_METHODS]
+    originals += [(_core, name) for name in GIL_RELEASING_FUNCTIONS]
+    saved = [(owner, name, getattr(owner, name)) for owner, name in originals]
+    for owner, name, call in saved:
+        setattr(owner, name, timed(call))
+    try:
+        t = time.perf_counter()
+        assert all(work(i) for i in range(count))
+        total = time.perf_counter() - t
+    finally:
+        for owner, name, call in saved:
+            setattr(owner, name, call)
     return spent / total
 
 

@@ -25,7 +25,14 @@ from bevplan.maps import read_movingai, read_scenarios
 from bevplan.smoothing import bspline
 
 sys.path.insert(0, str(Path(__file__).parent))
-from measuring import fitpack_share, fresh_process_plan, one_each, thread_ratios, write_report
+from measuring import (
+    fitpack_share,
+    fresh_process_plan,
+    one_each,
+    released_share,
+    thread_ratios,
+    write_report,
+)
 from paper_python import paper_astar
 
 REPO = Path(__file__).resolve().parents[1]
@@ -144,26 +151,38 @@ def astar_rows(repeats: int, per_map: int) -> list[Row]:
     ]
 
 
-def paper_rows(repeats: int) -> list[Row]:
+def pure_python_time() -> float:
+    """Seconds of the pure-Python paper algorithm at 400² (one run): the speed of this machine
+    beside the absolute targets, and the reference of the speed-up row."""
+    s = scenarios.generate(0, size=400)
+    return timed_call(lambda: paper_astar(s.grid, s.start, s.goal, resolution=s.resolution))
+
+
+def one_call_stages(s: scenarios.Scenario) -> str:
+    """The field's and the search's share of one call (a warm-up before the timed runs)."""
+    timings = bevplan.plan(s.grid, s.start, s.goal).timings
+    return (
+        f"the field {1e3 * timings['field']:.0f} ms and the search "
+        f"{1e3 * timings['search']:.0f} ms of one call"
+    )
+
+
+def paper_rows(repeats: int, python_time: float) -> list[Row]:
     sizes = (400, 1000, 2000, 4000)
     medians, spreads, stages = {}, {}, {}
     for size in sizes:
         s = scenarios.generate(0, size=size)
-        timings = bevplan.plan(s.grid, s.start, s.goal).timings  # the warm-up's stages
-        stages[size] = (
-            f"the field {1e3 * timings['field']:.0f} ms and the search "
-            f"{1e3 * timings['search']:.0f} ms of one call"
-        )
+        stages[size] = one_call_stages(s)
         m, lo, hi = median_of_runs(lambda: bevplan.plan(s.grid, s.start, s.goal), repeats)
         medians[size], spreads[size] = m, f"{1e3 * lo:.0f}-{1e3 * hi:.0f} ms"
-    styles = {}
+    styles, style_stages = {}, {}
     for name in scenarios.TYPICAL:
         s = scenarios.typical(name, size=2000)
+        style_stages[name] = one_call_stages(s)
         styles[name] = median_of_runs(lambda: bevplan.plan(s.grid, s.start, s.goal), repeats)[0]
+    slowest_style = max(styles, key=lambda name: styles[name])
     cells = np.log([float(n * n) for n in sizes])
     exponent = float(np.polyfit(cells, np.log([medians[n] for n in sizes]), 1)[0])
-    s = scenarios.generate(0, size=400)
-    python_time = timed_call(lambda: paper_astar(s.grid, s.start, s.goal, resolution=s.resolution))
     speedup = python_time / medians[400]
     return [
         Row(
@@ -171,7 +190,9 @@ def paper_rows(repeats: int) -> list[Row]:
             f"{1e3 * medians[2000]:.0f} ms",
             spreads[2000],
             medians[2000] <= 0.1,
-            f"the field and the search alone take longer: {stages[2000]} (stages.md)",
+            f"{stages[2000]} (stages.md)"
+            if medians[2000] <= 0.1
+            else f"the field and the search alone take longer: {stages[2000]} (stages.md)",
             over(medians[2000], 0.1),
         ),
         Row(
@@ -180,7 +201,10 @@ def paper_rows(repeats: int) -> list[Row]:
             ", ".join(f"{name}: {1e3 * t:.0f} ms" for name, t in styles.items()),
             f"medians of {repeats} runs each",
             max(styles.values()) <= 0.1,
-            "the search expands more on the winding roads than on the default one",
+            ""
+            if max(styles.values()) <= 0.1
+            else f"the search expands more on the winding roads than on the default one: on "
+            f"{slowest_style}, {style_stages[slowest_style]}",
             f"the slowest style {over(max(styles.values()), 0.1)}",
         ),
         Row(
@@ -188,7 +212,7 @@ def paper_rows(repeats: int) -> list[Row]:
             f"{1e3 * medians[4000]:.0f} ms",
             spreads[4000],
             medians[4000] <= 0.4,
-            f"as at 2000²: {stages[4000]}",
+            stages[4000] if medians[4000] <= 0.4 else f"as at 2000²: {stages[4000]}",
             over(medians[4000], 0.4),
         ),
         Row(
@@ -261,7 +285,7 @@ def tpcap_rows(repeats: int) -> list[Row]:
     1 s budget), held to the 100 m roads' target."""
     from tight_manoeuvres import tpcap_queries
 
-    times, ok = [], 0
+    times, ok, outcomes = [], 0, []
     for q in tpcap_queries(0.1):
         plans = []
         one_shot = lambda: plans.append(
@@ -269,7 +293,10 @@ def tpcap_rows(repeats: int) -> list[Row]:
         )
         times.append(median_of_runs(one_shot, repeats)[0])
         ok += plans[-1].ok
+        outcomes.append(f"{q.name} ({plans[-1].status.name})")
     median, p95 = statistics.median(times), float(np.percentile(times, 95))
+    slowest = int(np.argmax(times))
+    others = max(t for i, t in enumerate(times) if i != slowest)
     return [
         Row(
             "`kinematic` one-shot (Planner + plan_pose) on the TPCAP cases (not our generator): "
@@ -279,7 +306,9 @@ def tpcap_rows(repeats: int) -> list[Row]:
             f"{ok} succeed",
             median <= 0.012 and p95 <= 0.030,
             "parking with reverse: the search expands hundreds to thousands of bins near the car "
-            "(tight-manoeuvres.md gives each case); an unsolved case runs to the 1 s budget",
+            f"(tight-manoeuvres.md gives each case); the slowest, {outcomes[slowest]}, took "
+            f"{1e3 * times[slowest]:.0f} ms of the 1 s budget, the others at most "
+            f"{1e3 * others:.0f} ms",
             median_and_p95_over(median, p95, 0.012, 0.030),
         )
     ]
@@ -297,29 +326,26 @@ def kinematic_reason(parts: list[tuple[float, float, float]], times: list[float]
     )
 
 
-#: Two threads reach 1.8x one thread's throughput only while at most this share of a plan
-#: holds the GIL (Amdahl: 1 / (f + (1 - f) / 2) = 1.8).
-GIL_SHARE_FOR_1_8X = 1 / 9
-
-#: What else holds the GIL in each profile's plan, beside the fit (stages.md shows the stages).
+#: What holds the GIL in each profile's plan beside the fit (stages.md shows the stages).
 THREAD_REASONS = {
-    "astar": "the fit goes through every cell of the path; the search, footprint checks, "
-    "clearances and speed profile release the GIL",
-    "paper": "the numpy that builds the trajectory and the metrics holds it too; the search "
-    "releases it",
-    "kinematic": "the numpy that makes each stretch's trajectory holds it too; the search, "
-    "the shape and collision checks release it",
+    "astar": "the numpy that samples the curve through every cell of the path and builds the "
+    "metrics",
+    "paper": "the numpy that builds the trajectory and the metrics",
+    "kinematic": "the numpy that makes and checks each stretch's trajectory",
 }
 
 
-def thread_reason(profile: str, share: float | None) -> str:
-    fit = (
-        "scipy's B-spline fit (FITPACK, inside splprep) holds the GIL"
-        if share is None
-        else f"scipy's B-spline fit (FITPACK, inside splprep) holds the GIL for {share:.0%} of "
-        "a plan on one thread"
+def thread_reason(profile: str, held: float, fit: float | None) -> str:
+    """Why two threads fall short: the share of a plan that holds the GIL bounds them at
+    1 / held (two plans' GIL-held parts cannot overlap), and below that bound a thread back
+    from the core waits while the other holds the GIL."""
+    bound = min(2.0, 1.0 / held)
+    fit_part = "" if fit is None else f"FITPACK's fit inside scipy's splprep {fit:.0%}, "
+    return (
+        f"{held:.0%} of a plan on one thread holds the GIL: {fit_part}the rest "
+        f"{THREAD_REASONS[profile]}. So two threads give at most {bound:.2f}x, and below that "
+        "bound a thread back from the core waits while the other holds the GIL"
     )
-    return f"{fit}, and 1.8x allows {GIL_SHARE_FOR_1_8X:.0%} in all: {THREAD_REASONS[profile]}"
 
 
 def thread_rows(plans: int) -> list[Row]:
@@ -345,14 +371,20 @@ def thread_rows(plans: int) -> list[Row]:
 
             _, _, ratios = thread_ratios(work, count)
             ratio = statistics.median(ratios)
-            share = fitpack_share(work, count) if ratio < 1.8 else None
+            reason = (
+                thread_reason(
+                    profile, 1.0 - released_share(work, count), fitpack_share(work, count)
+                )
+                if ratio < 1.8
+                else ""
+            )
             rows.append(
                 Row(
                     f"`{profile}` at {size}²: two threads ≥ 1.8x one thread's plans per second",
                     f"{ratio:.2f}x",
                     f"{min(ratios):.2f}-{max(ratios):.2f}",
                     ratio >= 1.8,
-                    thread_reason(profile, share) if ratio < 1.8 else "",
+                    reason,
                     reached(ratio, 1.8),
                 )
             )
@@ -390,9 +422,10 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--per-map", type=int, default=4, help="MovingAI queries per map")
     args = parser.parse_args()
+    python_time = pure_python_time()
     sections = [
         ("astar", lambda: astar_rows(args.repeats, args.per_map)),
-        ("paper", lambda: paper_rows(args.repeats)),
+        ("paper", lambda: paper_rows(args.repeats, python_time)),
         ("kinematic", lambda: kinematic_rows(20, 8) + tpcap_rows(3)),
         ("threads", lambda: thread_rows(40)),
         ("memory", memory_rows),
@@ -410,7 +443,9 @@ def main() -> int:
         "Written by `benchmarks/targets.py` (`make bench`) on this machine "
         f"({os.cpu_count()} cores, shared). Each figure is the public API timed as a user calls "
         f"it, the median of {args.repeats} runs unless said; the spread is fastest-slowest. "
-        f"{met} of {len(rows)} targets met. Where the time goes: "
+        f"{met} of {len(rows)} targets met. The absolute targets depend on the machine: this "
+        f"one ran the pure-Python paper algorithm at 400² in {python_time:.1f} s (a gauge to "
+        "set beside another run's). Where the time goes: "
         "[stages.md](stages.md).",
         "",
         "| target | measured | spread | verdict | why |",
