@@ -25,6 +25,11 @@ using detail::kNoParent;
 constexpr std::int64_t kOverlapCells = std::int64_t{1} << 20;
 /// Forward expansions between the forward search's looks at the helper's progress.
 constexpr std::int64_t kForwardRound = 16384;
+/// The forward search runs ahead of the helper for at most this many expansions a cell of the
+/// map, then waits for it to finish. On roads the helper is done long before (after 0.1-0.3
+/// expansions a cell); a forward search still running ahead is most likely filling a part of
+/// the map that the goal is cut off from, which the helper's flood is about to prove.
+constexpr double kRunAheadPerCell = 0.5;
 constexpr const char* kDisconnected =
     "goal is not reachable from start: no path of free cells joins them (8-connected moves "
     "that do not cut corners)";
@@ -131,6 +136,7 @@ class PaperSearch {
     return length_to_goal_(row, col) + steps * least_potential_;
   }
   void start_helper();
+  bool helper_done();
   void relax(std::uint32_t from, double g, int from_dir, int dir2) __attribute__((always_inline));
   void expand(std::uint32_t cell, int dir, PaperNode& n);
   void rekey_open_states(std::uint32_t popped);
@@ -166,6 +172,19 @@ void PaperSearch::start_helper() {
   } catch (const std::system_error&) {  // no thread to be had: plan on this one alone
     phase1_ = false;
   }
+}
+
+// At the end of one of this thread's rounds: is the helper done? It is when it finished within
+// its own round of the same number, or once this thread has run as far ahead as it may and has
+// waited for it. Either way the switch comes at the same expansion on every run.
+bool PaperSearch::helper_done() {
+  detail::Rounds& rounds = background_->rounds();
+  if (static_cast<double>(limit_.expansions()) >=
+      kRunAheadPerCell * static_cast<double>(grid_.cell_count())) {
+    rounds.wait_until_finished();
+    return true;
+  }
+  return rounds.finished_by(static_cast<int>(round_end_ / kForwardRound) - 1);
 }
 
 // Relaxes the move from `from` along dir2, having arrived with heading `from_dir` (kNoParent at
@@ -278,9 +297,9 @@ SearchOutcome PaperSearch::run() {
     PaperNode& n = ws_[cell];
     if (n.came_from[dir] & kClosed) continue;  // a stale duplicate
     if (phase1_ && limit_.expansions() >= round_end_) {
-      if (!background_->rounds().finished_by(static_cast<int>(round_end_ / kForwardRound) - 1)) {
+      if (!helper_done()) {
         round_end_ += kForwardRound;
-      } else {  // phase 2: the helper is done
+      } else {  // phase 2
         rekey_open_states(s);
         continue;
       }

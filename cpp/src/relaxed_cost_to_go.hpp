@@ -38,6 +38,11 @@ class Rounds {
     changed_.wait(lock, [&] { return finished_ >= 0 || completed_ > round; });
     return finished_ >= 0 && finished_ <= round;
   }
+  /// Waits until the search is done, however many rounds it takes.
+  void wait_until_finished() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return finished_ >= 0; });
+  }
 
  private:
   std::mutex mutex_;

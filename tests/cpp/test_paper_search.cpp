@@ -316,6 +316,24 @@ TEST(PaperSearchTwoThreads, AnUnreachableGoalIsNoPath) {
       << bent.message;
 }
 
+TEST(PaperSearchTwoThreads, RunsAheadOfTheHelperOnlySoFar) {
+  // An open map cut in two by a wall: the helper's relaxed search floods the goal's half before
+  // it can tell that the start is cut off, while the forward search, with nothing to guide it,
+  // fills the start's half. It stops running ahead at half an expansion a cell and waits.
+  constexpr int kSide = BigRoad::kSide;
+  std::vector<std::uint8_t> cells(kSide * kSide, 0);
+  for (int row = 0; row < kSide; ++row) cells[row * kSide + kSide / 2] = 1;
+  const GridView view(cells, kSide, kSide, 0.1);
+  const SafetyField field(view, 1.0, 1.0);
+  PlannerConfig config;
+  config.search_threads = 2;
+  PaperWorkspace ws;
+  const Cell s{kSide / 2, 10}, g{kSide / 2, kSide - 10};
+  const SearchOutcome r = paper_search(view, field, config, s, g, {}, ws);
+  EXPECT_EQ(r.status, Status::NoPath);
+  EXPECT_LE(r.expansions, kSide * kSide / 2 + 16384);  // to the end of the round that passed it
+}
+
 TEST(PaperSearch, NoPathSaysWhetherTheMapOrTheSteeringLimitIsWhy) {
   // A wall across the room: no path of free cells; the 45-degree limit in a one-cell corner.
   const TextMap split({"..#..", "..#..", "..#.."});
