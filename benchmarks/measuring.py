@@ -14,7 +14,7 @@ import threading
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -104,6 +104,43 @@ def thread_ratios(work: Callable[[int], bool], count: int) -> tuple[float, float
     return statistics.median(ones), statistics.median(twos), [b / a for a, b in zip(ones, twos)]
 
 
+def share_inside(
+    work: Callable[[int], bool], count: int, calls: Sequence[tuple[Any, str]]
+) -> float:
+    """The share of one thread's time ``work`` (``count`` plans) spends inside the callables
+    named by ``calls`` ((owner, attribute) pairs), each wrapped with a clock meanwhile. It runs
+    on a worker thread, as the threads' plans do: the main thread's Ctrl-C helper would count
+    as time outside."""
+    spent = 0.0
+
+    def timed(call: Callable[..., object]) -> Callable[..., object]:
+        def wrapper(*args: object, **kwargs: object) -> object:
+            nonlocal spent
+            t = time.perf_counter()
+            try:
+                return call(*args, **kwargs)
+            finally:
+                spent += time.perf_counter() - t
+
+        return wrapper
+
+    def run() -> float:
+        t = time.perf_counter()
+        assert all(work(i) for i in range(count))
+        return time.perf_counter() - t
+
+    saved = [(owner, name, getattr(owner, name)) for owner, name in calls]
+    for owner, name, call in saved:
+        setattr(owner, name, timed(call))
+    try:
+        with concurrent.futures.ThreadPoolExecutor(1) as pool:
+            total = pool.submit(run).result()
+    finally:
+        for owner, name, call in saved:
+            setattr(owner, name, call)
+    return spent / total
+
+
 def fitpack_share(work: Callable[[int], bool], count: int) -> float | None:
     """The share of one thread's time ``work`` spends in FITPACK's parametric fit (the
     compiled part of scipy's splprep), which holds the GIL; None where this scipy has no such
@@ -111,27 +148,9 @@ def fitpack_share(work: Callable[[int], bool], count: int) -> float | None:
     from scipy.interpolate import _fitpack_impl
 
     module = getattr(_fitpack_impl, "_fitpack", None)
-    fit = getattr(module, "_parcur", None)
-    if fit is None:
+    if getattr(module, "_parcur", None) is None:
         return None
-    spent = 0.0
-
-    def timed_fit(*args: object) -> object:
-        nonlocal spent
-        t = time.perf_counter()
-        try:
-            return fit(*args)
-        finally:
-            spent += time.perf_counter() - t
-
-    module._parcur = timed_fit
-    try:
-        t = time.perf_counter()
-        assert all(work(i) for i in range(count))
-        total = time.perf_counter() - t
-    finally:
-        module._parcur = fit
-    return spent / total
+    return share_inside(work, count, [(module, "_parcur")])
 
 
 #: The core's calls that release the GIL while they work: the Planner's methods and the
@@ -154,32 +173,9 @@ def released_share(work: Callable[[int], bool], count: int) -> float:
     the GIL, so two threads' throughput is at most 1 / (1 - share) times one thread's."""
     from bevplan import _core
 
-    spent = 0.0
-
-    def timed(call: Callable[..., object]) -> Callable[..., object]:
-        def wrapper(*args: object, **kwargs: object) -> object:
-            nonlocal spent
-            t = time.perf_counter()
-            try:
-                return call(*args, **kwargs)
-            finally:
-                spent += time.perf_counter() - t
-
-        return wrapper
-
-    originals = [(_core.Planner, name) for name in GIL_RELEASING_METHODS]
-    originals += [(_core, name) for name in GIL_RELEASING_FUNCTIONS]
-    saved = [(owner, name, getattr(owner, name)) for owner, name in originals]
-    for owner, name, call in saved:
-        setattr(owner, name, timed(call))
-    try:
-        t = time.perf_counter()
-        assert all(work(i) for i in range(count))
-        total = time.perf_counter() - t
-    finally:
-        for owner, name, call in saved:
-            setattr(owner, name, call)
-    return spent / total
+    calls: list[tuple[Any, str]] = [(_core.Planner, name) for name in GIL_RELEASING_METHODS]
+    calls += [(_core, name) for name in GIL_RELEASING_FUNCTIONS]
+    return share_inside(work, count, calls)
 
 
 def write_report(out: str | Path, lines: Sequence[str]) -> None:

@@ -299,7 +299,7 @@ SearchOutcome PaperSearch::run() {
     if (phase1_ && limit_.expansions() >= round_end_) {
       if (!helper_done()) {
         round_end_ += kForwardRound;
-      } else {  // phase 2
+      } else {  // phase 2: the helper is done
         rekey_open_states(s);
         continue;
       }
