@@ -335,16 +335,26 @@ THREAD_REASONS = {
 }
 
 
+#: The share of a plan that may hold the GIL for two threads to reach 1.8x by Amdahl's law.
+GIL_SHARE_FOR_1_8X = 1 / 9
+
+
+def amdahl(held: float) -> float:
+    """Two threads' throughput over one's when ``held`` of a plan runs one thread at a time."""
+    return 1.0 / (held + (1.0 - held) / 2.0)
+
+
 def thread_reason(profile: str, held: float, fit: float | None) -> str:
-    """Why two threads fall short: the share of a plan that holds the GIL bounds them at
-    1 / held (two plans' GIL-held parts cannot overlap), and below that bound a thread back
-    from the core waits while the other holds the GIL."""
-    bound = min(2.0, 1.0 / held)
+    """Why two threads fall short: the share of a plan that holds the GIL, and the ratio
+    Amdahl's law gives for it (which the measured ratios follow)."""
     fit_part = "" if fit is None else f"FITPACK's fit inside scipy's splprep {fit:.0%}, "
+    needs = f"1.8x needs at most {GIL_SHARE_FOR_1_8X:.0%}"
+    if fit is not None and fit > GIL_SHARE_FOR_1_8X:
+        needs += ", less than the fit alone"
     return (
         f"{held:.0%} of a plan on one thread holds the GIL: {fit_part}the rest "
-        f"{THREAD_REASONS[profile]}. So two threads give at most {bound:.2f}x, and below that "
-        "bound a thread back from the core waits while the other holds the GIL"
+        f"{THREAD_REASONS[profile]}. Amdahl's law gives two threads {amdahl(held):.2f}x for "
+        f"that; {needs}"
     )
 
 
