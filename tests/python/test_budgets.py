@@ -22,7 +22,7 @@ def within_budget(result: bevplan.Plan, budget: float = BUDGET) -> bool:
     return result.timings["search"] <= max(1.1 * budget, budget + 0.005)
 
 
-def timed(call: Callable[[], object]) -> float:
+def seconds_of(call: Callable[[], object]) -> float:
     t = time.perf_counter()
     call()
     return time.perf_counter() - t
@@ -173,7 +173,7 @@ def test_a_one_shot_plan_counts_its_set_up_in_the_budget() -> None:
     # The budget is a few times this machine's set-up (the safety field of 3000²), so the
     # set-up is a third of it on a fast machine and a slow one alike; the search needs far
     # longer. Had the query been given the whole budget, the call would spend about 1.3 times it.
-    set_up = min(timed(lambda: bevplan.Planner(grid, PlannerConfig())) for _ in range(2))
+    set_up = min(seconds_of(lambda: bevplan.Planner(grid, PlannerConfig())) for _ in range(2))
     budget = 3 * set_up
     result = bevplan.plan(grid, (0, 0), (2999, 2999), PlannerConfig(max_planning_time=budget))
     assert result.status is Status.TIMEOUT
