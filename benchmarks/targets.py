@@ -283,9 +283,9 @@ def tpcap_rows(repeats: int) -> list[Row]:
     """The kinematic one-shot on maps not made by the project's generator: the TPCAP parking
     cases (tight manoeuvres with reverse, the competition's car, the tight-manoeuvre benchmark's
     1 s budget), held to the 100 m roads' target."""
-    from tight_manoeuvres import tpcap_queries
+    from tight_manoeuvres import escapes, tpcap_queries
 
-    times, ok, outcomes = [], 0, []
+    times, ok, outcomes, sealed = [], 0, [], []
     for q in tpcap_queries(0.1):
         plans = []
         one_shot = lambda: plans.append(
@@ -294,6 +294,12 @@ def tpcap_rows(repeats: int) -> list[Row]:
         times.append(median_of_runs(one_shot, repeats)[0])
         ok += plans[-1].ok
         outcomes.append(f"{q.name} ({plans[-1].status.name})")
+        # A failure's evidence: how far its goal can be left at all.
+        sealed.append(
+            ""
+            if plans[-1].ok
+            else f" (wiggles driven to contact move the car {escapes(q)[0]} from its goal)"
+        )
     median, p95 = statistics.median(times), float(np.percentile(times, 95))
     slowest = int(np.argmax(times))
     others = max(t for i, t in enumerate(times) if i != slowest)
@@ -307,8 +313,8 @@ def tpcap_rows(repeats: int) -> list[Row]:
             median <= 0.012 and p95 <= 0.030,
             "parking with reverse: the search expands hundreds to thousands of bins near the car "
             f"(tight-manoeuvres.md gives each case); the slowest, {outcomes[slowest]}, took "
-            f"{1e3 * times[slowest]:.0f} ms of the 1 s budget, the others at most "
-            f"{1e3 * others:.0f} ms",
+            f"{1e3 * times[slowest]:.0f} ms of the 1 s budget{sealed[slowest]}; the others "
+            f"took at most {1e3 * others:.0f} ms",
             median_and_p95_over(median, p95, 0.012, 0.030),
         )
     ]

@@ -28,6 +28,7 @@ from bevplan.trajectory import arc_length
 
 sys.path.insert(0, str(Path(__file__).parent))
 from measuring import write_report
+from slot_escape import escape_distance
 
 DATA = Path(
     os.environ.get("BEVPLAN_SHARED_DATA", Path(__file__).resolve().parents[2] / "shared" / "data")
@@ -281,6 +282,35 @@ def cell(o: Outcome) -> str:
     )
 
 
+def escapes(q: Query) -> tuple[str, str]:
+    """How far the brute-force probe (slot_escape.py) wiggles the body from a query's goal and
+    from its start, in words: the evidence for a failure whose end is sealed in."""
+    planner = bevplan.Planner(q.grid, q.config)
+
+    def words(pose: tuple[float, float, float]) -> str:
+        metres = escape_distance(planner, pose, enough=1.0)
+        return "1 m or more" if metres >= 1.0 else f"at most {metres:.2f} m"
+
+    return words(q.goal.pose), words(q.start)
+
+
+def failures(queries: list[Query], outcomes: list[Outcome]) -> list[str]:
+    """A line on each query bevplan fails: how far its ends can be left at all."""
+    lines = []
+    for q, o in zip(queries, outcomes, strict=True):
+        if o.ok:
+            continue
+        goal, start = escapes(q)
+        lines.append(
+            f"- {q.name} ({o.note}): wiggles driven to contact (`benchmarks/slot_escape.py`: up "
+            "to 15 runs of alternating gear at full, half or no lock, the footprint with the "
+            f"query's margin checked every centimetre) move the rear axle {goal} from the goal "
+            f"and {start} from the start. An end the probe cannot leave is sealed in for the "
+            "search too."
+        )
+    return ["Where bevplan finds no path:", "", *lines, ""] if lines else []
+
+
 def section(title: str, queries: list[Query], repeats: int, with_ompl: bool) -> str:
     print(f"{title}: {len(queries)} queries", file=sys.stderr)
     one_shot = [run_bevplan(q, repeats, reuse=False) for q in queries]
@@ -311,7 +341,7 @@ def section(title: str, queries: list[Query], repeats: int, with_ompl: bool) -> 
             f"| {q.name} | {cell(b)} | "
             + (f"{cell(o)} | {ratio:.2f} |" if ompl else "- | - | - | - | - |")
         )
-    lines += ["", *driving_rows(queries, one_shot, ompl)]
+    lines += ["", *failures(queries, one_shot), *driving_rows(queries, one_shot, ompl)]
     return "\n".join(lines) + "\n"
 
 
