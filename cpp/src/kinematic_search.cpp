@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <unordered_map>
 
 #include "angles.hpp"
@@ -24,6 +25,13 @@ constexpr double kSearchResolution = 0.01;
 constexpr int kShotCandidates = 3;
 /// Expansions each of the two searches makes in its turn.
 constexpr int kTurn = 16;
+/// A tree sealed in at its root (it runs out of bins without a node a body length away, while
+/// the other still grows) starts again, once, on a lattice this many times finer in position
+/// and heading wherever the body comes within a bin of its margin: there, poses a few
+/// centimetres apart differ in what they can still do (a car wiggling out of a parking slot),
+/// and a coarse bin keeps only the cheapest of them. Everywhere else the coarse lattice alone
+/// is searched.
+constexpr int kTightRefinement = 4;
 
 constexpr auto wrap = detail::wrap_angle;
 int sign(double v) { return v < 0 ? -1 : 1; }
@@ -100,8 +108,14 @@ struct Context {
                            : dubins_paths(from, to, s.radius, costs);
   }
   double safety_cost(const Pose& p, double metres) const {
-    return k.safety_weight * config.alpha / (fp.approximate_clearance(p) + config.eps) * metres;
+    return safety_cost_at(fp.approximate_clearance(p), metres);
   }
+  /// The same, given the body's approximate clearance (m).
+  double safety_cost_at(double clearance, double metres) const {
+    return k.safety_weight * config.alpha / (clearance + config.eps) * metres;
+  }
+  /// Whether a pose of this approximate clearance is keyed on the fine lattice.
+  bool tight(double clearance) const { return clearance < s.margin + s.bin_size; }
   bool motion_free(const Pose& from, double curvature, double distance) const {
     return !fp.arc_collides(from, curvature, distance, kSearchSlack, kSearchResolution);
   }
@@ -180,8 +194,9 @@ class Tree {
  public:
   enum class Step { Running, Found, Exhausted };
 
-  Tree(const Context& ctx, bool backward, const ObstacleHeuristic& h)
-      : ctx_(ctx), backward_(backward), h_(h) {
+  /// `refine_tight`: key the poses near obstacles on the fine lattice (kTightRefinement).
+  Tree(const Context& ctx, bool backward, const ObstacleHeuristic& h, bool refine_tight)
+      : ctx_(ctx), backward_(backward), refine_tight_(refine_tight), h_(h) {
     const double r = ctx.grid.resolution();
     bin_cols_ = static_cast<std::int64_t>(std::ceil(ctx.grid.cols() * r / ctx.s.bin_size)) + 2;
     Node root;
@@ -192,25 +207,33 @@ class Tree {
       root.after_cusp = true;  // nothing before it in search time
     }
     nodes_.push_back(root);
-    best_[key(root.pose)] = 0;
+    best_[key(root.pose, ctx.fp.approximate_clearance(root.pose))] = 0;
     push(0);
   }
 
   Step expand_one();
+  bool refines_tight() const { return refine_tight_; }
+  /// The farthest (m) a node of the tree lies from its root.
+  double reach() const { return reach_; }
   /// The real trajectory of the path found, and its cost.
   std::vector<Motion> motions() const;
   double cost() const { return cost_; }
   bool analytic() const { return !shot_.segments.empty(); }
 
  private:
-  std::int64_t key(const Pose& p) const {
-    const double half = 0.5 * ctx_.grid.resolution(), bin = ctx_.s.bin_size;
+  /// The state bin of a pose of approximate clearance `clearance`: coarse keys are >= 0, keys
+  /// of the fine lattice < 0.
+  std::int64_t key(const Pose& p, double clearance) const {
+    const bool fine = refine_tight_ && ctx_.tight(clearance);
+    const int refine = fine ? kTightRefinement : 1;
+    const double half = 0.5 * ctx_.grid.resolution(), bin = ctx_.s.bin_size / refine;
     const auto row = static_cast<std::int64_t>(std::floor((p.y + half) / bin)) + 1;
     const auto col = static_cast<std::int64_t>(std::floor((p.x + half) / bin)) + 1;
-    const int bins = ctx_.k.heading_bins;
+    const int bins = ctx_.k.heading_bins * refine;
     const double t = detail::wrap_positive(p.yaw);
     const auto heading = static_cast<std::int64_t>(std::lround(t / (2 * M_PI / bins))) % bins;
-    return (row * bin_cols_ + col) * bins + heading;
+    const std::int64_t k = (row * bin_cols_ * refine + col) * bins + heading;
+    return fine ? -1 - k : k;
   }
   /// The curve half of the heuristic: the obstacle-free Dubins / Reeds-Shepp cost.
   double curve_heuristic(const Pose& p) const {
@@ -236,12 +259,14 @@ class Tree {
 
   const Context& ctx_;
   bool backward_;
+  bool refine_tight_;
   const ObstacleHeuristic& h_;
   std::int64_t bin_cols_ = 0;
   std::vector<Node> nodes_;
   std::vector<Open> open_;
   std::unordered_map<std::int64_t, int> best_;
   std::int64_t expanded_ = 0;
+  double reach_ = 0.0;
   int found_ = -1;
   CurvePath shot_;
   double cost_ = 0.0;
@@ -331,13 +356,14 @@ void Tree::expand(int index) {
       const Pose end = drive(node.pose, curvature, distance);
       // A motion is kept only if it is free, reaches a bin not yet expanded, and arrives
       // cheaper than the bin's node: the cheap tests go first, the collision check last.
-      const std::int64_t bin = key(end);
+      const double clearance = ctx_.fp.approximate_clearance(end);
+      const std::int64_t bin = key(end, clearance);
       const auto found = best_.find(bin);
       Node* const other = found != best_.end() ? &nodes_[found->second] : nullptr;
       if (other != nullptr && other->closed) continue;
       double g = node.g + step * (real_direction < 0 ? k.reverse_penalty : 1.0) +
                  k.steer_penalty * std::abs(curvature) * ctx_.s.radius * step +
-                 ctx_.safety_cost(end, step);
+                 ctx_.safety_cost_at(clearance, step);
       if (node.direction != 0)
         g += k.steer_change_penalty * std::abs(curvature - node.curvature) * ctx_.s.radius;
       if (gear_change) g += ctx_.s.gear_penalty;
@@ -353,6 +379,8 @@ void Tree::expand(int index) {
                  gear_change || node.after_cusp,
                  false};
       nodes_.push_back(child);
+      const Pose& root = nodes_.front().pose;
+      reach_ = std::max(reach_, std::hypot(end.x - root.x, end.y - root.y));
       const int c = static_cast<int>(nodes_.size()) - 1;
       best_[bin] = c;
       push(c);
@@ -541,8 +569,9 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
         "footprint margin) connects the start to the goal";
     return out;
   }
-  Tree forward(ctx, false, heuristics.to_goal), backward(ctx, true, heuristics.to_start);
-  Tree* trees[2] = {&forward, &backward};
+  const ObstacleHeuristic* tree_heuristic[2] = {&heuristics.to_goal, &heuristics.to_start};
+  std::optional<Tree> trees[2];
+  for (int t = 0; t < 2; ++t) trees[t].emplace(ctx, t == 1, *tree_heuristic[t], false);
   bool active[2] = {true, true};
   detail::LimitCheck limit(limits, 1);  // an expansion checks many footprints
   while (active[0] || active[1]) {
@@ -550,7 +579,12 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
       for (int i = 0; i < kTurn && active[t]; ++i) {
         if (limit.stopped(out)) return out;
         const Tree::Step step = trees[t]->expand_one();
-        if (step == Tree::Step::Exhausted) active[t] = false;
+        if (step == Tree::Step::Exhausted) {
+          // Sealed in at its root while the other tree still grows: the fine lattice, once.
+          active[t] = active[1 - t] && !trees[t]->refines_tight() &&
+                      trees[t]->reach() < config.vehicle.length;
+          if (active[t]) trees[t].emplace(ctx, t == 1, *tree_heuristic[t], true);
+        }
         if (step != Tree::Step::Found) continue;
         out.status = Status::Success;
         out.samples = sample(start, trees[t]->motions(), config.kinematic.collision_step);

@@ -163,6 +163,49 @@ TEST(KinematicSearch, KeepsTheSameNodesOnCraftedMaps) {
   EXPECT_EQ(stuck.expansions, 1520);
 }
 
+/// A car parked in a parallel slot along x: rear axle at (12, 20), a curb 0.15 m beside it, and
+/// the cars behind and ahead `end_room` metres from its bumpers, level with it.
+Map parking_slot(const VehicleConfig& car, double end_room) {
+  Map map(300, 300, 0.1);
+  const double rear = 12.0 - car.rear_overhang - end_room;
+  const double front = 12.0 + car.length - car.rear_overhang + end_room;
+  const double side = 20.0 - car.width / 2, curb = 20.0 + car.width / 2 + 0.15;
+  map.block(rear - 2.0, curb, front + 2.0, curb + 0.3);
+  map.block(rear - 2.0, side, rear, curb);
+  map.block(front, side, front + 2.0, curb);
+  return map;
+}
+
+TEST(KinematicSearch, ParksExactlyInASlotACarLengthAndAHalfMetreLong) {
+  // 0.6 m beyond each bumper: leaving the slot takes several short runs a few centimetres
+  // apart, which the coarse bins merge; the tree sealed in at the slot starts again on the fine
+  // lattice (without it, the search times out here).
+  PlannerConfig config = kinematic();
+  config.vehicle.length = 4.689;
+  config.vehicle.width = 1.942;
+  config.vehicle.wheelbase = 2.8;
+  config.vehicle.rear_overhang = 0.929;
+  config.vehicle.max_steer_deg = 0.7 * 180.0 / M_PI;
+  config.kinematic.allow_reverse = true;
+  config.kinematic.footprint_margin = 0.05;
+  config.max_planning_time = 60.0;  // 0.02 s here; room for valgrind
+  const Map slot = parking_slot(config.vehicle, 0.6);
+  const Planner planner(slot.view(), config);
+  Goal parked(Pose{12, 20, 0});
+  parked.position_tolerance = 0.05;
+  const PlanResult r = planner.plan_pose({18, 16, 0}, parked);
+  ASSERT_EQ(r.status, Status::Success) << r.message;
+  const auto& fp = planner.footprint();
+  for (Eigen::Index i = 1; i < r.poses.rows(); ++i)  // the continuous motion, between samples too
+    ASSERT_FALSE(fp.motion_collides({r.poses(i - 1, 0), r.poses(i - 1, 1), r.poses(i - 1, 2)},
+                                    {r.poses(i, 0), r.poses(i, 1), r.poses(i, 2)}))
+        << "motion into sample " << i;
+  const Eigen::Index last = r.poses.rows() - 1;
+  EXPECT_LE(std::hypot(r.poses(last, 0) - 12.0, r.poses(last, 1) - 20.0), 0.05);
+  EXPECT_TRUE((r.directions.array() == -1).any());
+  EXPECT_EQ(r.expansions, 183);
+}
+
 TEST(KinematicSearch, EnclosedGoalIsNoPathAndBadPosesThrow) {
   Map map(200, 400, 0.2);
   map.block(50, 5, 52, 35);

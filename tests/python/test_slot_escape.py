@@ -1,6 +1,7 @@
-"""The benchmarks' brute-force escape probe (benchmarks/slot_escape.py), which the reports cite
-as the evidence for a parking failure: on crafted slots it tells a sealed-in goal from one that
-can be left, and the planner agrees with it."""
+"""Parallel parking into crafted slots, exactly (5 cm): the planner parks where a slot can be
+left, checked by the independent footprint reference; and the benchmarks' brute-force escape
+probe (benchmarks/slot_escape.py), which the reports cite as the evidence for a parking failure,
+tells a sealed-in goal from one that can be left."""
 
 import sys
 
@@ -11,9 +12,10 @@ import bevplan
 from bevplan import Goal, KinematicConfig, PlannerConfig
 from bevplan.maps.tpcap import TPCAP_VEHICLE
 from conftest import REPO
+from footprint_reference import ReferenceFootprint
 
 sys.path.insert(0, str(REPO / "benchmarks"))
-from slot_escape import escape_distance  # noqa: E402
+from slot_escape import escape_distance
 
 RESOLUTION = 0.1
 SIDE_ROOM = 0.15  # metres between the car's side and the curb
@@ -70,10 +72,13 @@ def test_a_slot_a_car_length_and_a_hand_long_seals_the_car_in() -> None:
     assert not park(planner, parked).ok
 
 
-@pytest.mark.parametrize("end_room", [1.5, 2.5])
-def test_a_roomy_slot_is_left_and_parked_in(end_room: float) -> None:
+@pytest.mark.parametrize("end_room", [0.6, 0.8, 1.5])
+def test_a_slot_that_can_be_left_is_parked_in(end_room: float) -> None:
     grid, parked = slot_map(end_room)
     planner = planner_on(grid, 5.0)
     assert escape_distance(planner, parked) >= 1.0
     plan = park(planner, parked)
-    assert plan.ok, plan.message
+    assert plan.ok and plan.trajectory is not None, plan.message
+    reference = ReferenceFootprint(grid.astype(bool), RESOLUTION, TPCAP_VEHICLE, 0.05)
+    assert not reference.trajectory_collides(plan.trajectory.poses)
+    assert plan.trajectory.cusps >= 1  # in reverse, as a car parks parallel
