@@ -29,6 +29,8 @@ MERGE_POSITION = 0.02
 MERGE_HEADING = math.radians(0.5)
 #: Shares of full lock tried on each run.
 LOCKS = (-1.0, -0.5, 0.0, 0.5, 1.0)
+#: Runs in a sequence, at most.
+RUNS = 15
 
 Pose = tuple[float, float, float]
 
@@ -45,16 +47,16 @@ def drive_to_contact(
 
 
 def escape_distance(
-    planner: bevplan.Planner, pose: Pose, enough: float = 1.0, gear_changes: int = 14
+    planner: bevplan.Planner, pose: Pose, enough: float = 1.0, runs: int = RUNS
 ) -> float:
-    """The farthest (m, at most about ``enough``) the rear axle gets from ``pose`` in up to
-    ``gear_changes`` + 1 runs. ``planner`` is a kinematic Planner on the query's grid, vehicle
+    """The farthest (m, stopping once past ``enough``) the rear axle gets from ``pose`` in up to
+    ``runs`` runs. ``planner`` is a kinematic Planner on the query's grid, vehicle
     and footprint margin."""
     kmax = 1.0 / planner.config.vehicle.min_turning_radius
     seen: set[tuple[int, int, int]] = set()
     frontier: list[tuple[Pose, int]] = [(pose, 0)]
     farthest = 0.0
-    for _ in range(gear_changes + 1):
+    for _ in range(runs):
         reached: list[tuple[Pose, int]] = []
         for at, last_direction in frontier:
             for direction in (1, -1):

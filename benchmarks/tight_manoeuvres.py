@@ -28,7 +28,7 @@ from bevplan.trajectory import arc_length
 
 sys.path.insert(0, str(Path(__file__).parent))
 from measuring import write_report
-from slot_escape import escape_distance
+from slot_escape import RUNS, STEP, escape_distance
 
 DATA = Path(
     os.environ.get("BEVPLAN_SHARED_DATA", Path(__file__).resolve().parents[2] / "shared" / "data")
@@ -303,10 +303,10 @@ def failures(queries: list[Query], outcomes: list[Outcome]) -> list[str]:
         goal, start = escapes(q)
         lines.append(
             f"- {q.name} ({o.note}): wiggles driven to contact (`benchmarks/slot_escape.py`: up "
-            "to 15 runs of alternating gear at full, half or no lock, the footprint with the "
-            f"query's margin checked every centimetre) move the rear axle {goal} from the goal "
-            f"and {start} from the start. An end the probe cannot leave is sealed in for the "
-            "search too."
+            f"to {RUNS} runs of alternating gear at full, half or no lock, the footprint with the "
+            f"query's margin checked every {100 * STEP:.0f} cm) move the rear axle {goal} from "
+            f"the goal and {start} from the start. The probe runs any length and checks poses "
+            "only, more freely than the search."
         )
     return ["Where bevplan finds no path:", "", *lines, ""] if lines else []
 
