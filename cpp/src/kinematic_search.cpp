@@ -31,7 +31,7 @@ constexpr int kTurn = 16;
 /// centimetres apart differ in what they can still do (a car wiggling out of a parking slot),
 /// and a coarse bin keeps only the cheapest of them. Everywhere else the coarse lattice alone
 /// is searched.
-constexpr int kTightRefinement = 4;
+constexpr int kTightRefinement = 6;
 
 constexpr auto wrap = detail::wrap_angle;
 int sign(double v) { return v < 0 ? -1 : 1; }

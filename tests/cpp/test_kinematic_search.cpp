@@ -203,7 +203,7 @@ TEST(KinematicSearch, ParksExactlyInASlotACarLengthAndAHalfMetreLong) {
   const Eigen::Index last = r.poses.rows() - 1;
   EXPECT_LE(std::hypot(r.poses(last, 0) - 12.0, r.poses(last, 1) - 20.0), 0.05);
   EXPECT_TRUE((r.directions.array() == -1).any());
-  EXPECT_EQ(r.expansions, 183);
+  EXPECT_EQ(r.expansions, 251);
 }
 
 TEST(KinematicSearch, EnclosedGoalIsNoPathAndBadPosesThrow) {
