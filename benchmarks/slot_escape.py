@@ -6,8 +6,9 @@ run at full lock either way, half lock either way or straight, driven in STEP me
 the footprint touches an obstacle cell centre (the planner's own margin) or RUN_LIMIT is driven;
 poses are merged on a lattice of MERGE_POSITION x MERGE_HEADING. The check is pointwise at STEP,
 more permissive than the planner's continuous one, and a run may be as short as MIN_RUN (the
-planner's runs are at least min_segment_length): when the probe cannot move the rear axle far,
-the search cannot either (within the probe's moves)."""
+planner's runs are at least min_segment_length): evidence, not proof, that an end the probe
+cannot leave is sealed in for the search too (the probe steers at LOCKS, not at the search's own
+angles)."""
 
 from __future__ import annotations
 
