@@ -163,6 +163,8 @@ TEST(KinematicSearch, KeepsTheSameNodesOnCraftedMaps) {
   EXPECT_EQ(stuck.expansions, 1520);
 }
 
+namespace {
+
 /// A car parked in a parallel slot along x: rear axle at (12, 20), a curb 0.15 m beside it, and
 /// the cars behind and ahead `end_room` metres from its bumpers, level with it.
 Map parking_slot(const VehicleConfig& car, double end_room) {
@@ -176,7 +178,9 @@ Map parking_slot(const VehicleConfig& car, double end_room) {
   return map;
 }
 
-TEST(KinematicSearch, ParksExactlyInASlotACarLengthAndAHalfMetreLong) {
+}  // namespace
+
+TEST(KinematicSearch, ParksExactlyInASlotWithSixtyCentimetresToSpareAtEachEnd) {
   // 0.6 m beyond each bumper: leaving the slot takes several short runs a few centimetres
   // apart, which the coarse bins merge; the tree sealed in at the slot starts again on the fine
   // lattice (without it, the search times out here).
