@@ -483,6 +483,25 @@ std::string fixed(double v, int digits = 2) {
   return buffer;
 }
 
+/// Why a query stopped by its budget may never have found a path: an end whose tree expanded
+/// every bin it reached, the fine lattice too, without getting a body length away. Empty when
+/// no tree is sealed in.
+std::string sealed_in_hint(const std::optional<Tree> (&trees)[2], const bool (&active)[2]) {
+  for (int t = 0; t < 2; ++t) {
+    if (active[t] || !trees[t]->refines_tight()) continue;
+    const char* end = t == 0 ? "start" : "goal";
+    const double reach = trees[t]->reach();
+    return std::string(". The search ") + (t == 0 ? "from the start" : "back from the goal") +
+           " expanded every bin it reached, on the finer lattice near obstacles too, " +
+           (reach > 0 ? "none more than " + fixed(reach) + " m from the " + end
+                      : std::string("without a free move from the ") + end) +
+           ": the " + end +
+           " may be sealed in (a smaller footprint_margin, or a shorter step_length and "
+           "min_segment_length, may free it)";
+  }
+  return "";
+}
+
 /// Why a search with a short step_length may find nothing: a primitive shorter than a bin's
 /// diagonal can end in the bin it left, and one that turns less than half a heading bin mostly
 /// ends in the bin of the straight primitive from the same pose, where the cheaper straight is
@@ -577,7 +596,10 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
   while (active[0] || active[1]) {
     for (int t = 0; t < 2; ++t) {
       for (int i = 0; i < kTurn && active[t]; ++i) {
-        if (limit.stopped(out)) return out;
+        if (limit.stopped(out)) {
+          out.message += sealed_in_hint(trees, active);
+          return out;
+        }
         const Tree::Step step = trees[t]->expand_one();
         if (step == Tree::Step::Exhausted) {
           // Sealed in at its root while the other tree still grows: the fine lattice, once.

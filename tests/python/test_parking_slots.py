@@ -83,7 +83,10 @@ def test_a_slot_with_a_hand_to_spare_at_each_end_seals_the_car_in() -> None:
     planner = planner_on(grid, 1.0)
     assert planner.footprint_clearance([parked])[0] > 0.0  # the parked pose itself is free
     assert escape_distance(planner, parked) < 0.3
-    assert not park(planner, parked, start).ok
+    plan = park(planner, parked, start)
+    assert plan.status == bevplan.Status.TIMEOUT
+    assert "back from the goal expanded every bin it reached" in plan.message
+    assert "the goal may be sealed in" in plan.message
 
 
 @pytest.mark.parametrize("end_room", [0.6, 0.8, 1.5])
