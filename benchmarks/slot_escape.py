@@ -32,6 +32,8 @@ MERGE_HEADING = math.radians(0.5)
 LOCKS = (-1.0, -0.5, 0.0, 0.5, 1.0)
 #: Runs in a sequence, at most.
 RUNS = 15
+#: The distance past which the probe stops: the body is out of whatever held it.
+ENOUGH = 1.0
 
 Pose = tuple[float, float, float]
 
@@ -48,7 +50,7 @@ def drive_to_contact(
 
 
 def escape_distance(
-    planner: bevplan.Planner, pose: Pose, enough: float = 1.0, runs: int = RUNS
+    planner: bevplan.Planner, pose: Pose, enough: float = ENOUGH, runs: int = RUNS
 ) -> float:
     """The farthest (m, stopping once past ``enough``) the rear axle gets from ``pose`` in up to
     ``runs`` runs. ``planner`` is a kinematic Planner on the query's grid, vehicle

@@ -283,7 +283,7 @@ def tpcap_rows(repeats: int) -> list[Row]:
     """The kinematic one-shot on maps not made by the project's generator: the TPCAP parking
     cases (tight manoeuvres with reverse, the competition's car, the tight-manoeuvre benchmark's
     1 s budget), held to the 100 m roads' target."""
-    from tight_manoeuvres import escapes, tpcap_queries
+    from tight_manoeuvres import escape_words, tpcap_queries
 
     times, ok, outcomes, sealed = [], 0, [], []
     for q in tpcap_queries(0.1):
@@ -295,11 +295,11 @@ def tpcap_rows(repeats: int) -> list[Row]:
         ok += plans[-1].ok
         outcomes.append(f"{q.name} ({plans[-1].status.name})")
         # A failure's evidence: how far its goal can be left at all.
-        sealed.append(
-            ""
-            if plans[-1].ok
-            else f" (wiggles driven to contact move the car {escapes(q)[0]} from its goal)"
-        )
+        if plans[-1].ok:
+            sealed.append("")
+        else:
+            moved = escape_words(bevplan.Planner(q.grid, q.config), q.goal.pose)
+            sealed.append(f" (wiggles driven to contact move the car {moved} from its goal)")
     median, p95 = statistics.median(times), float(np.percentile(times, 95))
     slowest = int(np.argmax(times))
     others = max(t for i, t in enumerate(times) if i != slowest)

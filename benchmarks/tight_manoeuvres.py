@@ -28,7 +28,7 @@ from bevplan.trajectory import arc_length
 
 sys.path.insert(0, str(Path(__file__).parent))
 from measuring import write_report
-from slot_escape import RUNS, STEP, escape_distance
+from slot_escape import ENOUGH, RUNS, STEP, escape_distance
 
 DATA = Path(
     os.environ.get("BEVPLAN_SHARED_DATA", Path(__file__).resolve().parents[2] / "shared" / "data")
@@ -282,16 +282,12 @@ def cell(o: Outcome) -> str:
     )
 
 
-def escapes(q: Query) -> tuple[str, str]:
-    """How far the brute-force probe (slot_escape.py) wiggles the body from a query's goal and
-    from its start, in words: the evidence for a failure whose end is sealed in."""
-    planner = bevplan.Planner(q.grid, q.config)
-
-    def words(pose: tuple[float, float, float]) -> str:
-        metres = escape_distance(planner, pose, enough=1.0)
-        return "1 m or more" if metres >= 1.0 else f"at most {metres:.2f} m"
-
-    return words(q.goal.pose), words(q.start)
+def escape_words(planner: bevplan.Planner, pose: tuple[float, float, float]) -> str:
+    """How far the brute-force probe (slot_escape.py) wiggles the body from one of a query's
+    ends (``planner``: the query's), in words: the evidence for a failure whose end is sealed
+    in."""
+    metres = escape_distance(planner, pose)
+    return f"{ENOUGH:.0f} m or more" if metres >= ENOUGH else f"at most {metres:.2f} m"
 
 
 def failures(queries: list[Query], outcomes: list[Outcome]) -> list[str]:
@@ -300,7 +296,8 @@ def failures(queries: list[Query], outcomes: list[Outcome]) -> list[str]:
     for q, o in zip(queries, outcomes, strict=True):
         if o.ok:
             continue
-        goal, start = escapes(q)
+        planner = bevplan.Planner(q.grid, q.config)
+        goal, start = escape_words(planner, q.goal.pose), escape_words(planner, q.start)
         lines.append(
             f"- {q.name} ({o.note}): wiggles driven to contact (`benchmarks/slot_escape.py`: up "
             f"to {RUNS} runs of alternating gear at full, half or no lock, the footprint with the "

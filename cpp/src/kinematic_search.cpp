@@ -207,7 +207,7 @@ class Tree {
       root.after_cusp = true;  // nothing before it in search time
     }
     nodes_.push_back(root);
-    best_[key(root.pose, ctx.fp.approximate_clearance(root.pose))] = 0;
+    best_[key(root.pose, fine_at(ctx.fp.approximate_clearance(root.pose)))] = 0;
     push(0);
   }
 
@@ -221,10 +221,10 @@ class Tree {
   bool analytic() const { return !shot_.segments.empty(); }
 
  private:
-  /// The state bin of a pose of approximate clearance `clearance`: coarse keys are >= 0, keys
-  /// of the fine lattice < 0.
-  std::int64_t key(const Pose& p, double clearance) const {
-    const bool fine = refine_tight_ && ctx_.tight(clearance);
+  /// Whether this tree keys a pose of this approximate clearance on the fine lattice.
+  bool fine_at(double clearance) const { return refine_tight_ && ctx_.tight(clearance); }
+  /// The state bin of a pose, on the fine lattice (keys < 0) or the coarse one (keys >= 0).
+  std::int64_t key(const Pose& p, bool fine) const {
     const int refine = fine ? kTightRefinement : 1;
     const double half = 0.5 * ctx_.grid.resolution(), bin = ctx_.s.bin_size / refine;
     const auto row = static_cast<std::int64_t>(std::floor((p.y + half) / bin)) + 1;
@@ -356,14 +356,17 @@ void Tree::expand(int index) {
       const Pose end = drive(node.pose, curvature, distance);
       // A motion is kept only if it is free, reaches a bin not yet expanded, and arrives
       // cheaper than the bin's node: the cheap tests go first, the collision check last.
-      const double clearance = ctx_.fp.approximate_clearance(end);
-      const std::int64_t bin = key(end, clearance);
+      // The clearance is read before the bin's tests only where it picks the lattice.
+      std::optional<double> clearance;
+      if (refine_tight_) clearance = ctx_.fp.approximate_clearance(end);
+      const std::int64_t bin = key(end, clearance && fine_at(*clearance));
       const auto found = best_.find(bin);
       Node* const other = found != best_.end() ? &nodes_[found->second] : nullptr;
       if (other != nullptr && other->closed) continue;
+      if (!clearance) clearance = ctx_.fp.approximate_clearance(end);
       double g = node.g + step * (real_direction < 0 ? k.reverse_penalty : 1.0) +
                  k.steer_penalty * std::abs(curvature) * ctx_.s.radius * step +
-                 ctx_.safety_cost_at(clearance, step);
+                 ctx_.safety_cost_at(*clearance, step);
       if (node.direction != 0)
         g += k.steer_change_penalty * std::abs(curvature - node.curvature) * ctx_.s.radius;
       if (gear_change) g += ctx_.s.gear_penalty;

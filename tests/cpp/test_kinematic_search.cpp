@@ -183,7 +183,7 @@ Map parking_slot(const VehicleConfig& car, double end_room) {
 TEST(KinematicSearch, ParksExactlyInASlotWithSixtyCentimetresToSpareAtEachEnd) {
   // 0.6 m beyond each bumper: leaving the slot takes several short runs a few centimetres
   // apart, which the coarse bins merge; the tree sealed in at the slot starts again on the fine
-  // lattice (without it, the search times out here).
+  // lattice (without it, the search found nothing here in 10 s).
   PlannerConfig config = kinematic();
   config.vehicle.length = 4.689;
   config.vehicle.width = 1.942;
