@@ -70,8 +70,8 @@ sanitize: system-deps tools
 	$(CMAKE) --build build/sanitize -j $(JOBS)
 	cd build/sanitize && BEVPLAN_TIME_SCALE=3 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(CTEST) --output-on-failure -j $(JOBS)
 	$(CMAKE) -S . -B build/tsan -DBEVPLAN_BUILD_TESTS=ON -DBEVPLAN_SANITIZE_THREAD=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-	$(CMAKE) --build build/tsan -j $(JOBS) --target test_paper_search test_planner test_path_clearance
-	BEVPLAN_TIME_SCALE=3 TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/cpp/tsan.supp" build/tsan/tests/cpp/test_paper_search --gtest_brief=1
+	$(CMAKE) --build build/tsan -j $(JOBS) --target test_heading_astar test_planner test_path_clearance
+	BEVPLAN_TIME_SCALE=3 TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/cpp/tsan.supp" build/tsan/tests/cpp/test_heading_astar --gtest_brief=1
 	BEVPLAN_TIME_SCALE=3 TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/cpp/tsan.supp" build/tsan/tests/cpp/test_planner --gtest_brief=1
 	TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/cpp/tsan.supp" build/tsan/tests/cpp/test_path_clearance --gtest_brief=1
 	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
@@ -95,6 +95,7 @@ lint: install
 	$(VENV)/bin/ruff check $(PY_DIRS)
 	$(VENV)/bin/ruff format --check $(PY_DIRS)
 	$(VENV)/bin/mypy
+	$(PY) -m mypy.stubtest bevplan._core --allowlist tests/stubtest/allowlist.txt
 	$(VENV)/bin/lizard --length 80 --CCN 25 --warnings_only cpp/src bindings python/bevplan
 	clang-format --dry-run --Werror $(CPP_FILES)
 	$(CMAKE) -S . -B $(CPP_BUILD) -DBEVPLAN_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release \

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 import bevplan
-from bevplan.arcs import drive_segments
+from bevplan.processing.arcs import drive_segments
 
 #: Metres between the poses checked along a run.
 STEP = 0.01

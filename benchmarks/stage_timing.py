@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -104,6 +105,31 @@ def kinematic_lines(sizes: list[int], roads: int) -> list[str]:
     return lines
 
 
+def import_lines(repeats: int) -> list[str]:
+    """What ``import bevplan`` costs a user who only plans: wall time of a fresh interpreter that
+    imports it, less one that imports nothing, and which heavy modules it loaded."""
+    probe = (
+        "import sys, time; t = time.perf_counter(); import bevplan; "
+        "print(time.perf_counter() - t, *[m for m in ('matplotlib', 'PIL', 'tqdm', 'scipy') "
+        "if m in sys.modules])"
+    )
+    runs = [
+        subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+        for _ in range(repeats)
+    ]
+    seconds = [float(r.stdout.split()[0]) for r in runs]
+    loaded = runs[0].stdout.split()[1:]
+    return [
+        "",
+        "## `import bevplan`",
+        "",
+        f"A fresh interpreter's `import bevplan`: median {1e3 * statistics.median(seconds):.0f} ms "
+        f"({1e3 * min(seconds):.0f}-{1e3 * max(seconds):.0f} over {repeats} processes); of the "
+        f"heavy modules it loads {', '.join(loaded) or 'none'} (matplotlib, Pillow and tqdm load "
+        "with `bevplan.maps`, `bevplan.scenarios` and `bevplan.tools`, when first read).",
+    ]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--sizes", type=int, nargs="+", default=[400, 1000, 2000])
@@ -136,6 +162,7 @@ def main() -> None:
             )
             print(lines[-1], flush=True)
     lines += kinematic_lines([1000, 2000], args.roads)
+    lines += import_lines(args.repeats)
     write_report(args.out, lines)
 
 

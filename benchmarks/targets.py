@@ -22,7 +22,7 @@ import numpy as np
 import bevplan
 from bevplan import PlannerConfig, scenarios
 from bevplan.maps import read_movingai, read_scenarios
-from bevplan.smoothing import bspline
+from bevplan.processing.smoothing import bspline
 
 sys.path.insert(0, str(Path(__file__).parent))
 from measuring import (

@@ -23,7 +23,7 @@ import numpy as np
 import bevplan
 from bevplan import Goal, KinematicConfig, PlannerConfig, Trajectory, scenarios
 from bevplan.maps import load_tpcap
-from bevplan.timing import timed
+from bevplan.processing.speed_profile import time_parameterize
 from bevplan.trajectory import arc_length
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -112,7 +112,7 @@ def run_bevplan(q: Query, repeats: int, reuse: bool) -> Outcome:
         stop_penalty = q.config.kinematic.stop_penalty
         execution(out, traj, stop_penalty)
         if p.raw_path is not None:
-            stopping = timed(p.raw_path, q.config.vehicle, stop_to_steer_above=JUMP)
+            stopping = time_parameterize(p.raw_path, q.config.vehicle, stop_to_steer_above=JUMP)
             out.cost_stopping = stopping.execution_time + stop_penalty * stopping.stops
     else:
         out.note = p.status.name
@@ -173,7 +173,7 @@ def run_ompl(q: Query, repeats: int) -> Outcome:
             direction=directions_of(poses),
         )
         out.cusps = path.cusps
-        execution(out, timed(path, v), q.config.kinematic.stop_penalty)
+        execution(out, time_parameterize(path, v), q.config.kinematic.stop_penalty)
     else:
         out.note = "no exact solution"
     return out
@@ -369,7 +369,8 @@ def main() -> int:
         "pose alone.",
         "",
         "Driving: each trajectory timed under the vehicle's limits (bevplan's own speed "
-        "profile, `bevplan.timing.timed`): speed caps, acceleration, braking, lateral "
+        "profile, `bevplan.processing.speed_profile.time_parameterize`): speed caps, "
+        "acceleration, braking, lateral "
         "acceleration, the steering rate (moving or standing) and a stand of gear_change_time "
         "at every cusp; J = driven time + stop_penalty x stops (gear changes included). "
         '"Stopping at every curvature jump" drives the search\'s own arcs and straights with a '

@@ -72,8 +72,7 @@ class PyPlanner {
   py::array_t<bool> motion_collides(
       const py::array_t<double, py::array::c_style | py::array::forcecast>& poses) const {
     if (poses.ndim() != 2 || poses.shape(1) != 3)
-      throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidMap,
-                                  "poses must be an N x 3 array of (x, y, yaw)");
+      throw bevplan::InvalidArray("poses must be an N x 3 array of (x, y, yaw)");
     const auto n = std::max<py::ssize_t>(0, poses.shape(0) - 1);
     py::array_t<bool> out(n);
     auto in = poses.unchecked<2>();
@@ -94,8 +93,7 @@ class PyPlanner {
       const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
       Check check) const {
     if (poses.ndim() != 2 || poses.shape(1) != 3)
-      throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidMap,
-                                  "poses must be an N x 3 array of (x, y, yaw)");
+      throw bevplan::InvalidArray("poses must be an N x 3 array of (x, y, yaw)");
     const auto n = poses.shape(0);
     py::array_t<T> out(n);
     auto in = poses.unchecked<2>();
@@ -130,6 +128,7 @@ void bind_errors_and_enums(py::module_& m) {
   py::register_exception<bevplan::InvalidConfig>(m, "InvalidConfigError", invalid_input);
   py::register_exception<bevplan::OutOfBounds>(m, "OutOfBoundsError", invalid_input);
   py::register_exception<bevplan::Occupied>(m, "OccupiedError", invalid_input);
+  py::register_exception<bevplan::InvalidArray>(m, "InvalidArrayError", invalid_input);
 
   py::native_enum<bevplan::Status>(m, "Status", "enum.Enum", "Outcome of a planning query.")
       .value("SUCCESS", bevplan::Status::Success, "A path was found.")
@@ -206,9 +205,8 @@ std::vector<bevplan::PathSample> path_samples(const DoubleArray& poses, const In
                       (curvatures == nullptr ||
                        (curvatures->ndim() == 1 && curvatures->shape(0) == poses.shape(0)));
   if (!shaped)
-    throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidConfig,
-                                std::string(what) + " needs N x 3 poses and N directions" +
-                                    (curvatures != nullptr ? " and N curvatures" : ""));
+    throw bevplan::InvalidArray(std::string(what) + " needs N x 3 poses and N directions" +
+                                (curvatures != nullptr ? " and N curvatures" : ""));
   std::vector<bevplan::PathSample> path(static_cast<std::size_t>(poses.shape(0)));
   auto p = poses.unchecked<2>();
   auto d = directions.unchecked<1>();
@@ -235,8 +233,7 @@ py::array_t<bool> point_motions_collide(const py::array& grid, double resolution
                                         const DoubleArray& points) {
   const bevplan::GridView view = view_of(grid, resolution);
   if (points.ndim() != 2 || points.shape(1) != 2 || points.shape(0) == 0)
-    throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidMap,
-                                "points must be an N x 2 array of (x, y), N >= 1");
+    throw bevplan::InvalidArray("points must be an N x 2 array of (x, y), N >= 1");
   const auto n = std::max<py::ssize_t>(1, points.shape(0) - 1);
   const py::ssize_t last = points.shape(0) - 1;
   py::array_t<bool> out(n);
@@ -375,9 +372,11 @@ void bind_goal_and_results(py::module_& m) {
       .def_readonly("directions", &bevplan::PlanResult::directions)
       .def_readonly("curvatures", &bevplan::PlanResult::curvatures)
       .def_readonly("analytic", &bevplan::PlanResult::analytic)
-      .def_property_readonly("execution_time",
-                             [](const bevplan::PlanResult& r) { return r.profile.execution_time; })
-      .def_property_readonly("stops", [](const bevplan::PlanResult& r) { return r.profile.stops; })
+      .def_property_readonly(
+          "execution_time",
+          [](const bevplan::PlanResult& r) { return r.speed_profile.execution_time; })
+      .def_property_readonly("stops",
+                             [](const bevplan::PlanResult& r) { return r.speed_profile.stops; })
       .def_property_readonly("field_time",
                              [](const bevplan::PlanResult& r) { return r.timings.field_s; })
       .def_property_readonly("search_time",
@@ -477,8 +476,7 @@ void bind_footprint(PlannerClass& planner) {
           [](const PyPlanner& p,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& points) {
             if (points.ndim() != 2 || points.shape(1) != 2)
-              throw bevplan::InvalidInput(bevplan::ErrorCode::InvalidMap,
-                                          "points must be an N x 2 array of (x, y)");
+              throw bevplan::InvalidArray("points must be an N x 2 array of (x, y)");
             const Eigen::Map<const bevplan::PointMatrix> view(points.data(), points.shape(0), 2);
             const py::gil_scoped_release release;
             return p.planner().min_clearance_along(view);

@@ -14,6 +14,8 @@ const char* to_string(ErrorCode code) noexcept {
       return "OutOfBounds";
     case ErrorCode::Occupied:
       return "Occupied";
+    case ErrorCode::InvalidArray:
+      return "InvalidArray";
   }
   return "Unknown";
 }

@@ -93,7 +93,7 @@ PlanResult kinematic_result(KinematicOutcome&& outcome, double resolution,
   result.cells.resize(static_cast<Eigen::Index>(cells.size()), 2);
   for (std::size_t i = 0; i < cells.size(); ++i)
     result.cells.row(static_cast<Eigen::Index>(i)) << cells[i].row, cells[i].col;
-  if (result.ok()) result.profile = time_parameterize(outcome.samples, vehicle);
+  if (result.ok()) result.speed_profile = time_parameterize(outcome.samples, vehicle);
   return result;
 }
 
@@ -111,7 +111,7 @@ struct Planner::State {
   double field_time_s = 0.0;
   std::atomic<std::uint64_t> cancel_epoch{0};
   std::mutex workspace_mutex;
-  PaperWorkspace paper_workspace;
+  HeadingWorkspace heading_workspace;
   JumpPointWorkspace jump_workspace;
   std::once_flag footprint_once;
   std::unique_ptr<FootprintChecker> footprint;  // points into grid and field
@@ -312,7 +312,7 @@ PlanResult Planner::plan(Cell start, Cell goal, double max_planning_time) const 
         s.config.profile == Profile::AStar
             ? jump_point_search(s.grid, s.bits, start, goal, s.config.goal_tolerance, limits,
                                 s.jump_workspace)
-            : paper_search(s.grid, s.field(), s.config, start, goal, limits, s.paper_workspace);
+            : heading_astar(s.grid, s.field(), s.config, start, goal, limits, s.heading_workspace);
   }
   PlanResult result = grid_result(std::move(outcome), s.grid.resolution());
   result.timings = {s.field_time_s, seconds_since(t0)};

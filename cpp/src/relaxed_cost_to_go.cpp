@@ -8,7 +8,7 @@ namespace bevplan::detail {
 
 RelaxedCostToGo::RelaxedCostToGo(const GridView& grid, const SafetyField& field,
                                  const GoalTest& at_goal, Cell goal, double goal_tolerance,
-                                 Cell start, PaperWorkspace& ws, const SearchLimits& limits)
+                                 Cell start, HeadingWorkspace& ws, const SearchLimits& limits)
     : grid_(grid),
       field_(field),
       dist_(field.distance().ptr<float>(0)),
@@ -48,7 +48,7 @@ RelaxedCostToGo::RelaxedCostToGo(const GridView& grid, const SafetyField& field,
 
 void RelaxedCostToGo::close_through(std::uint32_t cell, Rounds& rounds,
                                     const std::atomic<bool>& stop) {
-  const PaperNode& node = ws_.touch_relaxed(cell);
+  const HeadingNode& node = ws_.touch_relaxed(cell);
   for (;;) {
     for (std::int64_t i = 0; i < kRound; ++i) {
       if (node.relaxed_closed || open_.empty() || out_of_time_ ||

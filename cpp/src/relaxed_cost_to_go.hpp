@@ -1,6 +1,6 @@
 #pragma once
-// The paper search's heuristic: the relaxed problem's cost-to-go, found by a resumable
-// backward search, and the means to start that search on a helper thread.
+// The heuristic of heading_astar (the `paper` profile): the relaxed problem's cost-to-go, found
+// by a resumable backward search, and the means to start that search on a helper thread.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -62,16 +62,16 @@ class Rounds {
 /// a true lower bound and consistent (each move costs at least its rounded-down quanta), and
 /// about 0.1 % of a step below the exact relaxed cost; and integer keys let the open list work
 /// in one bucket per key. Its state per cell lives in the forward search's records
-/// (PaperNode::relaxed_g), so both searches fault in the pages of one table.
+/// (HeadingNode::relaxed_g), so both searches fault in the pages of one table.
 class RelaxedCostToGo {
  public:
   RelaxedCostToGo(const GridView& grid, const SafetyField& field, const GoalTest& at_goal,
-                  Cell goal, double goal_tolerance, Cell start, PaperWorkspace& ws,
+                  Cell goal, double goal_tolerance, Cell start, HeadingWorkspace& ws,
                   const SearchLimits& limits);
 
   /// Cost-to-go of `cell` (row-major index); +inf when the goal cannot be reached from it.
   double operator()(std::uint32_t cell) {
-    const PaperNode& node = ws_.touch_relaxed(cell);
+    const HeadingNode& node = ws_.touch_relaxed(cell);
     while (!node.relaxed_closed) {
       if (open_.empty()) return std::numeric_limits<double>::infinity();
       if (out_of_time_) return 0.0;  // a lower bound; the forward search stops at its next pop
@@ -105,7 +105,7 @@ class RelaxedCostToGo {
 
   void expand_next() {
     const std::uint32_t b = open_.pop();
-    PaperNode& here = ws_[b];
+    HeadingNode& here = ws_[b];
     if (here.relaxed_closed) return;
     here.relaxed_closed = true;
     std::uint32_t next;
@@ -129,7 +129,7 @@ class RelaxedCostToGo {
     const auto relax = [&](int back) __attribute__((always_inline)) {
       const int arow = row + moves::kRow[back], acol = col + moves::kCol[back];
       const auto a = static_cast<std::uint32_t>(arow * cols + acol);
-      PaperNode& there = ws_.touch_relaxed(a);
+      HeadingNode& there = ws_.touch_relaxed(a);
       const std::uint64_t ng = g + (moves::is_diagonal(back) ? diagonal_ : straight_) + enter_b;
       if (ng < there.relaxed_g && !there.relaxed_closed) {
         there.relaxed_g = ng;
@@ -151,7 +151,7 @@ class RelaxedCostToGo {
   std::uint32_t cells_;
   std::uint64_t straight_ = 0, diagonal_ = 0, least_straight_ = 0, least_diagonal_ = 0;
   Cell start_;
-  PaperWorkspace& ws_;  // shared with the forward search, which begins the query
+  HeadingWorkspace& ws_;  // shared with the forward search, which begins the query
   OpenList open_;
   const SearchLimits& limits_;
   std::int64_t expanded_ = 0;

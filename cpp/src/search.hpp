@@ -1,7 +1,9 @@
 #pragma once
-// The grid searches behind the planner (jump point search for `astar`, the paper search) and
-// plain A*, the reference they are tested against. Each is a free function over a borrowed grid
-// so it can be tested alone; the Planner validates input and owns the reusable buffers.
+// What the grid searches share and declare: their limits (SearchLimits), outcome
+// (SearchOutcome), record tables and open-list storage kept across queries, and the two search
+// entry points (jump_point_search for `astar`, heading_astar for `paper`). Each search is a free
+// function over a borrowed grid so that it can be tested alone; the Planner validates input and
+// owns the reusable buffers. (Plain A*, the reference they are tested against, is in tests/cpp.)
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -137,7 +139,7 @@ using JumpPointWorkspace = NodeTable<JumpNode>;
 /// too means one table, and the pages of one table, for both searches over the same road. The
 /// two parts have their own stamps and are reset apart, so the two searches can run at once on
 /// two threads without writing to each other's part.
-struct alignas(64) PaperNode {
+struct alignas(64) HeadingNode {
   // The forward search's part.
   float g[8];                 ///< best cost so far per heading; 0 once expanded
   float potential;            ///< the cell's potential, -1 until computed
@@ -171,20 +173,20 @@ struct alignas(64) PaperNode {
     relaxed_stamp = query;
   }
 };
-static_assert(sizeof(PaperNode) == 64, "a paper record is one cache line");
+static_assert(sizeof(HeadingNode) == 64, "a paper record is one cache line");
 
 /// The paper search's table, and the open list of its relaxed backward search.
-struct PaperWorkspace : NodeTable<PaperNode> {
+struct HeadingWorkspace : NodeTable<HeadingNode> {
   OpenListStorage relaxed_open;
   /// The record of `cell` with its forward part reset if an older query last touched it.
-  PaperNode& touch_forward(std::size_t cell) {
-    PaperNode& n = fault_in(cell);
+  HeadingNode& touch_forward(std::size_t cell) {
+    HeadingNode& n = fault_in(cell);
     if (n.stamp != query()) n.reset_forward(query());
     return n;
   }
   /// The same for the relaxed part.
-  PaperNode& touch_relaxed(std::size_t cell) {
-    PaperNode& n = fault_in(cell);
+  HeadingNode& touch_relaxed(std::size_t cell) {
+    HeadingNode& n = fault_in(cell);
     if (n.relaxed_stamp != query()) n.reset_relaxed(query());
     return n;
   }
@@ -192,8 +194,8 @@ struct PaperWorkspace : NodeTable<PaperNode> {
  private:
   // NodeTable::touch's write before the first read, here as an atomic store (the two searches
   // may fault in the same record at once) kept ahead of the stamp's read by a compiler fence.
-  PaperNode& fault_in(std::size_t cell) {
-    PaperNode& n = (*this)[cell];
+  HeadingNode& fault_in(std::size_t cell) {
+    HeadingNode& n = (*this)[cell];
     n.fault_in.store(0, std::memory_order_relaxed);
     std::atomic_signal_fence(std::memory_order_seq_cst);
     return n;
@@ -208,8 +210,8 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
                                 JumpPointWorkspace& ws);
 
 /// The paper's search over (row, col, heading) with steering penalty, pruning and potential.
-SearchOutcome paper_search(const GridView& grid, const SafetyField& field,
-                           const PlannerConfig& config, Cell start, Cell goal,
-                           const SearchLimits& limits, PaperWorkspace& ws);
+SearchOutcome heading_astar(const GridView& grid, const SafetyField& field,
+                            const PlannerConfig& config, Cell start, Cell goal,
+                            const SearchLimits& limits, HeadingWorkspace& ws);
 
 }  // namespace bevplan

@@ -5,10 +5,24 @@
 >>> result = bevplan.plan(grid, (5, 5), (5, 75))
 >>> result.status
 <Status.SUCCESS: 0>
+
+The package is in layers, each importing only those below it: the C++ core (``_core``) and
+input checks (``_checks``, ``angles``); the core types (``config``, ``goal``, ``trajectory``,
+``metrics``, ``result``); ``processing`` (smoothing, speed profile, the pipeline after a
+search); the ``planner`` facade; ``maps``; ``scenarios``; and ``tools`` (command line, report,
+figures, export). ``maps``, ``scenarios`` and ``tools`` load on first use, so that planning
+alone never loads Pillow, matplotlib or tqdm.
 """
 
-from . import maps, metrics, scenarios
+from __future__ import annotations
+
+import importlib
+from types import ModuleType
+from typing import TYPE_CHECKING
+
+from . import metrics
 from ._core import (
+    InvalidArrayError,
     InvalidConfigError,
     InvalidInputError,
     InvalidMapError,
@@ -20,13 +34,31 @@ from ._core import (
 from .config import BodyRectangle, KinematicConfig, PlannerConfig, Profile, VehicleConfig
 from .goal import Goal
 from .metrics import PathMetrics
-from .plan import Plan
 from .planner import Planner, plan
+from .result import Plan
 from .trajectory import Trajectory
+
+if TYPE_CHECKING:
+    from . import maps, scenarios, tools  # noqa: F401  (loaded by __getattr__)
+
+#: Subpackages loaded when first read (``bevplan.maps``), not by ``import bevplan``.
+_LAZY = ("maps", "scenarios", "tools")
+
+
+def __getattr__(name: str) -> ModuleType:
+    if name in _LAZY:
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'bevplan' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_LAZY])
+
 
 __all__ = [
     "BodyRectangle",
     "Goal",
+    "InvalidArrayError",
     "InvalidConfigError",
     "InvalidInputError",
     "InvalidMapError",

@@ -15,8 +15,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._checks import config_float, shown
 from ._core import InvalidConfigError
-from .shown import shown
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -91,14 +91,6 @@ def _set(core: Any, name: str, value: Any, prefix: str = "") -> None:
         setattr(core, name, value)
     except (TypeError, OverflowError):
         raise InvalidConfigError(f"{prefix}{name} is out of range, got {shown(value)}") from None
-
-
-def config_float(name: str, value: Any) -> float:
-    """``value`` as a float, or an InvalidConfigError naming ``name`` when it is too large."""
-    try:
-        return float(value)
-    except OverflowError:
-        raise InvalidConfigError(f"{name} is out of range, got {shown(value)}") from None
 
 
 def _copy_fields(source: Any, core: _Core, prefix: str) -> _Core:

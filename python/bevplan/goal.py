@@ -3,16 +3,12 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Sequence
 from numbers import Real
 
-import numpy as np
-
 from . import _core
-from ._core import InvalidConfigError, InvalidInputError
-from .config import config_float
-from .shown import shown
+from ._checks import as_pose, config_float, shown
+from ._core import InvalidConfigError
 
 
 @dataclasses.dataclass(frozen=True)
@@ -79,36 +75,6 @@ class Goal:
         """Where the straight approach begins (the goal pose itself without one)."""
         x, y, yaw = self.to_core().approach_start()
         return float(x), float(y), float(yaw)
-
-
-def as_real(value: object) -> float:
-    """``value`` as a float; TypeError for a complex number, which float() would cast to its
-    real part with no more than a warning."""
-    if isinstance(value, (complex, np.complexfloating)):
-        raise TypeError("complex")
-    return float(value)  # type: ignore[arg-type]  # anything else float() refuses raises
-
-
-def as_yaw(value: object, name: str) -> float:
-    """A finite heading in radians."""
-    try:
-        yaw = as_real(value)
-    except (TypeError, ValueError, OverflowError):
-        raise InvalidInputError(f"{name} yaw must be a number, got {shown(value)}") from None
-    if not math.isfinite(yaw):
-        raise InvalidInputError(f"{name} yaw must be finite, got {shown(value)}")
-    return yaw
-
-
-def as_pose(value: Sequence[float], name: str) -> tuple[float, float, float]:
-    """An (x, y, yaw) triple of finite numbers."""
-    try:
-        x, y, yaw = (as_real(v) for v in value)
-    except (TypeError, ValueError, OverflowError):
-        raise InvalidInputError(f"{name} must be an (x, y, yaw) pose, got {shown(value)}") from None
-    if not all(math.isfinite(v) for v in (x, y, yaw)):
-        raise InvalidInputError(f"{name} pose must be finite, got {shown(value)}")
-    return x, y, yaw
 
 
 def as_goal(value: Goal | Sequence[float]) -> Goal:

@@ -3,109 +3,20 @@
 from __future__ import annotations
 
 import dataclasses
-import math
-import signal
-import threading
 import time
 from collections.abc import Callable, Sequence
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _core
-from ._core import InvalidConfigError, InvalidInputError, InvalidMapError, OutOfBoundsError, Status
+from ._checks import as_budget, as_cell, as_grid, as_points, as_pose, as_poses, as_yaw, shown
+from ._core import InvalidInputError, Status
+from ._interrupt import interruptible
 from .config import PlannerConfig
-from .goal import Goal, as_goal, as_pose, as_yaw
-from .metrics import PathMetrics, evaluate
-from .plan import Derived, Finished, Plan
-from .scenarios import is_real
-from .shown import shown
-from .smoothing import smooth_in_free_space
-from .timing import timed
-from .trajectory import Trajectory, arc_length
-from .verified_smoothing import Endpoints, make_drivable
-
-_INT32_MAX = 2**31 - 1
-
-
-def as_grid(grid: ArrayLike) -> NDArray[np.uint8]:
-    """The occupancy grid as the core wants it: 2-D, bool or uint8, each row contiguous (a grid
-    whose columns are strided is made contiguous first)."""
-    try:
-        array = np.asarray(grid)
-    except ValueError as error:  # ragged nested lists
-        raise InvalidMapError(f"grid must be a 2-D array: {error}") from None
-    if array.ndim != 2:
-        raise InvalidMapError(f"grid must be a 2-D array, got {array.ndim} dimensions")
-    if array.dtype not in (np.bool_, np.uint8):
-        raise InvalidMapError(f"grid must have dtype bool or uint8, got {array.dtype}")
-    if array.size == 0:
-        raise InvalidMapError(f"grid is empty: shape {array.shape}")
-    if array.size > _core.MAX_CELLS:
-        raise InvalidMapError(
-            f"grid of {array.shape[0]} x {array.shape[1]} cells exceeds the "
-            f"limit of {_core.MAX_CELLS} cells"
-        )
-    if array.strides[1] != 1 or array.strides[0] < array.shape[1]:
-        array = np.ascontiguousarray(array)
-    return array
-
-
-def as_cell(value: Sequence[object] | NDArray[np.integer], name: str) -> tuple[int, int]:
-    """A (row, col) pair of integers."""
-    try:
-        row, col = value
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a (row, col) pair, got {shown(value)}") from None
-    cell = []
-    for v in (row, col):
-        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
-            raise InvalidInputError(
-                f"{name} must be two integers (row, col), got {shown(value)}; positions in "
-                "metres go to plan_pose as (x, y, yaw)"
-            )
-        if abs(int(v)) > _INT32_MAX:
-            raise OutOfBoundsError(f"{name} ({row}, {col}) is outside the map")
-        cell.append(int(v))
-    return cell[0], cell[1]
-
-
-def as_budget(value: object, configured: float) -> float:
-    """A query's own max_planning_time (None: ``configured``): a finite number of seconds,
-    whose sign the core checks before any stage reads it."""
-    if value is None:
-        return configured
-    if not is_real(value):
-        raise InvalidConfigError(
-            f"max_planning_time must be a finite number of seconds, got {shown(value)}"
-        )
-    return float(value)  # type: ignore[arg-type]
-
-
-def _rows(values: ArrayLike, width: int, what: str) -> NDArray[np.float64]:
-    """``values`` as an N x width float array of ``what``; one row may be given flat."""
-    try:
-        if np.iscomplexobj(values):  # casting would drop the imaginary part, with a warning
-            raise TypeError
-        array = np.asarray(values, dtype=np.float64)
-    except (TypeError, ValueError, OverflowError):
-        raise InvalidInputError(f"{what} must be numbers: an N x {width} array") from None
-    if array.ndim == 1 and array.size == width:
-        array = array.reshape(1, width)
-    if array.ndim != 2 or array.shape[1] != width:
-        raise InvalidInputError(f"{what} must be an N x {width} array, got shape {array.shape}")
-    return np.ascontiguousarray(array)
-
-
-def as_poses(poses: ArrayLike) -> NDArray[np.float64]:
-    """Poses as an N x 3 float array of (x, y, yaw); one pose may be given flat."""
-    return _rows(poses, 3, "poses (x, y, yaw)")
-
-
-def as_points(points: ArrayLike) -> NDArray[np.float64]:
-    """Points as an N x 2 float array of (x, y); one point may be given flat."""
-    return _rows(points, 2, "points (x, y)")
+from .goal import Goal, as_goal
+from .processing.pipeline import MapChecks, finish
+from .result import Plan
 
 
 class Planner:
@@ -199,44 +110,12 @@ class Planner:
         ``Status.CANCELLED``."""
         self._core.cancel()
 
-    def _interruptible(self, call: Callable[..., Any], *args: Any) -> Any:
-        """``call(*args)`` (a planning call, which releases the GIL). On the main thread it runs
-        on a helper thread so that Ctrl-C reaches Python: the query is cancelled and
-        KeyboardInterrupt raised within a few tens of milliseconds."""
-        if (
-            threading.current_thread() is not threading.main_thread()
-            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
-        ):
-            return call(*args)
-        box: dict[str, Any] = {}
-        done = threading.Event()
-
-        def run() -> None:
-            try:
-                box["result"] = call(*args)
-            except BaseException as exc:  # handed to the caller below
-                box["error"] = exc
-            finally:
-                done.set()
-
-        threading.Thread(target=run, name="bevplan-plan", daemon=True).start()
-        try:
-            while not done.wait(0.05):
-                pass
-        except KeyboardInterrupt:
-            # The query must end before this thread goes on: a planning thread still running
-            # when the interpreter exits would be stopped inside the C++ core. An event, not
-            # Thread.join, is waited on: an interrupted join may return early.
-            while not done.is_set():
-                self._core.cancel()
-                try:
-                    done.wait(0.05)
-                except KeyboardInterrupt:
-                    continue
-            raise
-        if "error" in box:
-            raise box["error"]
-        return box["result"]
+    def _interruptible(
+        self, call: Callable[..., _core.PlanResult], *args: object
+    ) -> _core.PlanResult:
+        """``call(*args)``, cancelled by Ctrl-C (see :func:`bevplan._interrupt.interruptible`)."""
+        result: _core.PlanResult = interruptible(call, self._core.cancel, *args)
+        return result
 
     def plan(
         self,
@@ -295,162 +174,14 @@ class Planner:
         start: tuple[float, float, float] | None = None,
         goal: Goal | None = None,
     ) -> Plan:
-        """The search's result as a Plan. The kinematic trajectory is smoothed, verified and
-        timed here, within the query's budget (a stage that starts after it ran out ends the
-        query as TIMEOUT); the grid profiles' smoothing and every profile's metrics are made
-        when first read."""
-        timings = {"field": raw.field_time, "search": raw.search_time, "smoothing": 0.0}
-        poses = np.asarray(raw.poses, dtype=np.float64).reshape(-1, 3)
-        kinematic = self.config.profile.kinematic
-        ok = raw.status is Status.SUCCESS
-        raw_path = _raw_path(raw, poses) if kinematic and ok else None
-
-        def measure(trajectory: Trajectory) -> PathMetrics:
-            return self._measure(raw, poses, trajectory)
-
-        finished = Finished(raw.status, raw.message)
-        if ok and kinematic:
-            assert start is not None and goal is not None and raw_path is not None
-            finished = self._verified(raw_path, start, goal, t0 + budget, timings)
-        derived = (
-            Derived(lambda: self._smoothed(raw, timings, budget), measure)
-            if ok and not kinematic
-            else Derived.ready(finished, measure)
-        )
-        timings["total"] = time.perf_counter() - t0 + raw.field_time
-        return Plan(
-            status=finished.status,
-            message=finished.message,
-            profile=self.config.profile,
-            cells=np.asarray(raw.cells, dtype=np.int32).reshape(-1, 2),
-            points=np.asarray(raw.points, dtype=np.float64).reshape(-1, 2),
-            cost=float(raw.cost),
-            expansions=int(raw.expansions),
-            timings=timings,
-            poses=poses,
-            raw_path=raw_path,
-            derived=derived,
-        )
-
-    def _verified(
-        self,
-        raw_path: Trajectory,
-        start: tuple[float, float, float],
-        goal: Goal,
-        deadline: float,
-        timings: dict[str, float],
-    ) -> Finished:
-        """The kinematic path made drivable and timed by ``deadline`` (time.perf_counter), the
-        end of the query's budget."""
-        if time.perf_counter() > deadline:
-            return Finished(Status.TIMEOUT, "max_planning_time ran out before smoothing")
-        t1 = time.perf_counter()
-        finished = self._drivable(raw_path, start, goal, deadline)
-        timings["smoothing"] = time.perf_counter() - t1
-        if finished.status is not Status.SUCCESS or finished.trajectory is None:
-            return finished
-        if time.perf_counter() > deadline:
-            return Finished(Status.TIMEOUT, "max_planning_time ran out while smoothing")
-        return dataclasses.replace(
-            finished, trajectory=timed(finished.trajectory, self.config.vehicle)
-        )
-
-    def _drivable(
-        self,
-        raw_path: Trajectory,
-        start: tuple[float, float, float],
-        goal: Goal,
-        deadline: float,
-    ) -> Finished:
-        """The kinematic path smoothed as far as verification allows (else the raw path)."""
-        config = self.config
-        k = config.kinematic
-        tolerance = (
-            k.goal_position_tolerance
-            if goal.position_tolerance is None
-            else goal.position_tolerance
-        )
-        heading = (
-            k.goal_heading_tolerance_deg
-            if goal.heading_tolerance_deg is None
-            else goal.heading_tolerance_deg
-        )
-        result = make_drivable(
-            raw_path,
-            config.smoothing,
-            self.trajectory_collides,
-            config.vehicle.max_curvature,
-            Endpoints(
-                start,
-                goal.pose,
-                tolerance,
-                math.radians(heading),
-                goal.approach_length,
-                goal.approach_direction,
-            ),
-            deadline=deadline,
-        )
-        attempts = tuple(result.attempts)
-        if result.timed_out:
-            return Finished(
-                Status.TIMEOUT,
-                "max_planning_time ran out while verifying the smoothed trajectory",
-                attempts=attempts,
-            )
-        if result.trajectory is None:  # pragma: no cover - the raw path is feasible by construction
-            return Finished(Status.NO_PATH, "; ".join(attempts), attempts=attempts)
-        return Finished(
-            Status.SUCCESS, "", result.trajectory, result.smoothing_factor, result.source, attempts
-        )
-
-    def _smoothed(
-        self, raw: _core.PlanResult, timings: dict[str, float], budget: float
-    ) -> Finished:
-        """The grid path as a B-spline kept in free space (else the path itself, resampled),
-        timed; its retries end when the query's budget has passed since it began."""
-        config = self.config
-        t1 = time.perf_counter()
-        trajectory, factor = smooth_in_free_space(
-            raw.points,
+        checks = MapChecks(
             self._occupancy,
-            config.resolution,
-            config.smoothing,
-            config.sample_spacing,
-            deadline=t1 + budget,
-            finish=lambda candidate: timed(candidate, config.vehicle),
-        )
-        timings["smoothing"] = time.perf_counter() - t1
-        return Finished(
-            Status.SUCCESS, "", trajectory, factor, "smoothed" if factor is not None else "raw"
-        )
-
-    def _measure(
-        self, raw: _core.PlanResult, poses: NDArray[np.float64], trajectory: Trajectory
-    ) -> PathMetrics:
-        kinematic = self.config.profile.kinematic
-        return evaluate(
-            raw.cells,
-            raw.points,
-            trajectory,
+            self.trajectory_collides,
             self.min_clearance_along,
             self.footprint_min_clearance,
-            self.trajectory_collides,
-            self.config.vehicle.max_curvature,
-            poses=poses if kinematic else None,
-            curvatures=np.asarray(raw.curvatures) if kinematic else None,
-            stop_penalty=self.config.kinematic.stop_penalty,
         )
-
-
-def _raw_path(raw: _core.PlanResult, poses: NDArray[np.float64]) -> Trajectory:
-    return Trajectory(
-        x=poses[:, 0].copy(),
-        y=poses[:, 1].copy(),
-        yaw=poses[:, 2].copy(),
-        curvature=np.asarray(raw.curvatures, dtype=np.float64),
-        s=arc_length(poses[:, 0], poses[:, 1]),
-        direction=np.asarray(raw.directions, dtype=np.int8),
-    )
+        ends = None if start is None or goal is None else (start, goal)
+        return finish(raw, self.config, checks, t0, budget, ends)
 
 
 def plan_once(

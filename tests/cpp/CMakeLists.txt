@@ -8,7 +8,7 @@ target_include_directories(bevplan_test_reference PUBLIC ${PROJECT_SOURCE_DIR}/c
                                                          ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bevplan_test_reference PUBLIC bevplan::bevplan)
 
-foreach(component safety_field grid_astar jump_point_search paper_search planner config curves
+foreach(component safety_field grid_astar jump_point_search heading_astar planner config curves
         footprint kinematic_search random_sweep open_list speed_profile
         path_clearance trajectory_check obstacle_heuristic point_motion)
   add_executable(test_${component} test_${component}.cpp)

@@ -62,3 +62,11 @@ TEST(PlannerConfig, ProfileNames) {
   EXPECT_THROW(bevplan::profile_from_string("dijkstra"), InvalidConfig);
   EXPECT_STREQ(bevplan::to_string(bevplan::Profile::AStar), "astar");
 }
+
+TEST(Errors, EachKindHasItsCodeAndName) {
+  const bevplan::InvalidArray bad_shape("poses must be an N x 3 array");
+  const bevplan::InvalidInput& as_family = bad_shape;
+  EXPECT_EQ(as_family.code(), bevplan::ErrorCode::InvalidArray);
+  EXPECT_STREQ(bevplan::to_string(bevplan::ErrorCode::InvalidArray), "InvalidArray");
+  EXPECT_STREQ(bevplan::to_string(bevplan::ErrorCode::InvalidMap), "InvalidMap");
+}

@@ -12,6 +12,7 @@ enum class ErrorCode {
   InvalidConfig,  ///< a configuration value that is NaN, infinite, negative or out of range
   OutOfBounds,    ///< start or goal outside the map
   Occupied,       ///< start or goal on an obstacle cell
+  InvalidArray,   ///< an array of poses, points or samples of the wrong shape or length
 };
 
 class InvalidInput : public std::invalid_argument {
@@ -42,6 +43,11 @@ class OutOfBounds : public InvalidInput {
 class Occupied : public InvalidInput {
  public:
   explicit Occupied(const std::string& what) : InvalidInput(ErrorCode::Occupied, what) {}
+};
+
+class InvalidArray : public InvalidInput {
+ public:
+  explicit InvalidArray(const std::string& what) : InvalidInput(ErrorCode::InvalidArray, what) {}
 };
 
 /// Human-readable name of an error code ("InvalidMap", ...).

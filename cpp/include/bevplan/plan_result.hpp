@@ -37,8 +37,8 @@ struct PlanResult {
   Eigen::VectorXd curvatures;  ///< kinematic: curvature (1/m) of the motion arriving at each pose
   bool analytic = false;       ///< kinematic: the path ends with a Dubins / Reeds-Shepp shot
   /// kinematic: the raw path in time under the vehicle's limits (stops repeat a pose), and
-  /// what it takes: profile.execution_time, profile.stops.
-  SpeedProfile profile;
+  /// what it takes: speed_profile.execution_time, speed_profile.stops.
+  SpeedProfile speed_profile;
   double cost = 0.0;            ///< total path cost (metres of length plus penalties)
   std::int64_t expansions = 0;  ///< states expanded (astar: the jump points expanded)
   Timings timings;

@@ -7,18 +7,18 @@ import dataclasses
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .._checks import as_real
 from .._core import InvalidInputError, OccupiedError, OutOfBoundsError
-from ..goal import as_real
-
-if TYPE_CHECKING:
-    from ..config import PlannerConfig
-    from ..goal import Goal
-    from ..plan import Plan
+from ..angles import wrap
+from ..config import PlannerConfig
+from ..goal import Goal
+from ..planner import plan_once
+from ..result import Plan
+from ..trajectory import Trajectory
 
 
 class MapFormatError(InvalidInputError):
@@ -97,11 +97,6 @@ class GridMap:
         """Plan between map-frame poses (x, y) or (x, y, yaw), or to a :class:`bevplan.Goal`
         whose pose is in the map frame; the returned plan's ``points`` and ``trajectory`` are in
         the map frame. (The grid profiles do not use the yaws.)"""
-        from ..config import PlannerConfig
-        from ..goal import Goal
-        from ..planner import plan_once
-        from .world_plan import to_map_frame
-
         config = (config or PlannerConfig()).replace(resolution=self.resolution)
         if config.profile.kinematic:
             start_pose = self.to_grid_pose(start, "start")
@@ -171,3 +166,36 @@ def _position(pose: Sequence[float], name: str) -> tuple[float, float]:
     if not all(math.isfinite(v) for v in values):
         raise InvalidInputError(f"{name} must be finite, got {pose!r:.60}")
     return values[0], values[1]
+
+
+def to_map_frame(plan: Plan, grid_map: GridMap) -> Plan:
+    """The same plan with points, poses and trajectories in ``grid_map``'s frame. The grid
+    frame's y axis points down the image, so headings mirror (yaw -> origin_yaw - yaw) and
+    curvature and steering change sign; times and speeds stay as they are."""
+    points = grid_map.grid_to_world_points(plan.points)
+    poses = plan.poses
+    if len(poses):
+        xy = grid_map.grid_to_world_points(poses[:, :2])
+        poses = np.column_stack([xy, wrap(grid_map.origin[2] - poses[:, 2])])
+
+    def to_frame(trajectory: Trajectory) -> Trajectory:
+        xy = grid_map.grid_to_world_points(trajectory.points)
+        return Trajectory(
+            x=xy[:, 0],
+            y=xy[:, 1],
+            yaw=wrap(grid_map.origin[2] - trajectory.yaw),
+            curvature=-trajectory.curvature,
+            s=trajectory.s,
+            direction=trajectory.direction,
+            t=trajectory.t,
+            v=trajectory.v,
+            steering=None if trajectory.steering is None else -trajectory.steering,
+        )
+
+    return dataclasses.replace(
+        plan,
+        points=points,
+        poses=poses,
+        raw_path=None if plan.raw_path is None else to_frame(plan.raw_path),
+        derived=plan.derived.mapped(to_frame),
+    )

@@ -10,7 +10,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from ..shown import shown
+from .._checks import shown
 from .grid_map import GridMap, MapFormatError
 from .image import read_image
 
