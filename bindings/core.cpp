@@ -213,7 +213,8 @@ std::vector<bevplan::PathSample> path_samples(const DoubleArray& poses, const In
   const double* k = curvatures != nullptr ? curvatures->data() : nullptr;
   for (py::ssize_t i = 0; i < poses.shape(0); ++i) {
     const double curvature = k != nullptr ? k[i] : 0.0;
-    path[static_cast<std::size_t>(i)] = {{p(i, 0), p(i, 1), p(i, 2)}, d(i) < 0 ? -1 : 1, curvature};
+    path[static_cast<std::size_t>(i)] = {
+        {p(i, 0), p(i, 1), p(i, 2)}, static_cast<int>(d(i)), curvature};
   }
   return path;
 }
@@ -525,6 +526,7 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "bevplan C++ core: safety field and grid searches (private; use the bevplan package)";
   m.attr("__version__") = BEVPLAN_VERSION;
   m.attr("MAX_CELLS") = bevplan::kMaxCells;
+  m.attr("MAX_ABS_YAW") = bevplan::kMaxAbsYaw;
   m.attr("MIN_RESOLUTION") = bevplan::kMinResolution;
   m.attr("MAX_RESOLUTION") = bevplan::kMaxResolution;
 

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "angles.hpp"
+#include "bevplan/errors.hpp"
 #include "search_common.hpp"
 
 namespace bevplan {
@@ -480,7 +481,9 @@ double approach_cost(const Context& ctx) {
   return ctx.motion_cost(ctx.target, 0.0, ctx.approach.direction * ctx.approach.metres);
 }
 
+/// `v` with `digits` decimals; a number too large for that reads as shown() has it ("1e+300").
 std::string fixed(double v, int digits = 2) {
+  if (!(std::abs(v) < 1e9)) return shown(v);
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
   return buffer;

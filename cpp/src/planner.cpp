@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bevplan/errors.hpp"
@@ -166,6 +168,10 @@ struct Planner::State {
   Cell cell_of(const Pose& pose, const char* name) const {
     if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw))
       throw OutOfBounds(std::string(name) + " pose is not finite");
+    if (std::abs(pose.yaw) > kMaxAbsYaw)
+      throw OutOfBounds(std::string(name) + " yaw " + shown(pose.yaw) +
+                        " rad is not a heading: it must be within +-" + shown(kMaxAbsYaw) +
+                        " rad (wrap it first)");
     const double r = grid.resolution();
     const double row = std::round(pose.y / r), col = std::round(pose.x / r);
     if (row < 0 || col < 0 || row >= grid.rows() || col >= grid.cols())
@@ -219,6 +225,33 @@ struct Planner::State {
     }
     second.expansions += first.expansions;
     return second;
+  }
+
+  /// The grid profiles plan to a cell within config.goal_tolerance: a goal asking for more
+  /// than that is refused, not silently dropped.
+  void check_grid_goal(const Goal& goal) const {
+    if (goal.approach_length > 0)
+      throw InvalidConfig("goal.approach_length needs the kinematic profile");
+    const std::pair<const std::optional<double>*, const char*> kinematic_only[] = {
+        {&goal.position_tolerance, "position_tolerance"},
+        {&goal.heading_tolerance_deg, "heading_tolerance_deg"},
+        {&goal.longitudinal_tolerance, "longitudinal_tolerance"},
+        {&goal.lateral_tolerance, "lateral_tolerance"}};
+    for (const auto& [value, name] : kinematic_only)
+      if (value->has_value())
+        throw InvalidConfig(std::string("goal.") + name +
+                            " needs the kinematic profile (the grid profiles end within "
+                            "goal_tolerance cells of the goal cell)");
+  }
+
+  /// An approach longer than the map's diagonal would leave the map whatever its heading: it
+  /// is refused before any work sized by its length.
+  void check_approach(const Goal& goal) const {
+    const double r = grid.resolution();
+    const double diagonal = std::hypot(grid.rows() * r, grid.cols() * r);
+    if (goal.approach_length > diagonal)
+      throw InvalidConfig("goal.approach_length " + shown(goal.approach_length) +
+                          " m is longer than the map's diagonal (" + shown(diagonal) + " m)");
   }
 
   void check_pose(const Pose& pose, const char* name) {
@@ -329,10 +362,10 @@ PlanResult Planner::plan_pose(const Pose& start, const Goal& goal, double max_pl
   const Cell start_cell = s.cell_of(start, "start");
   const Cell goal_cell = s.cell_of(goal.pose, "goal");
   if (s.config.profile != Profile::Kinematic) {
-    if (goal.approach_length > 0)
-      throw InvalidConfig("goal.approach_length needs the kinematic profile");
+    s.check_grid_goal(goal);
     return plan(start_cell, goal_cell, max_planning_time);
   }
+  s.check_approach(goal);
   s.check_pose(start, "start");
   s.check_pose(goal.pose, "goal");
   const KinematicConfig& k = s.config.kinematic;

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <string>
+
 #include "angles.hpp"
+#include "bevplan/errors.hpp"
 
 namespace bevplan {
 
@@ -141,10 +144,35 @@ void stand(double seconds, double steering, int direction, double& t,
   out.push_back(still);
 }
 
+/// Throws InvalidArray unless every sample is finite, in gear +1 or -1, and moves on from the
+/// one before it whenever its heading differs: a car-like vehicle cannot turn in place.
+void check_samples(const std::vector<PathSample>& path) {
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const PathSample& p = path[i];
+    const std::string at = "path sample " + std::to_string(i);
+    if (!(std::isfinite(p.pose.x) && std::isfinite(p.pose.y) && std::isfinite(p.pose.yaw) &&
+          std::isfinite(p.curvature)))
+      throw InvalidArray(at + " is not finite");
+    if (p.direction != 1 && p.direction != -1)
+      throw InvalidArray(at + " has direction " + std::to_string(p.direction) +
+                         "; a gear is +1 (forward) or -1 (reverse)");
+    if (i > 0 && gap(path[i - 1].pose, p.pose) <= 1e-9 &&
+        std::abs(detail::wrap_angle(p.pose.yaw - path[i - 1].pose.yaw)) > 1e-9)
+      throw InvalidArray(at + " turns in place (" +
+                         shown(detail::wrap_angle(p.pose.yaw - path[i - 1].pose.yaw)) +
+                         " rad at one position): a car-like vehicle cannot");
+  }
+}
+
 }  // namespace
 
 SpeedProfile time_parameterize(const std::vector<PathSample>& raw, const VehicleConfig& vehicle,
                                const SpeedProfileOptions& options) {
+  vehicle.validate();
+  check_samples(raw);
+  if (std::isnan(options.stop_to_steer_above) || options.stop_to_steer_above < 0)
+    throw InvalidConfig("stop_to_steer_above must be >= 0 rad, got " +
+                        shown(options.stop_to_steer_above));
   SpeedProfile out;
   const auto path = distinct(raw);
   if (path.empty()) return out;

@@ -66,6 +66,15 @@ def as_real(value: object) -> float:
     return float(value)  # type: ignore[arg-type]  # anything else float() refuses raises
 
 
+def _check_heading(yaw: float, name: str) -> None:
+    """A heading, not a count of turns: within the core's MAX_ABS_YAW (see vehicle.hpp)."""
+    if abs(yaw) > _core.MAX_ABS_YAW:
+        raise OutOfBoundsError(
+            f"{name} yaw {yaw:.6g} rad is not a heading: it must be within "
+            f"+-{_core.MAX_ABS_YAW:g} rad (wrap it first)"
+        )
+
+
 def as_yaw(value: object, name: str) -> float:
     """A finite heading in radians."""
     try:
@@ -74,17 +83,19 @@ def as_yaw(value: object, name: str) -> float:
         raise InvalidInputError(f"{name} yaw must be a number, got {shown(value)}") from None
     if not math.isfinite(yaw):
         raise InvalidInputError(f"{name} yaw must be finite, got {shown(value)}")
+    _check_heading(yaw, name)
     return yaw
 
 
 def as_pose(value: Sequence[float], name: str) -> tuple[float, float, float]:
-    """An (x, y, yaw) triple of finite numbers."""
+    """An (x, y, yaw) triple of finite numbers, the yaw a heading."""
     try:
         x, y, yaw = (as_real(v) for v in value)
     except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(f"{name} must be an (x, y, yaw) pose, got {shown(value)}") from None
     if not all(math.isfinite(v) for v in (x, y, yaw)):
         raise InvalidInputError(f"{name} pose must be finite, got {shown(value)}")
+    _check_heading(yaw, name)
     return x, y, yaw
 
 

@@ -8,6 +8,7 @@ from numpy.typing import NDArray
 
 __version__: str
 MAX_CELLS: int
+MAX_ABS_YAW: float
 MIN_RESOLUTION: float
 MAX_RESOLUTION: float
 

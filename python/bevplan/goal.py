@@ -10,6 +10,13 @@ from . import _core
 from ._checks import as_pose, config_float, shown
 from ._core import InvalidConfigError
 
+_TOLERANCES = (
+    "position_tolerance",
+    "heading_tolerance_deg",
+    "longitudinal_tolerance",
+    "lateral_tolerance",
+)
+
 
 @dataclasses.dataclass(frozen=True)
 class Goal:
@@ -35,13 +42,7 @@ class Goal:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "pose", as_pose(self.pose, "goal"))
-        for name in (
-            "position_tolerance",
-            "heading_tolerance_deg",
-            "longitudinal_tolerance",
-            "lateral_tolerance",
-            "approach_length",
-        ):
+        for name in (*_TOLERANCES, "approach_length"):
             value = getattr(self, name)
             if value is None and name != "approach_length":
                 continue
@@ -58,17 +59,25 @@ class Goal:
     def to_core(self) -> _core.Goal:
         core = _core.Goal()
         core.pose = self.pose
-        for name in (
-            "position_tolerance",
-            "heading_tolerance_deg",
-            "longitudinal_tolerance",
-            "lateral_tolerance",
-        ):
+        for name in _TOLERANCES:
             value = getattr(self, name)
             setattr(core, name, None if value is None else config_float(f"goal.{name}", value))
         core.approach_length = config_float("goal.approach_length", self.approach_length)
         core.approach_direction = int(self.approach_direction)
         return core
+
+    def check_grid_profile(self) -> None:
+        """InvalidConfigError unless the grid profiles can honour this goal: they end within
+        ``goal_tolerance`` cells of the goal cell, with no approach and no tolerances of the
+        goal's own (the core's rule, for goals the package hands to those profiles itself)."""
+        if self.approach_length > 0:
+            raise InvalidConfigError("goal.approach_length needs the kinematic profile")
+        for name in _TOLERANCES:
+            if getattr(self, name) is not None:
+                raise InvalidConfigError(
+                    f"goal.{name} needs the kinematic profile (the grid profiles end within "
+                    "goal_tolerance cells of the goal cell)"
+                )
 
     @property
     def approach_start(self) -> tuple[float, float, float]:

@@ -242,3 +242,20 @@ TEST(Planner, AnExhaustedKinematicSearchTriesOnceMoreWithShorterPrimitives) {
   EXPECT_EQ(once.status, Status::NoPath);
   EXPECT_EQ(once.message.find("first pass"), std::string::npos);
 }
+
+TEST(Planner, RefusesWhatAQueryCannotMean) {
+  std::vector<std::uint8_t> yard(200 * 200, 0);  // 40 m x 40 m at 0.2 m
+  PlannerConfig truck;
+  truck.profile = Profile::Kinematic;
+  const Planner kinematic(GridView(yard, 200, 200, 0.2), truck);
+  Goal far(Pose{30, 20, 0});
+  far.approach_length = 1e10;  // longer than the map: refused before any work sized by it
+  EXPECT_THROW(kinematic.plan_pose({10, 20, 0}, far, 0.01), InvalidConfig);
+  EXPECT_THROW(kinematic.plan_pose({10, 20, 1e16}, Pose{30, 20, 0}), OutOfBounds);
+  EXPECT_THROW(kinematic.plan_pose({10, 20, 0}, Pose{30, 20, -1e300}), OutOfBounds);
+
+  const Planner grid(kRoom.view());
+  Goal tolerant(Pose{0.9, 0.5, 0.0});
+  tolerant.position_tolerance = 0.5;  // the grid profiles end within goal_tolerance cells
+  EXPECT_THROW(grid.plan_pose({0.0, 0.0, 0.0}, tolerant), InvalidConfig);
+}

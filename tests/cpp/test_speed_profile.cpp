@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
+#include "bevplan/errors.hpp"
 #include "bevplan/speed_profile.hpp"
 
 using namespace bevplan;
@@ -127,4 +130,25 @@ TEST(SpeedProfile, StandingStillTakesNoTime) {
   ASSERT_EQ(profile.samples.size(), 1u);
   EXPECT_DOUBLE_EQ(profile.execution_time, 0.0);
   EXPECT_EQ(time_parameterize({}, VehicleConfig{}).samples.size(), 0u);
+}
+
+TEST(SpeedProfile, RefusesWhatNoVehicleCanDrive) {
+  std::vector<PathSample> line;
+  straight(line, 1.0, 1);
+  VehicleConfig backwards;
+  backwards.max_speed = -1.0;
+  EXPECT_THROW(time_parameterize(line, backwards), InvalidConfig);
+  std::vector<PathSample> gear = line;
+  gear[3].direction = 7;
+  EXPECT_THROW(time_parameterize(gear, VehicleConfig{}), InvalidArray);
+  std::vector<PathSample> nan = line;
+  nan[2].pose.x = std::nan("");
+  EXPECT_THROW(time_parameterize(nan, VehicleConfig{}), InvalidArray);
+  const std::vector<PathSample> spin = {{{0, 0, 0}, 1, 0.0}, {{0, 0, 1.0}, 1, 0.0}};
+  try {
+    time_parameterize(spin, VehicleConfig{});
+    ADD_FAILURE() << "a turn in place was timed";
+  } catch (const InvalidArray& e) {
+    EXPECT_NE(std::string(e.what()).find("turns in place"), std::string::npos) << e.what();
+  }
 }

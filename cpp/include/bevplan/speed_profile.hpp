@@ -44,7 +44,8 @@ struct SpeedProfileOptions {
 /// forward (acceleration) and a backward (braking) pass. A change of direction happens at rest,
 /// standing gear_change_time (longer if the wheels need more to turn); where the steering must
 /// change quickly the truck slows down enough for the steering rate (or, as options say, stops
-/// to steer in place).
+/// to steer in place). Throws InvalidConfig for a vehicle that fails validate(), InvalidArray
+/// for a sample that is not finite, has a gear other than +1 / -1 or turns in place.
 SpeedProfile time_parameterize(const std::vector<PathSample>& path, const VehicleConfig& vehicle,
                                const SpeedProfileOptions& options = {});
 

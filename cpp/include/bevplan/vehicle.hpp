@@ -13,6 +13,10 @@ struct Pose {
   double yaw = 0.0;
 };
 
+/// The largest |yaw| (rad) a planner takes: a heading, not a count of turns. Past it a double's
+/// spacing grows towards a full turn, so no wrapping could say which heading was meant.
+inline constexpr double kMaxAbsYaw = 1e6;
+
 /// The body as a rectangle in the vehicle frame (x forward from the reference point, y left),
 /// grown by a margin: the one description of the vehicle's shape that the footprint checks, the
 /// heuristics, the plots and the scenarios use.

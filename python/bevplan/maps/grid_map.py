@@ -112,8 +112,7 @@ class GridMap:
             )
             return to_map_frame(plan, self)
         if isinstance(goal, Goal):
-            if goal.approach_length > 0:
-                raise InvalidInputError("goal.approach_length needs the kinematic profile")
+            goal.check_grid_profile()
             goal = goal.pose
         start_cell = self._free_cell(start, "start")
         goal_cell = self._free_cell(goal, "goal")

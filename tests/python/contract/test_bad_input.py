@@ -466,3 +466,83 @@ def test_an_array_of_the_wrong_shape_is_an_invalid_array_error_at_every_level() 
         core.min_clearance_along(np.zeros((4, 3)))
     assert issubclass(bevplan.InvalidArrayError, bevplan.InvalidInputError)
     assert not issubclass(bevplan.InvalidArrayError, bevplan.InvalidMapError)
+
+
+def _kinematic_planner(size: int = 200) -> bevplan.Planner:
+    return bevplan.Planner(
+        np.zeros((size, size), dtype=bool),
+        PlannerConfig(profile="kinematic", vehicle=bevplan.maps.TPCAP_VEHICLE),
+    )
+
+
+@pytest.mark.parametrize("length", [1e7, 1e9, 1e10, 1e300])
+def test_an_approach_longer_than_the_map_is_refused_at_once_and_said_briefly(length) -> None:
+    planner = _kinematic_planner()
+    goal = Goal((15.0, 10.0, 0.0), approach_length=length)
+    t = time.perf_counter()
+    with pytest.raises(bevplan.InvalidConfigError, match="longer than the map's diagonal") as e:
+        planner.plan_pose((3.0, 10.0, 0.0), goal, max_planning_time=0.01)
+    assert time.perf_counter() - t < 0.5
+    assert len(str(e.value)) < 120
+
+
+@pytest.mark.parametrize("yaw", [2 * np.pi * 1e15, 1e16, 1e300, -1e300])
+def test_a_yaw_that_is_no_heading_is_refused_by_name(yaw: float) -> None:
+    planner = _kinematic_planner()
+    with pytest.raises(bevplan.OutOfBoundsError, match="goal yaw .* is not a heading"):
+        planner.plan_pose((3.0, 10.0, 0.0), (15.0, 10.0, yaw))
+    with pytest.raises(bevplan.OutOfBoundsError, match="start yaw .* is not a heading"):
+        planner.plan_pose((3.0, 10.0, yaw), (15.0, 10.0, 0.0))
+    # The core refuses it too, for callers that do not come through the package.
+    core_goal = Goal((15.0, 10.0, 0.0)).to_core()
+    core_goal.pose = (15.0, 10.0, yaw)
+    with pytest.raises(bevplan.OutOfBoundsError, match="goal yaw"):
+        planner._core.plan_pose((3.0, 10.0, 0.0), core_goal, None)
+    # A heading of many turns within the limit is a heading: it plans.
+    assert planner.plan_pose((3.0, 10.0, 0.0), (15.0, 10.0, 2 * np.pi * 1000)).ok
+
+
+@pytest.mark.parametrize(
+    "field", ["position_tolerance", "heading_tolerance_deg", "lateral_tolerance"]
+)
+def test_the_grid_profiles_refuse_goal_tolerances_they_cannot_honour(field: str) -> None:
+    goal = Goal((5.0, 5.0, 0.0), **{field: 0.5})
+    planner = bevplan.Planner(np.zeros((100, 100), dtype=bool))
+    with pytest.raises(bevplan.InvalidConfigError, match=f"goal.{field} needs the kinematic"):
+        planner.plan_pose((1.0, 1.0, 0.0), goal)
+    grid_map = bevplan.maps.GridMap(np.zeros((100, 100), dtype=bool), 0.1)
+    with pytest.raises(bevplan.InvalidConfigError, match=f"goal.{field} needs the kinematic"):
+        grid_map.plan((1.0, 1.0), goal)
+
+
+def _core_time(poses, directions, vehicle=None):
+    return _core.time_parameterize(
+        np.asarray(poses, dtype=np.float64),
+        np.asarray(directions, dtype=np.int32),
+        (vehicle or bevplan.VehicleConfig()).to_core(),
+        np.inf,
+    )
+
+
+def test_the_speed_profile_refuses_what_no_vehicle_can_drive() -> None:
+    from bevplan.processing.speed_profile import time_parameterize
+
+    turn = bevplan.Trajectory(
+        x=np.zeros(2),
+        y=np.zeros(2),
+        yaw=np.array([0.0, 1.0]),
+        curvature=np.zeros(2),
+        s=np.zeros(2),
+        direction=np.ones(2, dtype=np.int8),
+    )
+    with pytest.raises(bevplan.InvalidArrayError, match="sample 1 turns in place"):
+        time_parameterize(turn, bevplan.VehicleConfig())
+    line = [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.2, 0.0, 0.0]]
+    with pytest.raises(bevplan.InvalidArrayError, match="sample 1 is not finite"):
+        _core_time([line[0], [np.nan, 0.0, 0.0], line[2]], [1, 1, 1])
+    with pytest.raises(bevplan.InvalidArrayError, match="sample 2 has direction 7"):
+        _core_time(line, [1, 1, 7])
+    bad = bevplan.VehicleConfig().to_core()
+    bad.max_speed = -1.0
+    with pytest.raises(bevplan.InvalidConfigError, match="vehicle.max_speed"):
+        _core.time_parameterize(np.asarray(line), np.ones(3, dtype=np.int32), bad, np.inf)

@@ -68,7 +68,9 @@ def tail_is_straight(traj: bevplan.Trajectory, length: float, direction: int) ->
     first = int(np.searchsorted(traj.s, traj.s[-1] - length - 1e-6))
     assert traj.s[-1] - traj.s[first] >= length - 1e-3
     assert np.all(traj.direction[first + 1 :] == direction)
-    assert np.abs(traj.curvature[first + 1 :]).max() <= 1e-9
+    # The curvature is the wheels': they finish straightening over the approach's first interval
+    # (a smoothed stretch meets it within 1e-3 rad of its heading), and are straight after it.
+    assert np.abs(traj.curvature[first + 2 :]).max() <= 1e-9
     heading = traj.yaw[-1] + (math.pi if direction < 0 else 0.0)
     offsets = -(traj.x[first:] - traj.x[-1]) * math.sin(heading) + (
         traj.y[first:] - traj.y[-1]

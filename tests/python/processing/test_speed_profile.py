@@ -172,3 +172,23 @@ def test_the_check_catches_each_broken_rule() -> None:
     )
     steered = dataclasses.replace(good, steering=good.steering * 0)
     assert any("steering" in p for p in timing_problems(steered, v))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_curvature_and_wheel_angle_say_one_thing_and_keep_the_steering_rate(seed: int) -> None:
+    # Loading areas have cusps (wheels turned standing) and curvature jumps where the smoothed
+    # stretches meet the kept approach (crawled through): the two places the fields could part.
+    area = scenarios.pocket(seed)
+    v = area.vehicle
+    planner = bevplan.Planner(area.grid, area.config())
+    rate = math.radians(v.max_steering_rate_deg)
+    for goal in (area.goal, area.dump_goal):
+        traj = planner.plan_pose(area.start, goal).trajectory
+        assert traj is not None and traj.cusps >= 1
+        np.testing.assert_allclose(traj.curvature, np.tan(traj.steering) / v.wheelbase, atol=1e-12)
+        # A controller that feeds forward the curvature turns the wheels to atan(L * curvature):
+        # no interval asks more of them than the steering rate.
+        wheels = np.arctan(v.wheelbase * traj.curvature)
+        asked = np.abs(np.diff(wheels)) - rate * np.diff(traj.t)
+        assert asked.max() <= 1e-6, f"{asked.max():.4f} rad beyond the rate"
+        assert np.abs(traj.curvature).max() <= v.max_curvature * (1 + 1e-3)
