@@ -489,25 +489,6 @@ std::string fixed(double v, int digits = 2) {
   return buffer;
 }
 
-/// Why a query stopped by its budget may never have found a path: an end whose tree expanded
-/// every bin it reached, the fine lattice too, without getting a body length away. Empty when
-/// no tree is sealed in.
-std::string sealed_in_hint(const std::optional<Tree> (&trees)[2], const bool (&active)[2]) {
-  for (int t = 0; t < 2; ++t) {
-    if (active[t] || !trees[t]->refines_tight()) continue;
-    const char* end = t == 0 ? "start" : "goal";
-    const double reach = trees[t]->reach();
-    return std::string(". The search ") + (t == 0 ? "from the start" : "back from the goal") +
-           " expanded every bin it reached, on the finer lattice near obstacles too, " +
-           (reach > 0 ? "none more than " + fixed(reach) + " m from the " + end
-                      : std::string("without a free move from the ") + end) +
-           ": the " + end +
-           " may be sealed in (a smaller footprint_margin, or a shorter step_length and "
-           "min_segment_length, may free it)";
-  }
-  return "";
-}
-
 /// Why a search with a short step_length may find nothing: a primitive shorter than a bin's
 /// diagonal can end in the bin it left, and one that turns less than half a heading bin mostly
 /// ends in the bin of the straight primitive from the same pose, where the cheaper straight is
@@ -530,6 +511,28 @@ std::string short_primitive_hint(const KinematicSettings& s) {
            "straight move, which keeps the cheaper straight";
   const double enough = std::max(M_SQRT2 * s.bin_size, 0.5 * heading_bin * s.radius);
   return why + ": a step_length of at least " + fixed(enough) + " m lets the search move on";
+}
+
+/// The NoPath of a pass in which the tree from one end (`t`: 0 start, 1 goal) expanded every
+/// bin it reached while the other still grew.
+KinematicOutcome& sealed_in(KinematicOutcome& out, const Tree& tree, int t, const Context& ctx,
+                            std::int64_t expansions) {
+  const char* end = t == 0 ? "start" : "goal";
+  const double reach = tree.reach();
+  out.status = Status::NoPath;
+  out.exhausted = true;
+  out.expansions = expansions;
+  out.message = std::string("no drivable path found: the search ") +
+                (t == 0 ? "from the start" : "back from the goal") +
+                " expanded every bin it reached" +
+                (tree.refines_tight() ? ", on the finer lattice near obstacles too, " : ", ") +
+                (reach > 0 ? "none more than " + fixed(reach) + " m from the " + end
+                           : std::string("without a free move from the ") + end) +
+                ": the " + end + " is sealed in under these limits: " + ctx.s.describe() +
+                ". A smaller footprint_margin, or a shorter step_length and min_segment_length, "
+                "may free it" +
+                short_primitive_hint(ctx.s);
+  return out;
 }
 
 }  // namespace
@@ -602,16 +605,21 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
   while (active[0] || active[1]) {
     for (int t = 0; t < 2; ++t) {
       for (int i = 0; i < kTurn && active[t]; ++i) {
-        if (limit.stopped(out)) {
-          out.message += sealed_in_hint(trees, active);
-          return out;
-        }
+        if (limit.stopped(out)) return out;
         const Tree::Step step = trees[t]->expand_one();
         if (step == Tree::Step::Exhausted) {
           // Sealed in at its root while the other tree still grows: the fine lattice, once.
           active[t] = active[1 - t] && !trees[t]->refines_tight() &&
                       trees[t]->reach() < config.vehicle.length;
-          if (active[t]) trees[t].emplace(ctx, t == 1, *tree_heuristic[t], true);
+          if (active[t]) {
+            trees[t].emplace(ctx, t == 1, *tree_heuristic[t], true);
+          } else if (active[1 - t] && trees[t]->refines_tight()) {
+            // Sealed in on the fine lattice as well: this end cannot get a body length away on
+            // any lattice this pass searches, so the other tree, however far it grows, would
+            // meet nothing. (A tree that did get away but ran out of bins proves less: its
+            // bins may have pruned the way on, which the other tree can still find.)
+            return sealed_in(out, *trees[t], t, ctx, limit.expansions());
+          }
         }
         if (step != Tree::Step::Found) continue;
         out.status = Status::Success;

@@ -38,6 +38,9 @@ class Planner:
         # the start and goal checks, smoothing, metrics) sees this map, whatever happens to the
         # caller's array afterwards.
         self._occupancy = self._core.grid
+        # Counts cancel() calls: a query that sees it change after its search (while smoothing,
+        # verifying, timing) ends CANCELLED too. The core counts its own for the search.
+        self._cancels = 0
 
     @property
     def grid(self) -> NDArray[np.bool_]:
@@ -107,7 +110,8 @@ class Planner:
 
     def cancel(self) -> None:
         """Stop every query of this planner running now (from any thread): each returns
-        ``Status.CANCELLED``."""
+        ``Status.CANCELLED``, whichever stage it is in."""
+        self._cancels += 1
         self._core.cancel()
 
     def _interruptible(
@@ -130,11 +134,11 @@ class Planner:
         one: what is left of a cycle, for instance."""
         budget = as_budget(max_planning_time, self.config.max_planning_time)
         if not self.config.profile.kinematic:
-            t0 = time.perf_counter()
+            t0, epoch = time.perf_counter(), self._cancels
             raw = self._interruptible(
                 self._core.plan, as_cell(start, "start"), as_cell(goal, "goal"), budget
             )
-            return self._finish(raw, t0, budget)
+            return self._finish(raw, t0, budget, epoch)
         r = self.config.resolution
         poses = []
         for value, name in ((start, "start"), (goal, "goal")):
@@ -161,26 +165,26 @@ class Planner:
         with its own tolerances and approach. The grid profiles plan between the cells
         containing the positions. ``max_planning_time`` as for :meth:`plan`."""
         budget = as_budget(max_planning_time, self.config.max_planning_time)
-        t0 = time.perf_counter()
+        t0, epoch = time.perf_counter(), self._cancels
         start_pose, goal_spec = as_pose(start, "start"), as_goal(goal)
         raw = self._interruptible(self._core.plan_pose, start_pose, goal_spec.to_core(), budget)
-        return self._finish(raw, t0, budget, start_pose, goal_spec)
+        return self._finish(raw, t0, budget, epoch, (start_pose, goal_spec))
 
     def _finish(
         self,
         raw: _core.PlanResult,
         t0: float,
         budget: float,
-        start: tuple[float, float, float] | None = None,
-        goal: Goal | None = None,
+        epoch: int,
+        ends: tuple[tuple[float, float, float], Goal] | None = None,
     ) -> Plan:
         checks = MapChecks(
             self._occupancy,
             self.trajectory_collides,
             self.min_clearance_along,
             self.footprint_min_clearance,
+            cancelled=lambda: self._cancels != epoch,
         )
-        ends = None if start is None or goal is None else (start, goal)
         return finish(raw, self.config, checks, t0, budget, ends)
 
 

@@ -210,6 +210,31 @@ TEST(KinematicSearch, ParksExactlyInASlotWithSixtyCentimetresToSpareAtEachEnd) {
   EXPECT_EQ(r.expansions, 251);
 }
 
+TEST(KinematicSearch, AGoalSealedInOnEveryLatticeIsANoPathAtOnce) {
+  // 0.15 m beyond each bumper: the car cannot leave the slot (benchmarks/slot_escape.py). The
+  // tree from the goal runs out of bins on the coarse and the fine lattice, then again with
+  // the finer pass's shorter primitives, and the query ends there, not when the budget does.
+  PlannerConfig config = kinematic();
+  config.vehicle.length = 4.689;
+  config.vehicle.width = 1.942;
+  config.vehicle.wheelbase = 2.8;
+  config.vehicle.rear_overhang = 0.929;
+  config.vehicle.max_steer_deg = 0.7 * 180.0 / M_PI;
+  config.kinematic.allow_reverse = true;
+  config.kinematic.footprint_margin = 0.05;
+  config.max_planning_time = 60.0;
+  const Map slot = parking_slot(config.vehicle, 0.15);
+  const Planner planner(slot.view(), config);
+  Goal parked(Pose{12, 20, 0});
+  parked.position_tolerance = 0.05;
+  const PlanResult r = planner.plan_pose({18, 16, 0}, parked);
+  ASSERT_EQ(r.status, Status::NoPath) << r.message;
+  EXPECT_NE(r.message.find("the goal is sealed in under these limits"), std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("so did a first pass"), std::string::npos) << r.message;
+  EXPECT_LT(r.expansions, 5000);
+}
+
 TEST(KinematicSearch, EnclosedGoalIsNoPathAndBadPosesThrow) {
   Map map(200, 400, 0.2);
   map.block(50, 5, 52, 35);

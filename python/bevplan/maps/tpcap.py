@@ -13,7 +13,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-from matplotlib.path import Path as PolygonPath
 from numpy.typing import NDArray
 
 from .._core import MAX_CELLS
@@ -31,6 +30,8 @@ TPCAP_VEHICLE = VehicleConfig(
 )
 #: A file larger than this is not a TPCAP case (the published ones are under 8 KB).
 MAX_FILE_BYTES = 1 << 20
+#: How many times over the polygon edges may cross the raster's cells (see _check_edge_work).
+EDGE_CROSSINGS_PER_CELL = 4
 
 
 @dataclasses.dataclass(frozen=True)
@@ -78,6 +79,8 @@ def parse_tpcap(
     if len(counts) < count or any(c != int(c) or c < 3 for c in counts):
         raise MapFormatError(path, "every polygon needs a whole vertex count of at least 3")
     vertices = values[7 + int(count) :]
+    if sum(counts) > len(vertices):
+        raise MapFormatError(path, "the vertex counts add up to more vertices than the file holds")
     if len(vertices) != 2 * int(sum(counts)):
         raise MapFormatError(
             path, f"expected {2 * int(sum(counts))} vertex coordinates, found {len(vertices)}"
@@ -89,38 +92,103 @@ def parse_tpcap(
     return tuple(values[0:3]), tuple(values[3:6]), polygons
 
 
-def _touched_cells(
-    polygon: NDArray[np.float64], lo: NDArray[np.float64], rows: int, resolution: float
-) -> tuple[slice, slice, NDArray[np.bool_]]:
-    """The cells of the polygon's bounding box whose squares meet the polygon: centres inside it,
-    or squares that an edge crosses (a segment meets a square when it stays inside both of the
-    square's slabs for some common stretch)."""
-    r = resolution
-    c0 = max(0, int(math.floor((polygon[:, 0].min() - lo[0]) / r)) - 1)
-    c1 = int(math.ceil((polygon[:, 0].max() - lo[0]) / r)) + 1
-    r0 = max(0, rows - 1 - int(math.ceil((polygon[:, 1].max() - lo[1]) / r)) - 1)
-    r1 = min(rows - 1, rows - 1 - int(math.floor((polygon[:, 1].min() - lo[1]) / r)) + 1)
-    cols_idx, rows_idx = np.meshgrid(np.arange(c0, c1 + 1), np.arange(r0, r1 + 1))
-    cx = lo[0] + (cols_idx + 0.5) * r
-    cy = lo[1] + (rows - rows_idx - 0.5) * r
-    touched = (
-        PolygonPath(polygon)
-        .contains_points(np.column_stack([cx.ravel(), cy.ravel()]))
-        .reshape(cx.shape)
+#: How far (cells) a polygon is taken to reach past itself, so that rounding in the change to
+#: cell units never leaves out a square the polygon only touches.
+_REACH = 1e-9
+
+
+def _square_range(lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.int64]:
+    """Indices j of the unit squares [j, j + 1] that meet the closed intervals [lo, hi] (in
+    cells): from ceil(lo) - 1 to floor(hi), each end reaching _REACH further."""
+    return np.stack([np.ceil(lo - _REACH) - 1, np.floor(hi + _REACH)]).astype(np.int64)
+
+
+def _runs(first: NDArray[np.int64], last: NDArray[np.int64]) -> tuple[NDArray[np.int64], ...]:
+    """For runs of integers first[k]..last[k]: which run each member is in, and the member."""
+    counts = np.maximum(last - first + 1, 0)
+    run = np.repeat(np.arange(len(first)), counts)
+    start = np.repeat(np.cumsum(counts) - counts, counts)
+    return run, first[run] + np.arange(int(counts.sum())) - start
+
+
+def _edges(polygon: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    return polygon, np.roll(polygon, -1, axis=0)
+
+
+def _edge_cells(polygon: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The squares (column, row index up from the bottom) that the polygon's edges meet, closed
+    squares: for each column strip an edge crosses, the rows its part in that strip spans.
+    Work and memory grow with the squares met."""
+    a, b = _edges(polygon)
+    x_range = _square_range(np.minimum(a[:, 0], b[:, 0]), np.maximum(a[:, 0], b[:, 0]))
+    edge, column = _runs(x_range[0], x_range[1])
+    ax, ay, dx, dy = a[edge, 0], a[edge, 1], (b - a)[edge, 0], (b - a)[edge, 1]
+    vertical = dx == 0.0
+    safe = np.where(vertical, 1.0, dx)
+    t = np.clip((np.stack([column, column + 1]) - ax) / safe, 0.0, 1.0)
+    t = np.where(vertical, np.array([[0.0], [1.0]]), t)
+    y = ay + t * dy
+    y_range = _square_range(y.min(axis=0), y.max(axis=0))
+    run, row = _runs(y_range[0], y_range[1])
+    return column[run], row
+
+
+def _crossings(polygon: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Where the polygon's edges cross each line y = j + 0.5 (in cells): (j, x) pairs, each edge
+    counted over [lower end, upper end) so that a vertex on the line counts once."""
+    a, b = _edges(polygon)
+    sloped = a[:, 1] != b[:, 1]
+    a, b = a[sloped], b[sloped]
+    low, high = np.minimum(a[:, 1], b[:, 1]), np.maximum(a[:, 1], b[:, 1])
+    first = np.ceil(low - 0.5).astype(np.int64)
+    last = np.ceil(high - 0.5).astype(np.int64) - 1
+    edge, line = _runs(first, last)
+    ax, ay, bx, by = a[edge, 0], a[edge, 1], b[edge, 0], b[edge, 1]
+    return line, ax + (line + 0.5 - ay) * (bx - ax) / (by - ay)
+
+
+def _rasterise(polygon: NDArray[np.float64], shape: tuple[int, int]) -> NDArray[np.bool_]:
+    """The cells (row 0 at the top, ``polygon`` in cells with y up from the bottom edge) whose
+    squares meet the polygon: centres inside it (even-odd rule, by scanlines through the
+    centres) or squares an edge meets. Time and memory grow with the cells and the vertices,
+    never with their product."""
+    rows, cols = shape
+    inside = np.zeros((rows, cols + 1), dtype=np.int8)
+    line, x = _crossings(polygon)
+    order = np.lexsort((x, line))
+    line, x = line[order], x[order]
+    # Between the 2k-th and (2k+1)-th crossing of a line the centres are inside; the intervals
+    # of one line are disjoint, so their running sum is 0 or 1.
+    first = np.clip(np.ceil(x[0::2] - 0.5).astype(np.int64), 0, cols)
+    last = np.clip(np.floor(x[1::2] - 0.5).astype(np.int64) + 1, 0, cols)
+    j = line[0::2]
+    keep = (j >= 0) & (j < rows) & (last > first)
+    row = rows - 1 - j[keep]
+    np.add.at(inside, (row, first[keep]), 1)
+    np.add.at(inside, (row, last[keep]), -1)
+    touched = np.cumsum(inside, axis=1, dtype=np.int8)[:, :cols] > 0
+    column, up = _edge_cells(polygon)
+    on_map = (column >= 0) & (column < cols) & (up >= 0) & (up < rows)
+    touched[rows - 1 - up[on_map], column[on_map]] = True
+    return touched
+
+
+def _check_edge_work(
+    path: Path, polygons: list[NDArray[np.float64]], resolution: float, cells: int
+) -> None:
+    """Rasterising takes time and memory in proportion to the cells the edges cross. Edges of
+    a real case cross each cell a few times at most; far more than that means polygons that
+    overlap themselves over and over, refused before the work."""
+    crossed = (
+        sum(float(np.abs(np.diff(np.vstack([p, p[:1]]), axis=0)).sum()) for p in polygons)
+        / resolution
     )
-    for a, b in zip(polygon, np.roll(polygon, -1, axis=0)):
-        d = b - a
-        t0, t1 = np.zeros(cx.shape), np.ones(cx.shape)
-        meets = np.ones(cx.shape, dtype=bool)
-        for axis, centre in ((0, cx), (1, cy)):
-            near, far = centre - r / 2 - a[axis], centre + r / 2 - a[axis]
-            if abs(d[axis]) < 1e-15:
-                meets &= (near <= 0) & (far >= 0)
-            else:
-                ta, tb = near / d[axis], far / d[axis]
-                t0, t1 = np.maximum(t0, np.minimum(ta, tb)), np.minimum(t1, np.maximum(ta, tb))
-        touched |= meets & (t0 <= t1)
-    return slice(r0, r1 + 1), slice(c0, c1 + 1), touched
+    if crossed > EDGE_CROSSINGS_PER_CELL * cells + 1e6:
+        raise MapFormatError(
+            path,
+            f"the polygon edges cross {crossed:.3g} cells, more than "
+            f"{EDGE_CROSSINGS_PER_CELL} times the {cells} cells of the raster",
+        )
 
 
 def load_tpcap(path: str | Path, resolution: float = 0.1, padding: float = 8.0) -> TpcapCase:
@@ -136,19 +204,19 @@ def load_tpcap(path: str | Path, resolution: float = 0.1, padding: float = 8.0) 
     points = np.vstack([*polygons, [start[:2], goal[:2]]])
     lo = points.min(axis=0) - padding
     hi = points.max(axis=0) + padding
-    cols = int(math.ceil((hi[0] - lo[0]) / resolution))
-    rows = int(math.ceil((hi[1] - lo[1]) / resolution))
-    if rows * cols > MAX_CELLS:
+    with np.errstate(over="ignore"):
+        extent = (hi - lo) / resolution
+    if not (np.isfinite(extent).all() and extent[0] * extent[1] <= MAX_CELLS):
         raise MapFormatError(
             path,
-            f"a {cols} x {rows}-cell raster exceeds the planner's limit of "
-            f"{MAX_CELLS} cells; use a coarser resolution",
+            f"a raster of {extent[0]:.3g} x {extent[1]:.3g} cells exceeds the planner's limit "
+            f"of {MAX_CELLS} cells; use a coarser resolution",
         )
+    cols, rows = int(math.ceil(extent[0])), int(math.ceil(extent[1]))
+    _check_edge_work(path, polygons, resolution, rows * cols)
     occupancy = np.zeros((rows, cols), dtype=bool)
     for polygon in polygons:
-        rs, cs, touched = _touched_cells(polygon, lo, rows, resolution)
-        block = occupancy[rs, cs]
-        block |= touched[: block.shape[0], : block.shape[1]]
+        occupancy |= _rasterise((polygon - lo) / resolution, (rows, cols))
     grid_map = GridMap(
         occupancy=occupancy,
         resolution=float(resolution),

@@ -39,6 +39,12 @@ class MapChecks:
     trajectory_collides: Callable[[ArrayLike], NDArray[np.bool_]]
     min_clearance_along: Callable[[ArrayLike], float]
     footprint_min_clearance: Callable[[ArrayLike], float]
+    #: Whether the query was cancelled since it began (``Planner.cancel``).
+    cancelled: Callable[[], bool] = lambda: False
+
+
+#: What a query cancelled after its search says.
+CANCELLED_AFTER_SEARCH = "cancelled while the trajectory was smoothed, verified and timed"
 
 
 def finish(
@@ -64,6 +70,8 @@ def finish(
     if ok and kinematic:
         assert ends is not None and path is not None
         finished = _verified(path, ends, config, checks, t0 + budget, timings)
+        if checks.cancelled():
+            finished = Finished(Status.CANCELLED, CANCELLED_AFTER_SEARCH)
     derived = (
         Derived(lambda: _smoothed(raw, config, checks, timings, budget), measure)
         if ok and not kinematic
@@ -140,6 +148,8 @@ def _endpoints(start: Pose, goal: Goal, config: PlannerConfig) -> Endpoints:
         math.radians(heading),
         goal.approach_length,
         goal.approach_direction,
+        goal.longitudinal_tolerance,
+        goal.lateral_tolerance,
     )
 
 
@@ -158,6 +168,7 @@ def _drivable(
         config.vehicle.max_curvature,
         _endpoints(*ends, config),
         deadline=deadline,
+        cancelled=checks.cancelled,
     )
     attempts = tuple(result.attempts)
     if result.timed_out:

@@ -60,6 +60,28 @@ class Endpoints:
     heading_tolerance: float  # radians
     approach_length: float = 0.0
     approach_direction: int = 1
+    longitudinal_tolerance: float | None = None  # m, along the goal heading
+    lateral_tolerance: float | None = None  # m, across it
+
+
+def end_problem(traj: Trajectory, goal: Endpoints) -> str | None:
+    """Why the trajectory's last pose misses the goal's tolerances, or None."""
+    gx, gy, gyaw = goal.goal
+    dx, dy = traj.x[-1] - gx, traj.y[-1] - gy
+    if (
+        math.hypot(dx, dy) > goal.position_tolerance + 1e-9
+        or abs(wrap(traj.yaw[-1] - gyaw)) > goal.heading_tolerance + 1e-9
+    ):
+        return "the trajectory does not end at the goal pose"
+    along = dx * math.cos(gyaw) + dy * math.sin(gyaw)
+    across = -dx * math.sin(gyaw) + dy * math.cos(gyaw)
+    for offset, tolerance, name in (
+        (along, goal.longitudinal_tolerance, "longitudinal"),
+        (across, goal.lateral_tolerance, "lateral"),
+    ):
+        if tolerance is not None and abs(offset) > tolerance + 1e-9:
+            return f"the trajectory ends {abs(offset):.3f} m off the goal, {name}ly"
+    return None
 
 
 #: Slack (m) on the straightness and length of the approach: numerical noise of the samples.
@@ -144,13 +166,7 @@ def check(
         or abs(wrap(traj.yaw[0] - syaw)) > START_TOLERANCE
     ):
         return "the trajectory does not start at the start pose"
-    gx, gy, gyaw = goal.goal
-    if (
-        math.hypot(traj.x[-1] - gx, traj.y[-1] - gy) > goal.position_tolerance + 1e-9
-        or abs(wrap(traj.yaw[-1] - gyaw)) > goal.heading_tolerance + 1e-9
-    ):
-        return "the trajectory does not end at the goal pose"
-    reason = approach_problem(traj, goal)
+    reason = end_problem(traj, goal) or approach_problem(traj, goal)
     if reason is not None:
         return reason
     return collision_problem(traj, collides)
@@ -275,7 +291,11 @@ class Stretch:
 
 
 class TimedOut(Exception):
-    """The deadline passed before the smoothing was done."""
+    """The deadline passed, or the query was cancelled, before the smoothing was done."""
+
+
+def _never() -> bool:
+    return False
 
 
 def largest_curvature_jump(raw: Trajectory, part: slice) -> int | None:
@@ -298,6 +318,7 @@ def fit_stretch(
     max_curvature: float,
     deadline: float,
     splits: int = MAX_SPLITS,
+    cancelled: Callable[[], bool] = _never,
 ) -> list[Stretch]:
     """The smoothest B-spline of ``raw[part]`` (one gear) that passes the checks a stretch can
     pass alone (shape and collisions). When none does, the stretch is cut where the search's
@@ -309,7 +330,7 @@ def fit_stretch(
     where = f"{raw.s[part][0]:.1f}-{raw.s[part][-1]:.1f} m"
     failures: list[str] = []
     for factor in factors(smoothing, RETRIES):
-        if time.perf_counter() > deadline:
+        if time.perf_counter() > deadline or cancelled():
             raise TimedOut
         piece = _smooth_segment(raw.x[part], raw.y[part], direction, factor)
         if piece is None:
@@ -326,7 +347,7 @@ def fit_stretch(
     if cut is None:
         return [Stretch(_slice(raw, part), None, tuple(failures), kept=True)]
     halves = [
-        fit_stretch(raw, half, smoothing, collides, max_curvature, deadline, splits - 1)
+        fit_stretch(raw, half, smoothing, collides, max_curvature, deadline, splits - 1, cancelled)
         for half in (slice(part.start, cut + 1), slice(cut, part.stop))
     ]
     # The whole stretch's failures are told before those of its pieces.
@@ -356,16 +377,20 @@ def make_drivable(
     max_curvature: float,
     goal: Endpoints,
     deadline: float,
+    cancelled: Callable[[], bool] = _never,
 ) -> DrivableResult:
     """The raw kinematic path smoothed stretch by stretch as far as verification allows, then
-    verified whole; the raw path (feasible by construction, and verified too) when that fails."""
+    verified whole; the raw path (feasible by construction, and verified too) when that fails.
+    Past ``deadline`` (time.perf_counter), or once ``cancelled()``, it gives up: ``timed_out``."""
     length = STRETCH_RADII / max_curvature
     try:
         pieces = [
             piece
             for part, fitted in stretches(raw, length, goal.approach_length)
             for piece in (
-                fit_stretch(raw, part, smoothing, collides, max_curvature, deadline)
+                fit_stretch(
+                    raw, part, smoothing, collides, max_curvature, deadline, cancelled=cancelled
+                )
                 if fitted
                 else [Stretch(_slice(raw, part), None)]
             )

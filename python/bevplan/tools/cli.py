@@ -168,7 +168,8 @@ def _plan(args: argparse.Namespace) -> int:
     start, goal = args.start, args.goal
     if Path(args.map).suffix.lower() == ".csv":
         # A TPCAP parking case brings its poses and its vehicle; it is planned with reverse.
-        case = maps.load_tpcap(args.map, resolution=args.resolution or 0.1)
+        resolution = 0.1 if args.resolution is None else args.resolution
+        case = maps.load_tpcap(args.map, resolution=resolution)
         grid_map, start, goal = case.grid_map, start or case.start, goal or case.goal
         config = config.replace(
             profile="kinematic",

@@ -546,3 +546,47 @@ def test_the_speed_profile_refuses_what_no_vehicle_can_drive() -> None:
     bad.max_speed = -1.0
     with pytest.raises(bevplan.InvalidConfigError, match="vehicle.max_speed"):
         _core.time_parameterize(np.asarray(line), np.ones(3, dtype=np.int32), bad, np.inf)
+
+
+def _tpcap_file(path: Path, polygons, start=(1.0, 1.0, 0.0), goal=(2.0, 2.0, 0.0)) -> Path:
+    values = [*start, *goal, len(polygons), *[len(p) for p in polygons]]
+    for p in polygons:
+        values += list(np.asarray(p, dtype=float).ravel())
+    path.write_text(",".join(f"{v:.9g}" for v in values))
+    return path
+
+
+def _star(vertices: int) -> np.ndarray:
+    angle = np.linspace(0, 2 * np.pi, vertices, endpoint=False)
+    radius = np.where(np.arange(vertices) % 2 == 0, 40.0, 5.0)
+    return np.column_stack([50 + radius * np.cos(angle), 50 + radius * np.sin(angle)])
+
+
+def test_tpcap_files_that_attack_are_read_or_refused_in_bounded_time(tmp_path: Path) -> None:
+    from bevplan.maps import load_tpcap
+
+    square = _tpcap_file(tmp_path / "square.csv", [[(0, 0), (780, 0), (780, 780), (0, 780)]])
+    t = time.perf_counter()
+    assert load_tpcap(square).grid_map.occupancy.mean() > 0.9  # 7960² cells
+    star = _tpcap_file(tmp_path / "star.csv", [_star(1000)])
+    assert load_tpcap(star).grid_map.occupancy.any()
+    spikes = _tpcap_file(tmp_path / "spikes.csv", [_star(30000)])
+    with pytest.raises(MapFormatError, match="polygon edges cross .* cells, more than 4 times"):
+        load_tpcap(spikes)
+    assert time.perf_counter() - t < 10.0
+    far = _tpcap_file(tmp_path / "far.csv", [[(-1e308, 0), (1e308, 0), (0, 1e308)]])
+    with pytest.raises(MapFormatError, match="exceeds the planner's limit"):
+        load_tpcap(far)
+    with pytest.raises(MapFormatError, match="exceeds the planner's limit"):
+        load_tpcap(star, resolution=1e-310)
+    counts = tmp_path / "counts.csv"
+    counts.write_text("1,1,0,2,2,0,1,1e300," + ",".join(["0"] * 6))
+    with pytest.raises(MapFormatError, match="add up to more vertices") as error:
+        load_tpcap(counts)
+    assert len(str(error.value)) < 160
+
+
+def test_the_cli_refuses_a_zero_resolution_for_a_tpcap_case(tmp_path: Path, capsys) -> None:
+    case = _tpcap_file(tmp_path / "case.csv", [[(4, 4), (6, 4), (6, 6)]])
+    assert main(["plan", str(case), "--resolution", "0"]) == 2
+    assert "resolution must be a positive number" in capsys.readouterr().err

@@ -288,3 +288,21 @@ def test_cancel_from_another_thread_returns_cancelled() -> None:
         done.set()
         canceller.join()
     assert plan.status is Status.CANCELLED and "cancel" in plan.message, statuses
+
+
+def test_a_cancel_after_the_search_still_cancels_the_query() -> None:
+    area = scenarios.pocket(0)
+    planner = bevplan.Planner(area.grid, area.config())
+    checked = planner.trajectory_collides
+
+    def cancel_then_check(poses):
+        planner.cancel()  # from inside the smoothing's checks: the C++ search is over by then
+        return checked(poses)
+
+    planner.trajectory_collides = cancel_then_check
+    plan = planner.plan_pose(area.start, area.goal)
+    assert plan.status is Status.CANCELLED, plan.status
+    assert "cancelled while the trajectory was smoothed" in plan.message
+    assert plan.trajectory is None
+    del planner.trajectory_collides
+    assert planner.plan_pose(area.start, area.goal).ok  # a cancel reaches only running queries

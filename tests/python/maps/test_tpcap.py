@@ -6,10 +6,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from matplotlib.path import Path as PolygonPath
 
 import bevplan
 from bevplan import Goal, KinematicConfig, PlannerConfig
-from bevplan.maps import MapFormatError, load_tpcap
+from bevplan.maps import MapFormatError, load_tpcap, tpcap
 from conftest import DATA
 from oracles.footprint_reference import ReferenceFootprint
 from oracles.timing_reference import timing_problems
@@ -150,3 +151,42 @@ def test_nine_of_ten_cases_verified_with_defaults_from_the_vehicle() -> None:
         assert timing_problems(traj, case.vehicle) == [], path.name
         solved.append(path.name)
     assert len(solved) >= 9, solved
+
+
+def _square_meets_polygon(
+    row: int, col: int, polygon: np.ndarray, rows: int, grow: float = 0.0
+) -> bool:
+    """Brute force, in cell units with y up: the closed square of cell (row, col), grown by
+    ``grow``, meets the polygon when a corner is inside it, a vertex inside the square, or an
+    edge crosses a side."""
+    x0, y0, x1, y1 = col - grow, rows - 1 - row - grow, col + 1 + grow, rows - row + grow
+    square = np.array([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], dtype=float)
+    if PolygonPath(polygon).contains_points(square).any():
+        return True
+    inside = (polygon >= (x0, y0)) & (polygon <= (x1, y1))
+    if inside.all(axis=1).any():
+        return True
+    edges = zip(polygon, np.roll(polygon, -1, axis=0))
+    sides = list(zip(square, np.roll(square, -1, axis=0)))
+    return any(segments_cross(a, b, p, q) for a, b in edges for p, q in sides)
+
+
+def test_the_raster_is_every_square_the_polygon_meets_checked_by_brute_force() -> None:
+    rng = np.random.default_rng(5)
+    rows = cols = 24
+    for trial in range(40):
+        n = int(rng.integers(3, 9))
+        angles = np.sort(rng.uniform(0, 2 * np.pi, n))
+        radii = rng.uniform(1.0, 9.0, n)
+        polygon = np.column_stack([12 + radii * np.cos(angles), 12 + radii * np.sin(angles)])
+        if trial % 2:  # vertices on cell boundaries, where rounding decides
+            polygon = np.round(polygon)
+        raster = tpcap._rasterise(polygon, (rows, cols))
+        for row in range(rows):
+            for col in range(cols):
+                # Every square the polygon meets is marked; a marked square is one the polygon
+                # meets, or all but meets (within the loader's rounding reach).
+                if _square_meets_polygon(row, col, polygon, rows):
+                    assert raster[row, col], (trial, row, col)
+                elif raster[row, col]:
+                    assert _square_meets_polygon(row, col, polygon, rows, grow=1e-6)

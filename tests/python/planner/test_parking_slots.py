@@ -84,9 +84,11 @@ def test_a_slot_with_a_hand_to_spare_at_each_end_seals_the_car_in() -> None:
     assert planner.footprint_clearance([parked])[0] > 0.0  # the parked pose itself is free
     assert escape_distance(planner, parked) < 0.3
     plan = park(planner, parked, start)
-    assert plan.status == bevplan.Status.TIMEOUT
+    # NO_PATH as soon as the goal's tree has searched the finer lattice too, not a TIMEOUT
+    # after growing the start's tree for the whole budget.
+    assert plan.status == bevplan.Status.NO_PATH, plan.message
     assert "back from the goal expanded every bin it reached" in plan.message
-    assert "the goal may be sealed in" in plan.message
+    assert "the goal is sealed in under these limits" in plan.message
 
 
 @pytest.mark.parametrize("end_room", [0.6, 0.8, 1.5])

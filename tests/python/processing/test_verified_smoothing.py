@@ -1,6 +1,7 @@
 """The kinematic smoothing stretch by stretch: where paths are cut, what is fitted, and a
 stretch that cannot be smoothed kept as the search drove it while the rest is smoothed."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -232,3 +233,26 @@ def test_the_core_shape_checks_refuse_bad_input() -> None:
         _core.shape_problem(np.zeros((3, 3)), np.zeros(2), np.ones(3), _core.ShapeLimits(0.1))
     with pytest.raises(InvalidInputError, match="N x 3 poses"):
         _core.shape_problem(np.zeros((3, 2)), np.zeros(3), np.ones(3), _core.ShapeLimits(0.1))
+
+
+def test_the_verifier_holds_the_goal_to_its_lateral_and_longitudinal_tolerances() -> None:
+    from bevplan.processing.verified_smoothing import Endpoints, check
+
+    x = np.arange(0.0, 10.01, 0.1)
+    line = Trajectory(
+        x=x,
+        y=np.zeros_like(x),
+        yaw=np.zeros_like(x),
+        curvature=np.zeros_like(x),
+        s=x.copy(),
+        direction=np.ones(len(x), dtype=np.int8),
+    )
+    free = lambda poses: np.zeros(len(poses), dtype=bool)
+    # The goal lies 0.2 m to the left of where the line ends: within 0.5 m, but not laterally
+    # within 0.1 m; 0.1 m beyond the end along the heading.
+    goal = Endpoints((0.0, 0.0, 0.0), (10.1, 0.2, 0.0), 0.5, 0.1)
+    assert check(line, free, 0.1, goal) is None
+    lateral = dataclasses.replace(goal, lateral_tolerance=0.1)
+    assert check(line, free, 0.1, lateral) == "the trajectory ends 0.200 m off the goal, laterally"
+    along = dataclasses.replace(goal, longitudinal_tolerance=0.05)
+    assert "0.100 m off the goal, longitudinally" in check(line, free, 0.1, along)
