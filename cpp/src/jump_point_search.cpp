@@ -10,7 +10,10 @@
 // (the diagonal that would have reached the neighbour first is closed).
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "grid_bits.hpp"
 #include "moves.hpp"
@@ -149,30 +152,59 @@ unsigned pruned_directions(const GridView& grid, int row, int col, int arrived, 
 
 namespace {
 
+/// Cells between writing out a path's cells and reading the clock.
+constexpr std::size_t kCellsBetweenPathClockReads = std::size_t{1} << 16;
+
+/// The Timeout of a search whose path of `length` cells the budget cut short.
+void path_cut_short(std::size_t length, SearchOutcome& out) {
+  out.path = {};
+  out.cost = 0.0;
+  out.status = Status::Timeout;
+  out.message = "max_planning_time ran out while the path of " + std::to_string(length) +
+                " cells was written out";
+}
+
 /// Back from the goal's jump point to the start, filling in the cells of each straight or
-/// diagonal run between jump points.
+/// diagonal run between jump points. A path of millions of cells takes a while to write out
+/// (most of it faulting in the pages it fills), so the budget is read as it is written; a
+/// Timeout leaves the path empty.
 void walk_back(JumpPointWorkspace& ws, std::uint32_t goal_state, int cols,
-               const double (&step_m)[2], SearchOutcome& out) {
+               const double (&step_m)[2], const SearchLimits& limits, SearchOutcome& out) {
   using detail::kClosed;
   using detail::kNoParent;
-  out.status = Status::Success;
+  const auto cell_of = [cols](std::uint32_t i) {
+    return Cell{static_cast<int>(i / cols), static_cast<int>(i % cols)};
+  };
+  std::size_t length = 1;  // measured first: the path is reserved once, never moved
+  for (std::uint32_t at = goal_state; (ws[at].came_from & ~kClosed) != kNoParent;
+       at = ws[at].parent) {
+    const Cell a = cell_of(at), b = cell_of(ws[at].parent);
+    length += static_cast<std::size_t>(std::max(std::abs(a.row - b.row), std::abs(a.col - b.col)));
+  }
+  out.path.reserve(length);
   for (std::uint32_t at = goal_state;;) {
     const int dir = ws[at].came_from & ~kClosed;
-    Cell c{static_cast<int>(at / cols), static_cast<int>(at % cols)};
+    Cell c = cell_of(at);
     if (dir == kNoParent) {
       out.path.push_back(c);
       break;
     }
-    const std::uint32_t parent = ws[at].parent;
-    for (std::uint32_t i = at; i != parent;
-         c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]},
-                       i = static_cast<std::uint32_t>(c.row * cols + c.col)) {
+    const Cell parent = cell_of(ws[at].parent);
+    for (; c.row != parent.row || c.col != parent.col;
+         c = Cell{c.row - moves::kRow[dir], c.col - moves::kCol[dir]}) {
       out.path.push_back(c);
       out.cost += step_m[dir & 1];
+      if (out.path.size() % kCellsBetweenPathClockReads == 0 && limits.expired())
+        return path_cut_short(length, out);
     }
-    at = parent;
+    at = ws[at].parent;
   }
-  std::reverse(out.path.begin(), out.path.end());
+  for (std::size_t i = 0, j = length - 1; i < j; ++i, --j) {  // start first
+    std::swap(out.path[i], out.path[j]);
+    if (i % kCellsBetweenPathClockReads == 0 && limits.expired())
+      return path_cut_short(length, out);
+  }
+  out.status = Status::Success;
 }
 
 }  // namespace
@@ -205,7 +237,7 @@ SearchOutcome jump_point_search(const GridView& grid, const GridBits& bits, Cell
     const int row = static_cast<int>(s / cols);
     const int col = static_cast<int>(s % cols);
     if (scan.at_goal(row, col)) {
-      walk_back(ws, s, cols, step_m, out);
+      walk_back(ws, s, cols, step_m, limits, out);
       out.expansions = limit.expansions();
       return out;
     }

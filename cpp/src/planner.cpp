@@ -51,7 +51,12 @@ PlanResult cancelled_or(PlanResult result, const SearchLimits& limits) {
   return result;
 }
 
-PlanResult grid_result(SearchOutcome&& outcome, double resolution) {
+/// Rows of a grid path copied between reads of the clock (a path can have millions of cells).
+constexpr Eigen::Index kRowsBetweenClockReads = Eigen::Index{1} << 16;
+
+/// The grid search's outcome as a PlanResult; past the budget (or cancelled) while a long path
+/// is copied, a Timeout without it.
+PlanResult grid_result(SearchOutcome&& outcome, double resolution, const SearchLimits& limits) {
   PlanResult result;
   result.status = outcome.status;
   result.message = std::move(outcome.message);
@@ -60,10 +65,22 @@ PlanResult grid_result(SearchOutcome&& outcome, double resolution) {
   const auto n = static_cast<Eigen::Index>(outcome.path.size());
   result.cells.resize(n, 2);
   result.points.resize(n, 2);
+  int* cells = result.cells.data();  // row-major: row i is (2i, 2i + 1)
+  double* points = result.points.data();
   for (Eigen::Index i = 0; i < n; ++i) {
+    if (i % kRowsBetweenClockReads == kRowsBetweenClockReads - 1 && limits.expired()) {
+      PlanResult cut;
+      cut.status = Status::Timeout;
+      cut.message = "max_planning_time ran out while the path of " + std::to_string(n) +
+                    " cells was copied out";
+      cut.expansions = outcome.expansions;
+      return cut;
+    }
     const Cell& c = outcome.path[static_cast<std::size_t>(i)];
-    result.cells.row(i) << c.row, c.col;
-    result.points.row(i) << c.col * resolution, c.row * resolution;
+    cells[2 * i] = c.row;
+    cells[2 * i + 1] = c.col;
+    points[2 * i] = c.col * resolution;
+    points[2 * i + 1] = c.row * resolution;
   }
   return result;
 }
@@ -347,7 +364,7 @@ PlanResult Planner::plan(Cell start, Cell goal, double max_planning_time) const 
                                 s.jump_workspace)
             : heading_astar(s.grid, s.field(), s.config, start, goal, limits, s.heading_workspace);
   }
-  PlanResult result = grid_result(std::move(outcome), s.grid.resolution());
+  PlanResult result = grid_result(std::move(outcome), s.grid.resolution(), limits);
   result.timings = {s.field_time_s, seconds_since(t0)};
   return cancelled_or(std::move(result), limits);
 }

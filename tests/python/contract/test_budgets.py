@@ -79,6 +79,30 @@ def test_astar_stops_on_time_on_a_large_random_map() -> None:
     assert within_budget(result)
 
 
+def serpentine(side: int) -> np.ndarray:
+    """Walls across the map every third row, open at alternate ends: the one path winds
+    through all of them, side² / 3 cells long."""
+    grid = np.zeros((side, side), dtype=bool)
+    for k, row in enumerate(range(2, side - 1, 3)):
+        grid[row, : side - 2] = k % 2 == 0
+        if k % 2:
+            grid[row, 2:] = True
+    return grid
+
+
+def test_astar_stops_on_time_while_it_writes_out_a_path_of_millions_of_cells() -> None:
+    # Jump point search crosses each corridor in a few expansions; writing out the 5.3 million
+    # cells of the path takes longer than the budget, and counts in it.
+    planner = bevplan.Planner(serpentine(4001), PlannerConfig(profile="astar"))
+    result = planner.plan((0, 0), (4000, 4000), max_planning_time=0.02)
+    assert result.status is Status.TIMEOUT
+    assert within_budget(result, 0.02)
+    whole = planner.plan((0, 0), (4000, 4000), max_planning_time=60.0)
+    assert whole.ok and len(whole.cells) == 5_332_003
+    assert np.abs(np.diff(whole.cells, axis=0)).max() == 1  # every cell written, in order
+    assert whole.cost == pytest.approx(0.1 * (len(whole.cells) - 1), rel=1e-3)
+
+
 def test_paper_stops_on_time_on_a_long_road() -> None:
     s = scenarios.generate(0, size=4000)  # about 300 ms of search unbounded (2000²: about 65 ms)
     planner = bevplan.Planner(s.grid, PlannerConfig(max_planning_time=BUDGET))
