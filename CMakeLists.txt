@@ -45,6 +45,7 @@ add_library(bevplan
   cpp/src/jump_point_search.cpp
   cpp/src/grid_bits.cpp
   cpp/src/heading_astar.cpp
+  cpp/src/rolling_planner.cpp
   cpp/src/relaxed_cost_to_go.cpp
   cpp/src/planner.cpp
   cpp/src/plan_result.cpp

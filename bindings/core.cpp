@@ -250,6 +250,28 @@ py::array_t<bool> point_motions_collide(const py::array& grid, double resolution
   return out;
 }
 
+/// Timed samples as numpy arrays: N x 3 poses, directions, t, v, steering and the input index
+/// of each.
+py::tuple timed_arrays(const std::vector<bevplan::TimedSample>& samples) {
+  const auto n = static_cast<py::ssize_t>(samples.size());
+  py::array_t<double> poses({n, py::ssize_t{3}});
+  py::array_t<int> directions(n), source(n);
+  py::array_t<double> t(n), v(n), steering(n);
+  auto p = poses.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const bevplan::TimedSample& s = samples[static_cast<std::size_t>(i)];
+    p(i, 0) = s.pose.x;
+    p(i, 1) = s.pose.y;
+    p(i, 2) = s.pose.yaw;
+    directions.mutable_at(i) = s.direction;
+    t.mutable_at(i) = s.t;
+    v.mutable_at(i) = s.v;
+    steering.mutable_at(i) = s.steering;
+    source.mutable_at(i) = static_cast<int>(s.source);
+  }
+  return py::make_tuple(poses, directions, t, v, steering, source);
+}
+
 /// time_parameterize over numpy arrays: N x 3 poses and N directions in; the timed samples
 /// (poses, directions, t, v, steering, the input index of each) and the totals out.
 py::tuple time_parameterize(const DoubleArray& poses, const IntArray& directions,
@@ -261,24 +283,9 @@ py::tuple time_parameterize(const DoubleArray& poses, const IntArray& directions
     py::gil_scoped_release release;
     profile = bevplan::time_parameterize(path, vehicle, {stop_to_steer_above});
   }
-  const auto n = static_cast<py::ssize_t>(profile.samples.size());
-  py::array_t<double> out_poses({n, py::ssize_t{3}});
-  py::array_t<int> out_dir(n), source(n);
-  py::array_t<double> t(n), v(n), steering(n);
-  auto op = out_poses.mutable_unchecked<2>();
-  for (py::ssize_t i = 0; i < n; ++i) {
-    const bevplan::TimedSample& s = profile.samples[static_cast<std::size_t>(i)];
-    op(i, 0) = s.pose.x;
-    op(i, 1) = s.pose.y;
-    op(i, 2) = s.pose.yaw;
-    out_dir.mutable_at(i) = s.direction;
-    t.mutable_at(i) = s.t;
-    v.mutable_at(i) = s.v;
-    steering.mutable_at(i) = s.steering;
-    source.mutable_at(i) = static_cast<int>(s.source);
-  }
-  return py::make_tuple(out_poses, out_dir, t, v, steering, source, profile.execution_time,
-                        profile.stops);
+  const py::tuple arrays = timed_arrays(profile.samples);
+  return py::make_tuple(arrays[0], arrays[1], arrays[2], arrays[3], arrays[4], arrays[5],
+                        profile.execution_time, profile.stops);
 }
 
 void bind_shape_checks(py::module_& m) {
@@ -522,6 +529,67 @@ void bind_views(PlannerClass& planner) {
 
 }  // namespace
 
+void bind_rolling(py::module_& m) {
+  py::native_enum<bevplan::RollingEvent>(m, "RollingEvent", "enum.Enum",
+                                         "What one RollingPlanner update did.")
+      .value("KEPT", bevplan::RollingEvent::Kept, "The current trajectory still holds.")
+      .value("REPLANNED", bevplan::RollingEvent::Replanned,
+             "A new trajectory, stitched onto the committed part of the old one.")
+      .value("STOPPING", bevplan::RollingEvent::Stopping,
+             "No valid plan this cycle: braking to rest short of what blocks the way.")
+      .value("ARRIVED", bevplan::RollingEvent::Arrived, "At the goal, at rest.")
+      .value("FAILED", bevplan::RollingEvent::Failed, "Nothing to drive: no plan yet.")
+      .finalize();
+  py::class_<bevplan::RollingOptions>(m, "RollingOptions")
+      .def(py::init<>())
+      .def_readwrite("cycle_budget", &bevplan::RollingOptions::cycle_budget)
+      .def_readwrite("commit_time", &bevplan::RollingOptions::commit_time)
+      .def_readwrite("off_track_distance", &bevplan::RollingOptions::off_track_distance)
+      .def_readwrite("replan_period", &bevplan::RollingOptions::replan_period)
+      .def_readwrite("hysteresis", &bevplan::RollingOptions::hysteresis)
+      .def_readwrite("sensing_range", &bevplan::RollingOptions::sensing_range)
+      .def_readwrite("confirm_updates", &bevplan::RollingOptions::confirm_updates)
+      .def_readwrite("start_release", &bevplan::RollingOptions::start_release)
+      .def("validate", &bevplan::RollingOptions::validate);
+  py::class_<bevplan::RollingStep>(m, "RollingStep")
+      .def_readonly("event", &bevplan::RollingStep::event)
+      .def_readonly("reason", &bevplan::RollingStep::reason)
+      .def_readonly("planning_time", &bevplan::RollingStep::planning_time)
+      .def_property_readonly("samples", [](const bevplan::RollingStep& step) {
+        return timed_arrays(step.trajectory);
+      });
+  py::class_<bevplan::RollingPlanner>(m, "RollingPlanner")
+      .def(py::init<const bevplan::PlannerConfig&, const bevplan::Goal&,
+                    const bevplan::RollingOptions&>(),
+           py::arg("config"), py::arg("goal"), py::arg("options"))
+      .def(py::init([](const bevplan::PlannerConfig& config, const DoubleArray& poses,
+                       const bevplan::Goal& goal, const bevplan::RollingOptions& options) {
+             if (poses.ndim() != 2 || poses.shape(1) != 3)
+               throw bevplan::InvalidArray("route poses must be an N x 3 array of (x, y, yaw)");
+             bevplan::Route route{{}, goal};
+             auto p = poses.unchecked<2>();
+             for (py::ssize_t i = 0; i < poses.shape(0); ++i)
+               route.poses.push_back({p(i, 0), p(i, 1), p(i, 2)});
+             return bevplan::RollingPlanner(config, route, options);
+           }),
+           py::arg("config"), py::arg("route"), py::arg("goal"), py::arg("options"))
+      .def(
+          "update",
+          [](bevplan::RollingPlanner& rolling, const py::array& grid, double resolution,
+             std::array<double, 5> state, int direction, double now, std::array<double, 2> origin) {
+            const bevplan::GridView view = view_of(grid, resolution);
+            const bevplan::VehicleState s{state[0], state[1], state[2],
+                                          state[3], state[4], direction};
+            const py::gil_scoped_release release;
+            return rolling.update(view, s, now, bevplan::Pose{origin[0], origin[1], 0.0});
+          },
+          py::arg("grid"), py::arg("resolution"), py::arg("state"), py::arg("direction"),
+          py::arg("now"), py::arg("origin"),
+          "One cycle: the grid, the truck's (x, y, yaw, v, steering) and gear, the time, and "
+          "where the grid's frame lies.")
+      .def("set_goal", &bevplan::RollingPlanner::set_goal, py::arg("goal"));
+}
+
 PYBIND11_MODULE(_core, m) {
   m.doc() = "bevplan C++ core: safety field and grid searches (private; use the bevplan package)";
   m.attr("__version__") = BEVPLAN_VERSION;
@@ -535,4 +603,5 @@ PYBIND11_MODULE(_core, m) {
   bind_goal_and_results(m);
   bind_shape_checks(m);
   bind_planner(m);
+  bind_rolling(m);
 }

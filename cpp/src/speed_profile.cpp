@@ -83,7 +83,8 @@ std::vector<std::size_t> steering_stops(const std::vector<std::pair<PathSample, 
 
 /// The speeds along waypoints driven from rest to rest: as high as the speed cap, the lateral
 /// acceleration and the steering rate allow, found by an accelerating and a braking pass.
-std::vector<double> speeds(const std::vector<Waypoint>& w, int direction, const VehicleConfig& v) {
+std::vector<double> speeds(const std::vector<Waypoint>& w, int direction, const VehicleConfig& v,
+                           double initial_speed = 0.0) {
   const std::size_t n = w.size();
   const double rate = v.max_steering_rate_deg * M_PI / 180.0;
   std::vector<double> cap(n, direction > 0 ? v.max_speed : v.max_reverse_speed), step(n, 0.0);
@@ -103,19 +104,24 @@ std::vector<double> speeds(const std::vector<Waypoint>& w, int direction, const 
     }
   }
   std::vector<double> out(n, 0.0);
+  out[0] = initial_speed;
   for (std::size_t j = 0; j + 2 < n; ++j)  // accelerating
     out[j + 1] =
         std::min(cap[j + 1], std::sqrt(out[j] * out[j] + 2 * v.max_acceleration * step[j]));
-  for (std::size_t j = n - 1; j-- > 1;)  // braking
+  // Braking, down to the first sample: one that comes out slower than it started says that the
+  // start's speed cannot be kept within the limits (see SpeedProfile::reachable).
+  for (std::size_t j = n - 1; j-- > 0;)
     out[j] =
         std::min(out[j], std::sqrt(out[j + 1] * out[j + 1] + 2 * v.max_deceleration * step[j]));
+  if (initial_speed > 0.0 && out[0] < initial_speed * (1.0 - 1e-9)) out[0] = -1.0;
+  if (initial_speed > 0.0 && cap[0] < initial_speed * (1.0 - 1e-6)) out[0] = -1.0;
   return out;
 }
 
 /// Appends the timed samples of one run from rest to rest (the first waypoint is already in
 /// `out`). A run of one interval gets its midpoint: it cannot start and end at rest otherwise.
-void drive(std::vector<Waypoint> w, int direction, const VehicleConfig& v, double& t,
-           std::vector<TimedSample>& out) {
+bool drive(std::vector<Waypoint> w, int direction, const VehicleConfig& v, double& t,
+           std::vector<TimedSample>& out, double initial_speed = 0.0) {
   if (w.size() == 2) {
     const Pose& a = w[0].pose;
     const Pose& b = w[1].pose;
@@ -125,11 +131,14 @@ void drive(std::vector<Waypoint> w, int direction, const VehicleConfig& v, doubl
         w[1].source};
     w.insert(w.begin() + 1, mid);
   }
-  const std::vector<double> speed = speeds(w, direction, v);
+  std::vector<double> speed = speeds(w, direction, v, initial_speed);
+  const bool reachable = speed[0] >= 0.0;
+  speed[0] = initial_speed;
   for (std::size_t j = 1; j < w.size(); ++j) {
     t += 2 * gap(w[j - 1].pose, w[j].pose) / (speed[j - 1] + speed[j]);
     out.push_back({w[j].pose, direction, t, speed[j], w[j].steering, w[j].source});
   }
+  return reachable;
 }
 
 /// Stands still at the last sample for `seconds`, turning the wheels to `steering`.
@@ -173,6 +182,14 @@ SpeedProfile time_parameterize(const std::vector<PathSample>& raw, const Vehicle
   if (std::isnan(options.stop_to_steer_above) || options.stop_to_steer_above < 0)
     throw InvalidConfig("stop_to_steer_above must be >= 0 rad, got " +
                         shown(options.stop_to_steer_above));
+  if (!(std::isfinite(options.initial_speed) && options.initial_speed >= 0.0))
+    throw InvalidConfig("initial_speed must be finite and >= 0 m/s, got " +
+                        shown(options.initial_speed));
+  if (options.initial_steering && !std::isfinite(*options.initial_steering))
+    throw InvalidConfig("initial_steering must be finite");
+  if (options.initial_direction != 1 && options.initial_direction != -1)
+    throw InvalidConfig("initial_direction must be +1 or -1, got " +
+                        std::to_string(options.initial_direction));
   SpeedProfile out;
   const auto path = distinct(raw);
   if (path.empty()) return out;
@@ -184,14 +201,25 @@ SpeedProfile time_parameterize(const std::vector<PathSample>& raw, const Vehicle
                            path.front().second});
     return out;
   }
+  const bool moving = options.initial_speed > 0.0;
   for (const auto& [first, last] : runs) {
     const int direction = path[last].first.direction;
     std::size_t from = first;
     for (const std::size_t to : steering_stops(path, first, last, direction, vehicle.wheelbase,
                                                options.stop_to_steer_above)) {
-      const std::vector<Waypoint> w = waypoints(path, from, to, direction, vehicle.wheelbase);
-      if (out.samples.empty()) {
-        out.samples.push_back({w[0].pose, direction, 0.0, 0.0, w[0].steering, w[0].source});
+      std::vector<Waypoint> w = waypoints(path, from, to, direction, vehicle.wheelbase);
+      const bool starting = out.samples.empty();
+      if (starting && moving) {
+        // Rolling on from the state given: its wheel angle is where the wheels are now.
+        if (options.initial_steering) w[0].steering = *options.initial_steering;
+        out.reachable = direction == options.initial_direction;
+        out.samples.push_back(
+            {w[0].pose, direction, 0.0, options.initial_speed, w[0].steering, w[0].source});
+      } else if (starting) {
+        const double wheels = options.initial_steering.value_or(w[0].steering);
+        out.samples.push_back({w[0].pose, direction, 0.0, 0.0, wheels, w[0].source});
+        if (std::abs(wheels - w[0].steering) > 1e-12)  // turned standing before it moves
+          stand(std::abs(wheels - w[0].steering) / rate, w[0].steering, direction, t, out.samples);
       } else {
         // Standing: at a cusp long enough to change gear, and in any case long enough to turn
         // the wheels from where the last run left them to where this one starts.
@@ -201,7 +229,9 @@ SpeedProfile time_parameterize(const std::vector<PathSample>& raw, const Vehicle
               direction, t, out.samples);
         ++out.stops;
       }
-      drive(w, direction, vehicle, t, out.samples);
+      const bool rolling = starting && moving;
+      out.reachable &=
+          drive(w, direction, vehicle, t, out.samples, rolling ? options.initial_speed : 0.0);
       from = to;
     }
   }

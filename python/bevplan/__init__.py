@@ -9,8 +9,9 @@
 The package is in layers, each importing only those below it: the C++ core (``_core``) and
 input checks (``_checks``, ``angles``); the core types (``config``, ``goal``, ``trajectory``,
 ``metrics``, ``result``); ``processing`` (smoothing, speed profile, the pipeline after a
-search); the ``planner`` facade; ``maps``; ``scenarios``; and ``tools`` (command line, report,
-figures, export). ``maps``, ``scenarios`` and ``tools`` load on first use, so that planning
+search); the ``planner`` facade and the ``rolling`` planner of the loop; ``maps``;
+``scenarios``; ``sim`` (the closed-loop simulator); and ``tools`` (command line, report,
+figures, export). ``maps``, ``scenarios``, ``sim`` and ``tools`` load on first use, so that planning
 alone never loads Pillow, matplotlib or tqdm.
 """
 
@@ -36,13 +37,16 @@ from .goal import Goal
 from .metrics import PathMetrics
 from .planner import Planner, plan
 from .result import Plan
+from .rolling import RollingEvent, RollingOptions, RollingPlanner, RollingStep, Route, VehicleState
 from .trajectory import Trajectory
 
 if TYPE_CHECKING:
-    from . import maps, scenarios, tools  # noqa: F401  (loaded by __getattr__)
+    from . import maps, scenarios, sim, tools  # noqa: F401  (loaded by __getattr__)
+
+__all__: list[str]
 
 #: Subpackages loaded when first read (``bevplan.maps``), not by ``import bevplan``.
-_LAZY = ("maps", "scenarios", "tools")
+_LAZY = ("maps", "scenarios", "sim", "tools")
 
 
 def __getattr__(name: str) -> ModuleType:
@@ -70,9 +74,15 @@ __all__ = [
     "Planner",
     "PlannerConfig",
     "Profile",
+    "RollingEvent",
+    "RollingOptions",
+    "RollingPlanner",
+    "RollingStep",
+    "Route",
     "Status",
     "Trajectory",
     "VehicleConfig",
+    "VehicleState",
     "__version__",
     "maps",
     "metrics",

@@ -1,7 +1,7 @@
 """Type stubs for the private C++ module bevplan._core."""
 
 import enum
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -213,3 +213,65 @@ def shape_problem(
 def point_motions_collide(
     grid: NDArray[np.uint8] | NDArray[np.bool_], resolution: float, points: NDArray[np.float64]
 ) -> NDArray[np.bool_]: ...
+
+class RollingEvent(enum.Enum):
+    KEPT = ...
+    REPLANNED = ...
+    STOPPING = ...
+    ARRIVED = ...
+    FAILED = ...
+
+class RollingOptions:
+    cycle_budget: float
+    commit_time: float
+    off_track_distance: float
+    replan_period: float
+    hysteresis: float
+    sensing_range: float
+    confirm_updates: int
+    start_release: float
+    def __init__(self) -> None: ...
+    def validate(self) -> None: ...
+
+class RollingStep:
+    # Made by RollingPlanner.update only: pybind11 gives it no constructor.
+    def __init__(self, *args: Any, **kwargs: Any) -> None: ...
+    @property
+    def event(self) -> RollingEvent: ...
+    @property
+    def reason(self) -> str: ...
+    @property
+    def planning_time(self) -> float: ...
+    @property
+    def samples(
+        self,
+    ) -> tuple[
+        NDArray[np.float64],
+        NDArray[np.int32],
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.int32],
+    ]: ...
+
+class RollingPlanner:
+    @overload
+    def __init__(self, config: PlannerConfig, goal: Goal, options: RollingOptions) -> None: ...
+    @overload
+    def __init__(
+        self,
+        config: PlannerConfig,
+        route: NDArray[np.float64],
+        goal: Goal,
+        options: RollingOptions,
+    ) -> None: ...
+    def update(
+        self,
+        grid: NDArray[np.uint8],
+        resolution: float,
+        state: tuple[float, float, float, float, float],
+        direction: int,
+        now: float,
+        origin: tuple[float, float],
+    ) -> RollingStep: ...
+    def set_goal(self, goal: Goal) -> None: ...

@@ -30,9 +30,10 @@ LAYERS = (
         ),
     ),
     ("processing", ("bevplan.processing",)),
-    ("planner", ("bevplan.planner", "bevplan._interrupt")),
+    ("planner", ("bevplan.planner", "bevplan._interrupt", "bevplan.rolling")),
     ("maps", ("bevplan.maps",)),
     ("scenarios", ("bevplan.scenarios",)),
+    ("sim", ("bevplan.sim",)),
     ("tools", ("bevplan.tools",)),
 )
 

@@ -7,6 +7,7 @@
 #include "bevplan/plan_result.hpp"
 #include "bevplan/planner.hpp"
 #include "bevplan/point_motion.hpp"
+#include "bevplan/rolling_planner.hpp"
 #include "bevplan/safety_field.hpp"
 #include "bevplan/speed_profile.hpp"
 #include "bevplan/trajectory_check.hpp"

@@ -3,6 +3,7 @@
 // vehicle's speed, acceleration, lateral-acceleration and steering-rate limits.
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "bevplan/curves.hpp"
@@ -29,6 +30,10 @@ struct SpeedProfile {
   double execution_time = 0.0;  ///< t of the last sample (s)
   int stops = 0;                ///< stops inside the trajectory (gear changes, steering in
                                 ///< place), not its ends
+  /// False when the path cannot be driven from SpeedProfileOptions' initial state: moving, the
+  /// truck cannot brake or steer in time for what the path asks first, or the path starts in
+  /// the other gear. The samples are then not to be driven.
+  bool reachable = true;
 };
 
 struct SpeedProfileOptions {
@@ -37,6 +42,14 @@ struct SpeedProfileOptions {
   /// stops for steering: the truck slows down enough for the steering rate instead (a curvature
   /// jump then costs a crawl, not a stop).
   double stop_to_steer_above = std::numeric_limits<double>::infinity();
+  /// The truck's state where the path begins (a replanned path joining the one being driven):
+  /// its speed (m/s, >= 0) in the gear `initial_direction`, and its wheel angle (rad). By
+  /// default it starts at rest with its wheels where the path needs them; at rest with other
+  /// wheel angle it first turns them standing; moving, its first sample keeps this speed and
+  /// wheel angle, and the rest of the profile follows from them.
+  double initial_speed = 0.0;
+  std::optional<double> initial_steering;
+  int initial_direction = 1;
 };
 
 /// Times `path` (samples of one motion, at most a few decimetres apart) for `vehicle`: it

@@ -1,4 +1,5 @@
-"""Command line: ``bevplan demo``, ``bevplan plan MAP ...`` and ``bevplan bench``.
+"""Command line: ``bevplan demo``, ``bevplan plan MAP ...``, ``bevplan bench`` and
+``bevplan sim``.
 
 Figures and the experiment bring matplotlib and tqdm: they are imported inside the commands that
 use them, so that ``bevplan plan`` without ``--plot`` starts without either."""
@@ -210,6 +211,25 @@ def _plan(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _sim(args: argparse.Namespace) -> int:
+    from ..rolling import RollingOptions
+    from ..sim import Sensor, haul, pocket, run
+    from .sim_figures import run_animation, run_figure
+
+    out = Path(args.out)
+    _writable_folder(str(out), "--out")
+    scenario = haul(args.seed) if args.scenario == "haul" else pocket(args.seed)
+    # With noise, a cell counts once seen on 3 updates running (RollingOptions.confirm_updates).
+    options = RollingOptions(confirm_updates=3) if args.noise else RollingOptions()
+    sensor = Sensor(scenario.config.resolution, flicker=args.noise, seed=args.seed)
+    result = run(scenario, options, sensor)
+    print(result.metrics.summary())
+    figure = run_figure(result, out / f"{scenario.name}.png")
+    animation = run_animation(result, out / f"{scenario.name}.gif")
+    print(f"Figure: {figure}\nAnimation: {animation}")
+    return EXIT_OK if result.metrics.arrived and result.metrics.collisions == 0 else EXIT_NO_PLAN
+
+
 def _bench(args: argparse.Namespace) -> int:
     from .experiment import run_experiment
 
@@ -309,7 +329,20 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--out", default="out/bench", help="folder for tables and figures")
     bench.add_argument("--quiet", action="store_true", help="no progress bar")
     bench.set_defaults(run=_bench)
+
+    _add_sim(sub)
     return parser
+
+
+def _add_sim(sub: argparse._SubParsersAction[Parser]) -> None:
+    simulate = sub.add_parser("sim", help="drive a scenario in the closed-loop simulator")
+    simulate.add_argument("--scenario", choices=("haul", "pocket"), default="haul")
+    simulate.add_argument("--seed", type=_nonnegative, default=3)
+    simulate.add_argument(
+        "--noise", type=_nonnegative, default=0, help="flickering false detections a cycle"
+    )
+    simulate.add_argument("--out", default="out/sim", help="folder for the figure and the GIF")
+    simulate.set_defaults(run=_sim)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
