@@ -82,6 +82,8 @@ std::optional<std::size_t> first_blocked(const Samples& s, std::size_t from,
 /// more it brakes as hard as it may from now on; `short_of_it` says which.
 Samples braking(const Samples& s, std::size_t from, std::size_t stop_at, double now, double speed,
                 const VehicleConfig& vehicle, bool& short_of_it) {
+  for (std::size_t j = from + 1; j < stop_at; ++j)  // a stand (a cusp) is a stop already
+    if (s[j].v == 0.0) stop_at = j;
   std::vector<double> d(stop_at - from + 1, 0.0);  // metres from sample `from`
   for (std::size_t j = from + 1; j <= stop_at; ++j)
     d[j - from] = d[j - 1 - from] + gap(s[j - 1].pose, s[j].pose);
@@ -100,8 +102,11 @@ Samples braking(const Samples& s, std::size_t from, std::size_t stop_at, double 
     const double base = short_of_it ? 0.0 : speed * speed;
     const double brake = std::sqrt(std::max(0.0, base + 2.0 * vehicle.max_deceleration * left));
     const double accelerate = std::sqrt(v * v + 2.0 * vehicle.max_acceleration * step);
-    double next = std::min({brake, accelerate, s[j].v > 0.0 ? s[j].v : brake});
-    if (j == stop_at) next = 0.0;
+    // No harder than the truck can brake, even where that is faster than `s` had it (a
+    // truck that cannot stop in the room left).
+    const double hardest = std::sqrt(std::max(0.0, v * v - 2.0 * vehicle.max_deceleration * step));
+    double next = std::max(hardest, std::min({brake, accelerate, s[j].v}));
+    if (j == stop_at && hardest == 0.0) next = 0.0;
     t += 2.0 * step / (v + next);
     TimedSample x = s[j];
     x.t = t;
@@ -109,7 +114,7 @@ Samples braking(const Samples& s, std::size_t from, std::size_t stop_at, double 
     out.push_back(x);
     v = next;
   }
-  out.back().v = 0.0;  // at rest at the end, whatever the room: the tracker brakes for it
+  if (out.size() == 1) out.back().v = 0.0;  // no room at all: braking where it stands
   return out;
 }
 
@@ -218,6 +223,11 @@ struct RollingPlanner::State {
   std::vector<std::uint8_t> seen;  ///< consecutive updates each cell was occupied (confirmation)
   std::unique_ptr<Planner> planner;
   std::unique_ptr<Planner> relaxed;
+  /// With primitives half as long from the start: where the coarse pass is exhausted and the
+  /// finer one (which a query tries only after it) does not finish within a cycle, the next
+  /// cycles search the finer lattice alone, with the whole budget.
+  std::unique_ptr<Planner> fine;
+  bool try_fine = false;
 
   Goal target;  ///< what this cycle plans to: the goal, or a route pose inside the grid
   bool target_is_goal = true;
@@ -270,6 +280,7 @@ struct RollingPlanner::State {
     const GridView view(cells, rows, cols, resolution);
     planner = std::make_unique<Planner>(view, config);
     relaxed.reset();
+    fine.reset();
   }
 
   /// Cells under the truck's own body (no margin) are its own: nothing else can be there, so
@@ -334,20 +345,36 @@ struct RollingPlanner::State {
 
   /// A plan from `start` to this cycle's target, timed from the start's speed and wheel angle,
   /// within `budget` seconds.
-  Attempt plan_from(const Start& start, double budget) {
+  /// `aim` instead of this cycle's target, the path then running on along `tail` (a detour
+  /// that rejoins the current trajectory).
+  Attempt plan_from(const Start& start, double budget, const Goal* aim = nullptr,
+                    const std::vector<PathSample>* tail = nullptr) {
     const double search_budget = std::max(0.0, budget - kAfterSearchReserve);
     const Pose from = start.lead_in.empty() ? start.pose : start.lead_in.back().pose;
+    const Planner& searcher = try_fine ? fine_planner() : *planner;
     PlanResult r;
     try {
-      r = planner->plan_pose(from, target, search_budget);
+      r = searcher.plan_pose(from, aim != nullptr ? *aim : target, search_budget);
     } catch (const Occupied&) {
       if (planner->footprint().collides(from)) return plan_out_of_margin(start, search_budget);
       return {{}, "the goal is covered on this grid"};
     } catch (const OutOfBounds& e) {
       return {{}, e.what()};
     }
+    // A plan the budget cut short is tried on the other lattice next (see `fine`).
+    if (r.status == Status::Timeout) try_fine = !try_fine;
     if (r.status != Status::Success) return {{}, r.message};
-    return timed(r, start);
+    return timed(r, start, tail);
+  }
+
+  const Planner& fine_planner() {
+    if (!fine) {
+      PlannerConfig finer = config;
+      const double step = derive_settings(config, resolution).step;
+      finer.kinematic.step_length = std::max(0.5 * step, 1.5 * M_SQRT2 * resolution);
+      fine = std::make_unique<Planner>(GridView(cells, rows, cols, resolution), finer);
+    }
+    return *fine;
   }
 
   /// The truck within footprint_margin of something (a new detection, tracking error): a plan
@@ -378,10 +405,12 @@ struct RollingPlanner::State {
     return timed(r, start);
   }
 
-  Attempt timed(const PlanResult& r, const Start& start) const {
+  Attempt timed(const PlanResult& r, const Start& start,
+                const std::vector<PathSample>* tail = nullptr) const {
     std::vector<PathSample> path = start.lead_in;
     const std::vector<PathSample> planned = path_of(r);
     path.insert(path.end(), planned.begin() + (path.empty() ? 0 : 1), planned.end());
+    if (tail != nullptr) path.insert(path.end(), tail->begin(), tail->end());
     SpeedProfileOptions o;
     o.initial_speed = start.v;
     o.initial_steering = start.steering;
@@ -447,6 +476,7 @@ class RollingCycle {
     if (s_.trajectory.empty()) return first_plan();
     now_index_ = due_at(s_.trajectory, now_);
     const auto [nearest, off] = locate();
+    nearest_ = nearest;
     if (off > s_.options.off_track_distance) return from_state(metres(off) + " off the trajectory");
     if (const auto blocked = first_blocked(s_.trajectory, nearest, s_.planner->footprint()))
       return around(*blocked, nearest);
@@ -520,10 +550,13 @@ class RollingCycle {
   /// (a cusp) if one comes first.
   std::size_t commit_index() const {
     const Samples& t = s_.trajectory;
-    std::size_t c = due_at(t, now_ + s_.options.commit_time);
-    for (std::size_t i = now_index_ + 1; i <= c && i < t.size(); ++i)
+    std::size_t c = std::min(due_at(t, now_ + s_.options.commit_time), t.size() - 1);
+    for (std::size_t i = now_index_ + 1; i <= c; ++i)
       if (t[i].v == 0.0) return i;
-    return std::min(c, t.size() - 1);
+    // Not where the truck barely moves (a crawl to turn the wheels): a plan starting there
+    // could neither count it as standing nor as rolling on. On to where it stops or rolls.
+    while (c + 1 < t.size() && t[c].v > 0.0 && t[c].v <= kStanding) ++c;
+    return c;
   }
 
   /// A plan's start at sample i of the current trajectory, with the lead-in a truck moving
@@ -584,7 +617,24 @@ class RollingCycle {
     const std::string where = "blocked " + metres(along(s_.trajectory, from, b)) + " ahead";
     const std::size_t c = commit_index();
     if (c < b) {
-      const Attempt a = s_.plan_from(start_at(c, b), left());
+      const Start start = start_at(c, b);
+      if (const auto k = rejoin(b)) {
+        // A short detour back onto the trajectory beyond the block is searched first: far
+        // cheaper than the whole way, which the next improvement may still find.
+        Goal back(s_.trajectory[*k].pose);
+        back.position_tolerance = 0.02;
+        back.heading_tolerance_deg = 0.5;
+        std::vector<PathSample> tail;
+        const double wheelbase = s_.config.vehicle.wheelbase;
+        for (std::size_t i = *k + 1; i < s_.trajectory.size(); ++i) {
+          const TimedSample& x = s_.trajectory[i];
+          if (gap(x.pose, s_.trajectory[i - 1].pose) > 0.0 || x.direction != tail.back().direction)
+            tail.push_back({x.pose, x.direction, std::tan(x.steering) / wheelbase});
+        }
+        const Attempt a = s_.plan_from(start, 0.5 * left(), &back, &tail);
+        if (a.ok()) return adopt(stitched(c, a.samples), where + ", round it and back");
+      }
+      const Attempt a = s_.plan_from(start, left());
       if (a.ok()) return adopt(stitched(c, a.samples), where);
       return stop(where + "; no way round it this cycle: " + a.why, b);
     }
@@ -597,12 +647,31 @@ class RollingCycle {
     return stop(where + ", within the committed part", b);
   }
 
-  /// Braking to rest along the trajectory, before sample `limit` if the truck can.
+  /// Where a detour round a block at sample b may rejoin the trajectory: the first sample a
+  /// body length and more beyond it, in the same gear, from which the rest of the trajectory
+  /// holds on this grid.
+  std::optional<std::size_t> rejoin(std::size_t b) const {
+    const Samples& t = s_.trajectory;
+    const double beyond = s_.config.vehicle.length + 5.0;
+    double d = 0.0;
+    for (std::size_t k = b + 1; k + 1 < t.size(); ++k) {
+      d += gap(t[k - 1].pose, t[k].pose);
+      if (t[k].direction != t[b].direction) return std::nullopt;
+      if (d < beyond) continue;
+      const auto next = first_blocked(t, k, s_.planner->footprint());
+      if (!next) return k;
+      // Blocked further on as well (a cluster of rocks): beyond that block, then.
+      k = *next;
+      d = 0.0;
+    }
+    return std::nullopt;
+  }
+
   /// Braking to rest along the trajectory short of sample `limit` (whose motion is blocked),
   /// as late as the truck can, so that a detection gone by the next cycle costs little speed.
   /// The trajectory as planned is held, to be driven on when the way clears.
   RollingStep stop(const std::string& why, std::size_t limit) {
-    const std::size_t from = std::min(now_index_, s_.trajectory.size() - 1);
+    const std::size_t from = std::min(nearest_, s_.trajectory.size() - 1);
     const std::size_t last = std::min(limit, s_.trajectory.size() - 1);
     const std::size_t stop_at = last > from ? std::max(from, last - 1) : from;
     bool short_of_it = true;
@@ -712,6 +781,7 @@ class RollingCycle {
  private:
   Clock::time_point t0_;
   std::size_t now_index_ = 0;
+  std::size_t nearest_ = 0;  ///< the trajectory's sample nearest the truck
 };
 
 }  // namespace detail

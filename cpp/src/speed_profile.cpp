@@ -113,8 +113,8 @@ std::vector<double> speeds(const std::vector<Waypoint>& w, int direction, const 
   for (std::size_t j = n - 1; j-- > 0;)
     out[j] =
         std::min(out[j], std::sqrt(out[j + 1] * out[j + 1] + 2 * v.max_deceleration * step[j]));
-  if (initial_speed > 0.0 && out[0] < initial_speed * (1.0 - 1e-9)) out[0] = -1.0;
-  if (initial_speed > 0.0 && cap[0] < initial_speed * (1.0 - 1e-6)) out[0] = -1.0;
+  if (initial_speed > 0.0 && std::min(out[0], cap[0]) < initial_speed * (1.0 - 1e-12))
+    out[0] = -1.0;
   return out;
 }
 

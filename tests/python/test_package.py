@@ -32,6 +32,7 @@ LAYERS = (
     ("processing", ("bevplan.processing",)),
     ("planner", ("bevplan.planner", "bevplan._interrupt", "bevplan.rolling")),
     ("maps", ("bevplan.maps",)),
+    ("io", ("bevplan.io",)),
     ("scenarios", ("bevplan.scenarios",)),
     ("sim", ("bevplan.sim",)),
     ("tools", ("bevplan.tools",)),

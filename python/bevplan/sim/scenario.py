@@ -20,6 +20,8 @@ from ..planner import Planner
 Pose = tuple[float, float, float]
 #: Room (m) a rock leaves beside the truck's grown body, so that every haul run can pass.
 PASSING_ROOM = 1.0
+#: Seconds a certifying plan may take: what a 10 Hz cycle leaves its search.
+CERTIFY_BUDGET = 0.08
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,7 +69,6 @@ def haul(seed: int, margin: float = 0.3, rocks: int | None = None) -> SimScenari
         profile=Profile.KINEMATIC,
         resolution=r,
         vehicle=vehicle,
-        max_planning_time=10.0,
         kinematic=KinematicConfig(footprint_margin=margin, allow_reverse=True),
     )
     count = int(rng.integers(1, 4)) if rocks is None else rocks
@@ -86,11 +87,12 @@ def haul(seed: int, margin: float = 0.3, rocks: int | None = None) -> SimScenari
         with_rock = truth.copy()
         _disc(with_rock, float(x), float(y), radius, r)
         # Kept only where the truck can still get past it (the road's own intrusions may have
-        # narrowed it there): certified by planning the whole way on the truth.
-        if Planner(with_rock, config).plan_pose(start, goal).ok:
+        # narrowed it there): certified by planning the whole way on the truth, within the
+        # search budget of one 10 Hz cycle.
+        if Planner(with_rock, config).plan_pose(start, goal, max_planning_time=CERTIFY_BUDGET).ok:
             truth = with_rock
     return SimScenario(
-        f"haul{seed}", seed, road.grid, lambda _t: truth, False, start, Goal(goal), config, 150.0
+        f"haul{seed}", seed, road.grid, lambda _t: truth, False, start, Goal(goal), config, 300.0
     )
 
 
@@ -125,4 +127,4 @@ def pocket(seed: int, margin: float = 0.1) -> SimScenario:
         return np.asarray(grid, dtype=np.bool_)
 
     config = area.config(footprint_margin=margin)
-    return SimScenario(f"pocket{seed}", seed, base, truth, True, start, area.goal, config, 180.0)
+    return SimScenario(f"pocket{seed}", seed, base, truth, True, start, area.goal, config, 300.0)

@@ -62,7 +62,12 @@ class RearWheelFeedback:
         ) * math.cos(yaw_ref)
         along = float(trajectory.s[due] - trajectory.s[near])  # > 0: behind schedule
         speed_ref = float(np.interp(now, t, v))
-        speed = max(0.0, speed_ref + self.k_speed * along) if gear == truck.direction else 0.0
+        # Catching up with the schedule, but never faster than the profile allows where the
+        # truck is: its speed there is capped for the curvature and the steering rate.
+        allowed = float(max(v[near], v[min(near + 1, len(v) - 1)]))
+        speed = max(0.0, min(speed_ref + self.k_speed * along, allowed))
+        if gear != truck.direction:
+            speed = 0.0
         if speed_ref <= 1e-6 and along <= 0.05:
             speed = 0.0
         preview = trajectory.s[near] + max(truck.v, 0.3) * STEERING_LAG

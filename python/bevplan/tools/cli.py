@@ -222,12 +222,62 @@ def _sim(args: argparse.Namespace) -> int:
     # With noise, a cell counts once seen on 3 updates running (RollingOptions.confirm_updates).
     options = RollingOptions(confirm_updates=3) if args.noise else RollingOptions()
     sensor = Sensor(scenario.config.resolution, flicker=args.noise, seed=args.seed)
-    result = run(scenario, options, sensor)
+    # A bag keeps what the sensor gave once a second: enough to replay, small enough to share.
+    result = run(scenario, options, sensor, keep_grids_every=1.0 if args.bag else 0.0)
     print(result.metrics.summary())
     figure = run_figure(result, out / f"{scenario.name}.png")
     animation = run_animation(result, out / f"{scenario.name}.gif")
     print(f"Figure: {figure}\nAnimation: {animation}")
+    if args.bag:
+        from .recording import write_run
+
+        print(f"Bag: {write_run(result, args.bag)}")
     return EXIT_OK if result.metrics.arrived and result.metrics.collisions == 0 else EXIT_NO_PLAN
+
+
+def _replay(args: argparse.Namespace) -> int:
+    from .recording import replay
+
+    config = PlannerConfig.from_toml(args.config) if args.config else PlannerConfig()
+    if not config.profile.kinematic:
+        config = config.replace(profile="kinematic")
+    goal = Goal(tuple(args.goal)) if args.goal else None
+    cycles = replay(
+        args.bag, config, goal, args.map_topic, args.pose_topic, args.out, args.realtime
+    )
+    print(f"{'t (s)':>8}  {'event':<10} {'ms':>6}  reason")
+    for cycle in cycles:
+        step = cycle.step
+        print(
+            f"{cycle.stamp / 1e9:8.2f}  {step.event.name:<10} "
+            f"{1e3 * step.planning_time:6.1f}  {step.reason}"
+        )
+    if args.out:
+        print(f"Plans: {args.out}")
+    return EXIT_OK
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .sweep import parse_seeds, summary, sweep, write_table
+
+    out = Path(args.out)
+    _writable_folder(str(out), "--out")
+    rows = sweep(
+        args.scenario,
+        parse_seeds(args.seeds),
+        args.noise,
+        args.workers or None,
+        False if args.ray is None else args.ray,
+        progress=not args.quiet,
+    )
+    write_table(rows, out / "runs.csv")
+    text = summary(rows)
+    (out / "summary.txt").write_text(text + "\n")
+    print(text)
+    print(f"Table: {out / 'runs.csv'}")
+    return (
+        EXIT_OK if all(r.get("arrived") and not r.get("collisions") for r in rows) else EXIT_NO_PLAN
+    )
 
 
 def _bench(args: argparse.Namespace) -> int:
@@ -342,7 +392,41 @@ def _add_sim(sub: argparse._SubParsersAction[Parser]) -> None:
         "--noise", type=_nonnegative, default=0, help="flickering false detections a cycle"
     )
     simulate.add_argument("--out", default="out/sim", help="folder for the figure and the GIF")
+    simulate.add_argument("--bag", help="also log the run to this ROS 2 bag (MCAP; .db3: sqlite3)")
     simulate.set_defaults(run=_sim)
+
+    replay = sub.add_parser("replay", help="replay a recorded bag through the rolling planner")
+    replay.add_argument("bag", help="a rosbag2 folder (sqlite3 or MCAP)")
+    replay.add_argument("--map-topic", default="/bevplan/grid")
+    replay.add_argument("--pose-topic", default="/bevplan/odom")
+    replay.add_argument(
+        "--goal",
+        type=float,
+        nargs=3,
+        metavar=("X", "Y", "YAW"),
+        help="map-frame goal (default: the bag's /bevplan/goal)",
+    )
+    replay.add_argument("--config", help="planner configuration (TOML)")
+    replay.add_argument("--out", help="write the plans, footprints and grids to this bag")
+    replay.add_argument("--realtime", action="store_true", help="at the recording's pace")
+    replay.set_defaults(run=_replay)
+
+    sweep = sub.add_parser("sweep", help="closed-loop runs over many seeds")
+    sweep.add_argument("--scenario", choices=("haul", "pocket"), default="haul")
+    sweep.add_argument("--seeds", default="1-20", help="e.g. 1-200 or 1,4,9-12")
+    sweep.add_argument("--noise", type=_nonnegative, default=0)
+    sweep.add_argument("--workers", type=_nonnegative, default=0, help="0: every core")
+    sweep.add_argument("--out", default="out/sweep", help="folder for runs.csv and summary.txt")
+    sweep.add_argument(
+        "--ray",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="ADDRESS",
+        help="run as Ray tasks (no ADDRESS: a local Ray)",
+    )
+    sweep.add_argument("--quiet", action="store_true", help="no progress bar")
+    sweep.set_defaults(run=_sweep)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
