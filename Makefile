@@ -60,6 +60,7 @@ bench: install
 	$(PY) benchmarks/peers.py --repeats 9 --out docs/benchmarks/peers.md
 	$(PY) benchmarks/tight_manoeuvres.py --repeats 3 --out docs/benchmarks/tight-manoeuvres.md
 	$(PY) benchmarks/targets.py --repeats 5 --out docs/benchmarks/targets.md
+	$(PY) benchmarks/closed_loop.py --seeds 10 --out docs/benchmarks/closed-loop.md
 
 ## The C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer, then the threaded ones under
 ## ThreadSanitizer, then valgrind memcheck. valgrind runs one thread at a time, and without

@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
-#include <unordered_map>
 
 #include "angles.hpp"
 #include "bevplan/errors.hpp"
+#include "bin_table.hpp"
 #include "search_common.hpp"
 
 namespace bevplan {
@@ -208,7 +208,7 @@ class Tree {
       root.after_cusp = true;  // nothing before it in search time
     }
     nodes_.push_back(root);
-    best_[key(root.pose, fine_at(ctx.fp.approximate_clearance(root.pose)))] = 0;
+    best_.set(key(root.pose, fine_at(ctx.fp.approximate_clearance(root.pose))), 0);
     push(0);
   }
 
@@ -265,7 +265,7 @@ class Tree {
   std::int64_t bin_cols_ = 0;
   std::vector<Node> nodes_;
   std::vector<Open> open_;
-  std::unordered_map<std::int64_t, int> best_;
+  detail::BinTable best_;
   std::int64_t expanded_ = 0;
   double reach_ = 0.0;
   int found_ = -1;
@@ -361,8 +361,8 @@ void Tree::expand(int index) {
       std::optional<double> clearance;
       if (refine_tight_) clearance = ctx_.fp.approximate_clearance(end);
       const std::int64_t bin = key(end, clearance && fine_at(*clearance));
-      const auto found = best_.find(bin);
-      Node* const other = found != best_.end() ? &nodes_[found->second] : nullptr;
+      const int* const found = best_.find(bin);
+      Node* const other = found != nullptr ? &nodes_[*found] : nullptr;
       if (other != nullptr && other->closed) continue;
       if (!clearance) clearance = ctx_.fp.approximate_clearance(end);
       double g = node.g + step * (real_direction < 0 ? k.reverse_penalty : 1.0) +
@@ -386,7 +386,7 @@ void Tree::expand(int index) {
       const Pose& root = nodes_.front().pose;
       reach_ = std::max(reach_, std::hypot(end.x - root.x, end.y - root.y));
       const int c = static_cast<int>(nodes_.size()) - 1;
-      best_[bin] = c;
+      best_.set(bin, c);
       push(c);
     }
   }

@@ -106,7 +106,7 @@ Samples braking(const Samples& s, std::size_t from, std::size_t stop_at, double 
     // truck that cannot stop in the room left).
     const double hardest = std::sqrt(std::max(0.0, v * v - 2.0 * vehicle.max_deceleration * step));
     double next = std::max(hardest, std::min({brake, accelerate, s[j].v}));
-    if (j == stop_at && hardest == 0.0) next = 0.0;
+    if (j == stop_at && hardest < 1e-6) next = 0.0;  // at rest there, rounding aside
     t += 2.0 * step / (v + next);
     TimedSample x = s[j];
     x.t = t;

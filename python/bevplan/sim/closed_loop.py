@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -13,7 +14,7 @@ from numpy.typing import NDArray
 from .._core import RollingEvent
 from ..config import KinematicConfig
 from ..planner import Planner
-from ..rolling import RollingOptions, RollingPlanner, RollingStep
+from ..rolling import RollingOptions, RollingPlanner, RollingStep, VehicleState
 from ..trajectory import Trajectory
 from .metrics import RunMetrics, percentile
 from .scenario import SimScenario
@@ -46,16 +47,24 @@ def _truth_checker(scenario: SimScenario, grid: NDArray[np.bool_]) -> Planner:
     return Planner(grid, config)
 
 
+class Loop(Protocol):
+    """What drives the truck: a RollingPlanner, or a baseline loop a benchmark compares."""
+
+    def update(self, grid: NDArray[np.bool_], state: VehicleState, now: float) -> RollingStep: ...
+
+
 def run(
     scenario: SimScenario,
     options: RollingOptions | None = None,
     sensor: Sensor | None = None,
     keep_grids_every: float = 0.0,
+    loop: Loop | None = None,
 ) -> RunResult:
-    """Drives the scenario until the planner says ARRIVED or the time limit passes."""
+    """Drives the scenario until the planner says ARRIVED or the time limit passes; ``loop``
+    replaces the RollingPlanner (with ``options``) that plans by default."""
     r = scenario.config.resolution
     sensor = sensor or Sensor(r)
-    planner = RollingPlanner(scenario.config, scenario.goal, options)
+    planner = loop if loop is not None else RollingPlanner(scenario.config, scenario.goal, options)
     truck = TruckModel(scenario.vehicle, *scenario.start)
     tracker = RearWheelFeedback(scenario.vehicle)
     truth = scenario.truth(0.0)
