@@ -64,10 +64,11 @@ double along(const Samples& s, std::size_t i, std::size_t j) {
 /// The first sample at or after `from` where the footprint, moving on from the sample before,
 /// collides; nullopt when the trajectory holds.
 std::optional<std::size_t> first_blocked(const Samples& s, std::size_t from,
-                                         const FootprintChecker& fp) {
+                                         const FootprintChecker& fp,
+                                         std::size_t to = std::numeric_limits<std::size_t>::max()) {
   if (s.empty()) return std::nullopt;
   if (fp.collides(s[from].pose)) return from;
-  for (std::size_t j = from; j + 1 < s.size(); ++j) {
+  for (std::size_t j = from; j + 1 < s.size() && j < to; ++j) {
     const Pose& a = s[j].pose;
     const Pose& b = s[j + 1].pose;
     if (gap(a, b) == 0.0 && a.yaw == b.yaw) continue;  // a stand
@@ -478,7 +479,7 @@ class RollingCycle {
     const auto [nearest, off] = locate();
     nearest_ = nearest;
     if (off > s_.options.off_track_distance) return from_state(metres(off) + " off the trajectory");
-    if (const auto blocked = first_blocked(s_.trajectory, nearest, s_.planner->footprint()))
+    if (const auto blocked = blocked_ahead(s_.trajectory, nearest))
       return around(*blocked, nearest);
     if (s_.stopping) return on_again();
     if (s_.goal_changed) return improve("goal changed", true);
@@ -647,6 +648,20 @@ class RollingCycle {
     return stop(where + ", within the committed part", b);
   }
 
+  /// The first blocked sample of trajectory `t` from `from` on. Within start_release of the
+  /// truck the true body (no margin) is what must be clear: the truck may be inside the margin
+  /// of a new detection there, and braking would not take it out; past it, the grown body.
+  std::optional<std::size_t> blocked_ahead(const Samples& t, std::size_t from) {
+    const auto strict = first_blocked(t, from, s_.planner->footprint());
+    if (!strict || along(t, from, *strict) > s_.options.start_release) return strict;
+    std::size_t release = from;
+    for (double d = 0.0; release + 1 < t.size() && d < s_.options.start_release; ++release)
+      d += gap(t[release].pose, t[release + 1].pose);
+    if (const auto body = first_blocked(t, from, s_.relaxed_planner().footprint(), release))
+      return body;
+    return first_blocked(t, release, s_.planner->footprint());
+  }
+
   /// Where a detour round a block at sample b may rejoin the trajectory: the first sample a
   /// body length and more beyond it, in the same gear, from which the rest of the trajectory
   /// holds on this grid.
@@ -686,7 +701,7 @@ class RollingCycle {
 
   /// The held trajectory driven on from the truck's state when its way is clear again: the
   /// same path, timed afresh from where the truck is and how fast it goes.
-  std::optional<Samples> resumed() const {
+  std::optional<Samples> resumed() {
     const Samples& held = s_.held;
     if (held.empty()) return std::nullopt;
     std::size_t nearest = 0;
@@ -698,9 +713,7 @@ class RollingCycle {
         nearest = i;
       }
     }
-    if (off > s_.options.off_track_distance ||
-        first_blocked(held, nearest, s_.planner->footprint()))
-      return std::nullopt;
+    if (off > s_.options.off_track_distance || blocked_ahead(held, nearest)) return std::nullopt;
     std::vector<PathSample> path;
     for (std::size_t i = nearest; i < held.size(); ++i)
       path.push_back({held[i].pose, held[i].direction,

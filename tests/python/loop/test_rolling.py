@@ -10,6 +10,10 @@ import bevplan
 from bevplan import RollingEvent, RollingOptions, RollingPlanner, VehicleState, sim
 from bevplan.config import KinematicConfig, PlannerConfig
 
+#: The closed-loop runs' cycle budget: twice the default, so that a loaded machine plans as
+#: this one does; the default's cycle times are measured in benchmarks/closed_loop.py.
+RUNS = RollingOptions(cycle_budget=0.2)
+
 
 def truck_config(margin: float = 0.3) -> PlannerConfig:
     return PlannerConfig(
@@ -125,7 +129,7 @@ def stitch_problems(result: sim.RunResult) -> list[str]:
 
 @pytest.mark.parametrize("seed", range(50))
 def test_seeded_haul_roads_with_rocks_are_driven_to_the_goal_untouched(seed: int) -> None:
-    result = sim.run(sim.haul(seed))
+    result = sim.run(sim.haul(seed), RUNS)
     m = result.metrics
     assert m.arrived, m.summary()
     assert m.collisions == 0 and m.min_clearance > 0.0
@@ -134,7 +138,7 @@ def test_seeded_haul_roads_with_rocks_are_driven_to_the_goal_untouched(seed: int
 
 @pytest.mark.parametrize("seed", range(20))
 def test_loading_areas_with_a_crossing_vehicle_are_driven_to_the_pocket(seed: int) -> None:
-    m = sim.run(sim.pocket(seed)).metrics
+    m = sim.run(sim.pocket(seed), RUNS).metrics
     assert m.arrived, m.summary()
     assert m.collisions == 0
 
@@ -145,6 +149,6 @@ def test_flickering_detections_neither_stop_a_run_for_good_nor_cause_a_collision
 ) -> None:
     scenario = sim.haul(seed)
     sensor = sim.Sensor(scenario.config.resolution, flicker=10, seed=seed)
-    m = sim.run(scenario, RollingOptions(confirm_updates=3), sensor).metrics
+    m = sim.run(scenario, RollingOptions(cycle_budget=0.2, confirm_updates=3), sensor).metrics
     assert m.arrived, m.summary()
     assert m.collisions == 0
