@@ -5,10 +5,11 @@ from .closed_loop import RunResult, run
 from .metrics import RunMetrics
 from .scenario import SimScenario, haul, pocket
 from .sensor import Sensor
-from .tracker import RearWheelFeedback
+from .tracker import PurePursuit, RearWheelFeedback
 from .truck import TruckModel
 
 __all__ = [
+    "PurePursuit",
     "RearWheelFeedback",
     "RunMetrics",
     "RunResult",

@@ -19,7 +19,7 @@ from ..trajectory import Trajectory
 from .metrics import RunMetrics, percentile
 from .scenario import SimScenario
 from .sensor import Sensor
-from .tracker import RearWheelFeedback
+from .tracker import PurePursuit, RearWheelFeedback
 from .truck import TruckModel
 
 CYCLE = 0.1  # s between planner updates: 10 Hz
@@ -59,14 +59,16 @@ def run(
     sensor: Sensor | None = None,
     keep_grids_every: float = 0.0,
     loop: Loop | None = None,
+    tracker: RearWheelFeedback | PurePursuit | None = None,
 ) -> RunResult:
     """Drives the scenario until the planner says ARRIVED or the time limit passes; ``loop``
-    replaces the RollingPlanner (with ``options``) that plans by default."""
+    replaces the RollingPlanner (with ``options``) that plans by default, ``tracker`` the
+    rear-wheel-feedback tracker."""
     r = scenario.config.resolution
     sensor = sensor or Sensor(r)
     planner = loop if loop is not None else RollingPlanner(scenario.config, scenario.goal, options)
     truck = TruckModel(scenario.vehicle, *scenario.start)
-    tracker = RearWheelFeedback(scenario.vehicle)
+    tracker = tracker or RearWheelFeedback(scenario.vehicle)
     truth = scenario.truth(0.0)
     checker = _truth_checker(scenario, truth)
     trajectory: Trajectory | None = None

@@ -81,3 +81,35 @@ class RearWheelFeedback:
             # Standing (a cusp, a start): the wheels turn as the trajectory turns them, in time.
             steering = float(np.interp(now + STEERING_LAG, t, trajectory.steering))
         return Command(speed, gear, steering, float(lateral))
+
+
+@dataclasses.dataclass(frozen=True)
+class PurePursuit:
+    """Pure pursuit on the rear axle: the wheels steer the arc through a point ``lookahead``
+    metres ahead on the trajectory (at least ``min_lookahead``, growing with speed), in
+    reverse towards a point behind; the speed as :class:`RearWheelFeedback` sets it."""
+
+    vehicle: VehicleConfig
+    lookahead_time: float = 1.5  # s
+    min_lookahead: float = 4.0  # m
+
+    def command(self, trajectory: Trajectory | None, truck: TruckModel, now: float) -> Command:
+        base = RearWheelFeedback(self.vehicle).command(trajectory, truck, now)
+        if trajectory is None or len(trajectory) < 2 or base.speed <= 1e-6:
+            return base
+        dx, dy = trajectory.x - truck.x, trajectory.y - truck.y
+        same = trajectory.direction == truck.direction
+        near = int(np.argmin(np.where(same, dx * dx + dy * dy, np.inf)))
+        reach = max(self.min_lookahead, truck.v * self.lookahead_time)
+        ahead = near + int(np.searchsorted(trajectory.s[near:], trajectory.s[near] + reach))
+        ahead = min(ahead, len(trajectory) - 1)
+        while ahead > near and trajectory.direction[ahead] != truck.direction:
+            ahead -= 1  # not past the next cusp
+        heading = truck.yaw + (math.pi if truck.direction < 0 else 0.0)
+        alpha = math.atan2(trajectory.y[ahead] - truck.y, trajectory.x[ahead] - truck.x) - heading
+        distance = max(
+            1e-6, math.hypot(trajectory.x[ahead] - truck.x, trajectory.y[ahead] - truck.y)
+        )
+        curvature = 2.0 * math.sin(alpha) / distance * truck.direction
+        steering = math.atan(self.vehicle.wheelbase * curvature)
+        return Command(base.speed, base.direction, steering, base.lateral_error)

@@ -213,7 +213,7 @@ def _plan(args: argparse.Namespace) -> int:
 
 def _sim(args: argparse.Namespace) -> int:
     from ..rolling import RollingOptions
-    from ..sim import Sensor, haul, pocket, run
+    from ..sim import PurePursuit, RearWheelFeedback, Sensor, haul, pocket, run
     from .sim_figures import run_animation, run_figure
 
     out = Path(args.out)
@@ -223,7 +223,12 @@ def _sim(args: argparse.Namespace) -> int:
     options = RollingOptions(confirm_updates=3) if args.noise else RollingOptions()
     sensor = Sensor(scenario.config.resolution, flicker=args.noise, seed=args.seed)
     # A bag keeps what the sensor gave once a second: enough to replay, small enough to share.
-    result = run(scenario, options, sensor, keep_grids_every=1.0 if args.bag else 0.0)
+    tracker = (PurePursuit if args.tracker == "pure-pursuit" else RearWheelFeedback)(
+        scenario.vehicle
+    )
+    result = run(
+        scenario, options, sensor, keep_grids_every=1.0 if args.bag else 0.0, tracker=tracker
+    )
     print(result.metrics.summary())
     figure = run_figure(result, out / f"{scenario.name}.png")
     animation = run_animation(result, out / f"{scenario.name}.gif")
@@ -393,6 +398,12 @@ def _add_sim(sub: argparse._SubParsersAction[Parser]) -> None:
     )
     simulate.add_argument("--out", default="out/sim", help="folder for the figure and the GIF")
     simulate.add_argument("--bag", help="also log the run to this ROS 2 bag (MCAP; .db3: sqlite3)")
+    simulate.add_argument(
+        "--tracker",
+        choices=("rear-wheel", "pure-pursuit"),
+        default="rear-wheel",
+        help="the path tracker: rear-wheel feedback with curvature feed-forward, or pure pursuit",
+    )
     simulate.set_defaults(run=_sim)
 
     replay = sub.add_parser("replay", help="replay a recorded bag through the rolling planner")

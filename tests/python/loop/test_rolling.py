@@ -152,3 +152,11 @@ def test_flickering_detections_neither_stop_a_run_for_good_nor_cause_a_collision
     m = sim.run(scenario, RollingOptions(cycle_budget=0.2, confirm_updates=3), sensor).metrics
     assert m.arrived, m.summary()
     assert m.collisions == 0
+
+
+@pytest.mark.parametrize("make", [sim.haul, sim.pocket])
+def test_a_pure_pursuit_tracker_drives_the_runs_too(make) -> None:
+    scenario = make(1)
+    m = sim.run(scenario, RUNS, tracker=sim.PurePursuit(scenario.vehicle)).metrics
+    assert m.arrived, m.summary()
+    assert m.collisions == 0
