@@ -479,6 +479,9 @@ class RollingCycle {
     const auto [nearest, off] = locate();
     nearest_ = nearest;
     if (off > s_.options.off_track_distance) return from_state(metres(off) + " off the trajectory");
+    if (s_.target_is_goal && now_ >= s_.trajectory.back().t && state_.v <= kStanding &&
+        !s_.stopping)  // driven to its end, yet not within the goal's tolerances
+      return from_state("the trajectory ended short of the goal");
     if (const auto blocked = blocked_ahead(s_.trajectory, nearest))
       return around(*blocked, nearest);
     if (s_.stopping) return on_again();
