@@ -3,6 +3,7 @@
 // continuous) or stopped short of, and a start inside the margin planned out of.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -16,12 +17,17 @@ namespace {
 
 constexpr double kResolution = 0.2;
 
+/// The factor on the cycle budget for instrumented runs (the sanitizers, valgrind).
+double time_scale() {
+  const char* scale = std::getenv("BEVPLAN_TIME_SCALE");
+  return scale != nullptr ? std::max(1.0, std::atof(scale)) : 1.0;
+}
+
 /// A cycle budget that leaves room for valgrind and the sanitizers: BEVPLAN_TIME_SCALE times
 /// half a second.
 RollingOptions loose_cycles() {
-  const char* scale = std::getenv("BEVPLAN_TIME_SCALE");
   RollingOptions options;
-  options.cycle_budget = 0.5 * (scale != nullptr ? std::atof(scale) : 1.0);
+  options.cycle_budget = 0.5 * time_scale();
   options.commit_time = options.cycle_budget;
   options.replan_period = 1e6;
   return options;
@@ -38,9 +44,10 @@ struct Yard {
   }
   /// A block of cells covering x0..x1, y0..y1 metres.
   void rock(double x0, double y0, double x1, double y1) {
-    for (int r = static_cast<int>(y0 / kResolution); r <= static_cast<int>(y1 / kResolution); ++r)
-      for (int c = static_cast<int>(x0 / kResolution); c <= static_cast<int>(x1 / kResolution); ++c)
-        cells[r * cols + c] = 1;
+    const int r1 = std::min(rows - 1, static_cast<int>(y1 / kResolution));
+    const int c1 = std::min(cols - 1, static_cast<int>(x1 / kResolution));
+    for (int r = static_cast<int>(y0 / kResolution); r <= r1; ++r)
+      for (int c = static_cast<int>(x0 / kResolution); c <= c1; ++c) cells[r * cols + c] = 1;
   }
   GridView view() const { return GridView(cells, rows, cols, kResolution); }
 };
@@ -86,7 +93,10 @@ TEST(RollingPlanner, KeepsAHoldingTrajectoryAndReplansRoundARockWithoutAJolt) {
   const VehicleState moving = on(first.trajectory, 6.0);
   ASSERT_GT(moving.v, 1.0);
   const RollingStep round = rolling.update(yard.view(), moving, 6.0);
-  ASSERT_EQ(round.event, RollingEvent::Replanned) << round.reason;
+  // Instrumented runs commit their longer cycle's worth of the way, which may reach past the
+  // room a detour needs: stopping short of the rock is their answer, in the same update.
+  if (time_scale() == 1.0) ASSERT_EQ(round.event, RollingEvent::Replanned) << round.reason;
+  ASSERT_NE(round.event, RollingEvent::Kept) << round.reason;
   EXPECT_EQ(round.reason.rfind("blocked ", 0), 0u) << round.reason;
   EXPECT_FALSE(collides(yard.view(), truck(), round.trajectory));
   // Stitched: the committed samples are the old ones, so pose, speed and wheel angle run on
