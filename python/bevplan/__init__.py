@@ -9,10 +9,10 @@
 The package is in layers, each importing only those below it: the C++ core (``_core``) and
 input checks (``_checks``, ``angles``); the core types (``config``, ``goal``, ``trajectory``,
 ``metrics``, ``result``); ``processing`` (smoothing, speed profile, the pipeline after a
-search); the ``planner`` facade and the ``rolling`` planner of the loop; ``maps``;
-``scenarios``; ``sim`` (the closed-loop simulator); and ``tools`` (command line, report,
-figures, export). ``maps``, ``scenarios``, ``sim`` and ``tools`` load on first use, so that planning
-alone never loads Pillow, matplotlib or tqdm.
+search); the ``planner`` facade and the ``rolling`` planner of the loop; ``maps``; ``io``
+(ROS 2 bags); ``scenarios``; ``sim`` (the closed-loop simulator); and ``tools`` (command line,
+report, figures, export). ``io``, ``maps``, ``scenarios``, ``sim`` and ``tools`` load on first
+use, so that planning alone never loads Pillow, matplotlib, tqdm or rosbags.
 """
 
 from __future__ import annotations
@@ -41,12 +41,10 @@ from .rolling import RollingEvent, RollingOptions, RollingPlanner, RollingStep, 
 from .trajectory import Trajectory
 
 if TYPE_CHECKING:
-    from . import maps, scenarios, sim, tools  # noqa: F401  (loaded by __getattr__)
-
-__all__: list[str]
+    from . import io, maps, scenarios, sim, tools  # noqa: F401  (loaded by __getattr__)
 
 #: Subpackages loaded when first read (``bevplan.maps``), not by ``import bevplan``.
-_LAZY = ("maps", "scenarios", "sim", "tools")
+_LAZY = ("io", "maps", "scenarios", "sim", "tools")
 
 
 def __getattr__(name: str) -> ModuleType:
