@@ -24,8 +24,12 @@ using Samples = std::vector<TimedSample>;
 /// Seconds of the cycle budget kept back from the search for what follows it (timing the
 /// path, checking and stitching it).
 constexpr double kAfterSearchReserve = 0.02;
-/// Samples either side of the one due now among which the truck's nearest is looked for.
-constexpr std::size_t kLocateWindow = 60;
+/// Samples behind and ahead of the one due now among which the truck's nearest is looked for:
+/// far behind, since a truck that waited is behind the schedule.
+constexpr std::size_t kLocateBehind = 600;
+constexpr std::size_t kLocateAhead = 60;
+/// Metres behind the schedule past which the trajectory is timed again from the truck.
+constexpr double kLagToRetime = 2.0;
 /// Below this speed (m/s) the truck counts as standing.
 constexpr double kStanding = 0.05;
 
@@ -479,6 +483,18 @@ class RollingCycle {
     const auto [nearest, off] = locate();
     nearest_ = nearest;
     if (off > s_.options.off_track_distance) return from_state(metres(off) + " off the trajectory");
+    if (!s_.stopping && nearest + 1 < now_index_ &&
+        along(s_.trajectory, nearest, now_index_) > kLagToRetime) {
+      // The truck is behind the schedule (it waited, or it is slower than planned): the same
+      // path, timed from where it is.
+      if (std::optional<Samples> again = retimed(s_.trajectory, nearest)) {
+        const std::string lag = metres(along(s_.trajectory, nearest, now_index_));
+        s_.trajectory = std::move(*again);
+        now_index_ = 0;
+        return finish(RollingEvent::Replanned, "re-timed: " + lag + " behind the schedule",
+                      s_.trajectory);
+      }
+    }
     if (s_.target_is_goal && now_ >= s_.trajectory.back().t && state_.v <= kStanding &&
         !s_.stopping)  // driven to its end, yet not within the goal's tolerances
       return from_state("the trajectory ended short of the goal");
@@ -504,9 +520,14 @@ class RollingCycle {
     return step;
   }
 
-  /// The current trajectory from the sample due now on.
+  /// The current trajectory from the sample due now on, or from the truck's nearest if the
+  /// truck is behind it: what lies between is still to be driven.
+  std::size_t first_ahead() const {
+    return std::min({now_index_, nearest_, s_.trajectory.size() - 1});
+  }
+
   Samples ahead() const {
-    const std::size_t from = std::min(now_index_, s_.trajectory.size() - 1);
+    const std::size_t from = first_ahead();
     return Samples(s_.trajectory.begin() + static_cast<std::ptrdiff_t>(from), s_.trajectory.end());
   }
 
@@ -535,8 +556,8 @@ class RollingCycle {
   /// The sample nearest the truck around the one due now, and how far the truck is from it.
   std::pair<std::size_t, double> locate() const {
     const Samples& t = s_.trajectory;
-    const std::size_t lo = now_index_ > kLocateWindow ? now_index_ - kLocateWindow : 0;
-    const std::size_t hi = std::min(t.size(), now_index_ + kLocateWindow + 1);
+    const std::size_t lo = now_index_ > kLocateBehind ? now_index_ - kLocateBehind : 0;
+    const std::size_t hi = std::min(t.size(), now_index_ + kLocateAhead + 1);
     std::size_t best = now_index_;
     double off = std::numeric_limits<double>::infinity();
     for (std::size_t i = lo; i < hi; ++i) {
@@ -585,7 +606,7 @@ class RollingCycle {
   /// The committed part (from the sample due now to `c`) followed by `plan`, which starts at
   /// sample c with its speed and wheel angle.
   Samples stitched(std::size_t c, Samples plan) const {
-    Samples out(s_.trajectory.begin() + static_cast<std::ptrdiff_t>(now_index_),
+    Samples out(s_.trajectory.begin() + static_cast<std::ptrdiff_t>(std::min(first_ahead(), c)),
                 s_.trajectory.begin() + static_cast<std::ptrdiff_t>(c) + 1);
     out.insert(out.end(), plan.begin() + 1, plan.end());
     return out;
@@ -717,10 +738,15 @@ class RollingCycle {
       }
     }
     if (off > s_.options.off_track_distance || blocked_ahead(held, nearest)) return std::nullopt;
+    return retimed(held, nearest);
+  }
+
+  /// `t` from sample `from` on, the same path timed afresh from the truck's state and now.
+  std::optional<Samples> retimed(const Samples& t, std::size_t from) const {
     std::vector<PathSample> path;
-    for (std::size_t i = nearest; i < held.size(); ++i)
-      path.push_back({held[i].pose, held[i].direction,
-                      std::tan(held[i].steering) / s_.config.vehicle.wheelbase});
+    for (std::size_t i = from; i < t.size(); ++i)
+      path.push_back(
+          {t[i].pose, t[i].direction, std::tan(t[i].steering) / s_.config.vehicle.wheelbase});
     if (path.size() < 2) return std::nullopt;
     SpeedProfileOptions o;
     o.initial_speed = state_.v;
