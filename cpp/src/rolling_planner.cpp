@@ -630,8 +630,9 @@ class RollingCycle {
 
   /// Replanned from the truck's own state (it is off the trajectory).
   RollingStep from_state(const std::string& why) {
+    const double v = state_.v <= kStanding ? 0.0 : state_.v;  // as good as standing
     const Attempt a =
-        s_.plan_from({state_.pose(), state_.v, state_.steering, state_.direction, now_}, left());
+        s_.plan_from({state_.pose(), v, state_.steering, state_.direction, now_}, left());
     if (a.ok()) return adopt(a.samples, why);
     return stop(why + "; no plan from there: " + a.why, s_.trajectory.size() - 1);
   }

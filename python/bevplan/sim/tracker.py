@@ -64,7 +64,7 @@ class RearWheelFeedback:
         speed_ref = float(np.interp(now, t, v))
         # Catching up with the schedule, but never faster than the profile allows where the
         # truck is: its speed there is capped for the curvature and the steering rate.
-        allowed = float(max(v[near], v[min(near + 1, len(v) - 1)]))
+        allowed = float(v[near : near + 15].max())  # the next metre or so (stands included)
         speed = max(0.0, min(speed_ref + self.k_speed * along, allowed))
         if gear != truck.direction:
             speed = 0.0
@@ -105,11 +105,14 @@ class PurePursuit:
         ahead = min(ahead, len(trajectory) - 1)
         while ahead > near and trajectory.direction[ahead] != truck.direction:
             ahead -= 1  # not past the next cusp
+        px, py = float(trajectory.x[ahead]), float(trajectory.y[ahead])
+        short = float(trajectory.s[near] + reach - trajectory.s[ahead])
+        if short > 0:  # the path ends (or turns back) sooner: on along its last heading
+            yaw = float(trajectory.yaw[ahead]) + (math.pi if truck.direction < 0 else 0.0)
+            px, py = px + short * math.cos(yaw), py + short * math.sin(yaw)
         heading = truck.yaw + (math.pi if truck.direction < 0 else 0.0)
-        alpha = math.atan2(trajectory.y[ahead] - truck.y, trajectory.x[ahead] - truck.x) - heading
-        distance = max(
-            1e-6, math.hypot(trajectory.x[ahead] - truck.x, trajectory.y[ahead] - truck.y)
-        )
+        alpha = math.atan2(py - truck.y, px - truck.x) - heading
+        distance = max(1e-6, math.hypot(px - truck.x, py - truck.y))
         curvature = 2.0 * math.sin(alpha) / distance * truck.direction
         steering = math.atan(self.vehicle.wheelbase * curvature)
         return Command(base.speed, base.direction, steering, base.lateral_error)
