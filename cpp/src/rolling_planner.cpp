@@ -622,8 +622,8 @@ class RollingCycle {
   }
 
   RollingStep first_plan() {
-    const Attempt a =
-        s_.plan_from({state_.pose(), state_.v, state_.steering, state_.direction, now_}, left());
+    const Attempt a = s_.plan_from(
+        {state_.pose(), state_.v, state_.steering, state_.direction, now_, {}}, left());
     if (!a.ok()) return finish(RollingEvent::Failed, "no plan: " + a.why, {});
     return adopt(a.samples, "first plan");
   }
@@ -632,7 +632,7 @@ class RollingCycle {
   RollingStep from_state(const std::string& why) {
     const double v = state_.v <= kStanding ? 0.0 : state_.v;  // as good as standing
     const Attempt a =
-        s_.plan_from({state_.pose(), v, state_.steering, state_.direction, now_}, left());
+        s_.plan_from({state_.pose(), v, state_.steering, state_.direction, now_, {}}, left());
     if (a.ok()) return adopt(a.samples, why);
     return stop(why + "; no plan from there: " + a.why, s_.trajectory.size() - 1);
   }
@@ -666,7 +666,7 @@ class RollingCycle {
     }
     if (state_.v <= kStanding) {  // at rest already: plan from where the truck stands
       const Attempt a =
-          s_.plan_from({state_.pose(), 0.0, state_.steering, state_.direction, now_}, left());
+          s_.plan_from({state_.pose(), 0.0, state_.steering, state_.direction, now_, {}}, left());
       if (a.ok()) return adopt(a.samples, where);
       return stop(where + "; no way round it this cycle: " + a.why, b);
     }
@@ -767,8 +767,9 @@ class RollingCycle {
       return adopt(std::move(*again), "the way is clear again");
     }
     const bool at_rest = state_.v <= kStanding;
-    const Start start = at_rest ? Start{state_.pose(), 0.0, state_.steering, state_.direction, now_}
-                                : start_at(commit_index(), s_.trajectory.size());
+    const Start start = at_rest
+                            ? Start{state_.pose(), 0.0, state_.steering, state_.direction, now_, {}}
+                            : start_at(commit_index(), s_.trajectory.size());
     const Attempt a = s_.plan_from(start, left());
     if (a.ok()) return adopt(at_rest ? a.samples : stitched(commit_index(), a.samples), "on again");
     return finish(RollingEvent::Stopping, (at_rest ? "stopped: " : "stopping: ") + a.why,
