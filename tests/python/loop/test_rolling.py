@@ -160,3 +160,31 @@ def test_a_pure_pursuit_tracker_drives_the_runs_too(make) -> None:
     m = sim.run(scenario, RUNS, tracker=sim.PurePursuit(scenario.vehicle)).metrics
     assert m.arrived, m.summary()
     assert m.collisions == 0
+
+
+def test_a_window_that_moves_with_the_truck_on_a_route() -> None:
+    # A 200 m road with a rock at 100 m, seen through a 60 m window that follows the truck;
+    # states, route and trajectories in the map frame (GridMap: y up, row 0 at the top).
+    r, rows = 0.1, 400
+    world = np.zeros((rows, 2000), dtype=bool)
+    world[[0, -1], :] = True
+    world[170:230, 1000:1020] = True  # 6 m across the middle of the road at x = 100 m
+    route = bevplan.Route(
+        np.array([(x, 20.0, 0.0) for x in np.arange(10.0, 181.0, 5.0)]),
+        bevplan.Goal((180.0, 20.0, 0.0)),
+    )
+    config = truck_config(0.3)
+    rolling = RollingPlanner(config, route, RollingOptions(cycle_budget=0.5))
+    truth = bevplan.Planner(world, config.replace(kinematic=KinematicConfig(footprint_margin=0.0)))
+    frame = bevplan.maps.GridMap(world, r)
+    state, driven, now = VehicleState(10.0, 20.0, 0.0), [], 0.0
+    while state.x < 130.0 and now < 120.0:
+        c0 = int(max(0.0, state.x - 10.0) / r)
+        window = bevplan.maps.GridMap(world[:, c0 : c0 + 600], r, (c0 * r, 0.0, 0.0))
+        step = rolling.update(window, state, now)
+        assert step.event is not RollingEvent.FAILED, step.reason
+        now += 0.5
+        state = due(step.trajectory, now)  # a perfect tracker
+        driven.append(frame.to_grid_pose((state.x, state.y, state.yaw)))
+    assert state.x >= 130.0
+    assert not truth.trajectory_collides(np.array(driven)).any()
