@@ -180,10 +180,10 @@ Map parking_slot(const VehicleConfig& car, double end_room) {
 
 }  // namespace
 
-TEST(KinematicSearch, ParksExactlyInASlotWithSixtyCentimetresToSpareAtEachEnd) {
-  // 0.6 m beyond each bumper: leaving the slot takes several short runs a few centimetres
-  // apart, which the coarse bins merge; the tree sealed in at the slot starts again on the fine
-  // lattice (without it, the search found nothing here in 10 s).
+namespace {
+
+/// The TPCAP competition's car, reversing allowed, 5 cm of margin: what parks in the slots.
+PlannerConfig parking_car() {
   PlannerConfig config = kinematic();
   config.vehicle.length = 4.689;
   config.vehicle.width = 1.942;
@@ -192,6 +192,16 @@ TEST(KinematicSearch, ParksExactlyInASlotWithSixtyCentimetresToSpareAtEachEnd) {
   config.vehicle.max_steer_deg = 0.7 * 180.0 / M_PI;
   config.kinematic.allow_reverse = true;
   config.kinematic.footprint_margin = 0.05;
+  return config;
+}
+
+}  // namespace
+
+TEST(KinematicSearch, ParksExactlyInASlotWithSixtyCentimetresToSpareAtEachEnd) {
+  // 0.6 m beyond each bumper: leaving the slot takes several short runs a few centimetres
+  // apart, which the coarse bins merge; the tree sealed in at the slot starts again on the fine
+  // lattice (without it, the search found nothing here in 10 s).
+  PlannerConfig config = parking_car();
   config.max_planning_time = 60.0;  // 0.02 s here; room for valgrind
   const Map slot = parking_slot(config.vehicle, 0.6);
   const Planner planner(slot.view(), config);
@@ -214,14 +224,7 @@ TEST(KinematicSearch, AGoalSealedInOnEveryLatticeIsANoPathAtOnce) {
   // 0.15 m beyond each bumper: the car cannot leave the slot (benchmarks/slot_escape.py). The
   // tree from the goal runs out of bins on the coarse and the fine lattice, then again with
   // the finer pass's shorter primitives, and the query ends there, not when the budget does.
-  PlannerConfig config = kinematic();
-  config.vehicle.length = 4.689;
-  config.vehicle.width = 1.942;
-  config.vehicle.wheelbase = 2.8;
-  config.vehicle.rear_overhang = 0.929;
-  config.vehicle.max_steer_deg = 0.7 * 180.0 / M_PI;
-  config.kinematic.allow_reverse = true;
-  config.kinematic.footprint_margin = 0.05;
+  PlannerConfig config = parking_car();
   config.max_planning_time = 60.0;
   const Map slot = parking_slot(config.vehicle, 0.15);
   const Planner planner(slot.view(), config);

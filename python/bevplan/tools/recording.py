@@ -49,12 +49,7 @@ def write_run(result: RunResult, path: str | Path) -> Path:
             k = min(int(np.searchsorted(result.times, t)), len(result.poses) - 1)
             x, y = to_map(result.poses[k : k + 1, :2])[0]
             yaw = -float(result.poses[k, 2])
-            speed = (
-                float(np.hypot(*np.diff(result.poses[k : k + 2, :2], axis=0)[0]) / 0.02)
-                if k + 1 < len(result.poses)
-                else 0.0
-            )
-            bag.odometry(bags.POSE_TOPIC, stamp, (x, y, yaw), speed)
+            bag.odometry(bags.POSE_TOPIC, stamp, (x, y, yaw), _speed(result, k))
             bag.footprint(
                 bags.FOOTPRINT_TOPIC, stamp, to_map(body_corners(result.poses[k], scenario.config))
             )
@@ -63,6 +58,16 @@ def write_run(result: RunResult, path: str | Path) -> Path:
                 xy = to_map(step.trajectory.points)
                 bag.plan(bags.PLAN_TOPIC, stamp, np.column_stack([xy, -step.trajectory.yaw]))
     return Path(path)
+
+
+def _speed(result: RunResult, k: int) -> float:
+    """The truck's speed along its heading at physics step k, signed: < 0 in reverse."""
+    if k + 1 >= len(result.poses):
+        return 0.0
+    dx, dy = result.poses[k + 1, :2] - result.poses[k, :2]
+    yaw = result.poses[k, 2]
+    along = dx * np.cos(yaw) + dy * np.sin(yaw)
+    return float(along / (result.times[k + 1] - result.times[k]))
 
 
 @dataclasses.dataclass(frozen=True)

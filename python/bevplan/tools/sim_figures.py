@@ -25,25 +25,9 @@ EVENT_COLOURS = {
 }
 
 
-def _body(ax: Axes, result: RunResult, pose: np.ndarray, colour: str) -> None:
-    v = result.scenario.vehicle
-    x, y, yaw = pose
-    corners = np.array(
-        [
-            (-v.rear_overhang, -v.width / 2),
-            (v.length - v.rear_overhang, -v.width / 2),
-            (v.length - v.rear_overhang, v.width / 2),
-            (-v.rear_overhang, v.width / 2),
-            (-v.rear_overhang, -v.width / 2),
-        ]
-    )
-    c, s = np.cos(yaw), np.sin(yaw)
-    ax.plot(
-        x + c * corners[:, 0] - s * corners[:, 1],
-        y + s * corners[:, 0] + c * corners[:, 1],
-        color=colour,
-        lw=0.8,
-    )
+def _outline(result: RunResult, pose: np.ndarray) -> np.ndarray:
+    """The truck's body at a pose, closed: 5 x 2 corners."""
+    return result.scenario.vehicle.body().corners(tuple(float(v) for v in pose))
 
 
 def _base(result: RunResult) -> tuple[Figure, Axes]:
@@ -74,7 +58,7 @@ def run_figure(result: RunResult, path: str | Path) -> Path:
     fig, ax = _base(result)
     ax.plot(result.poses[:, 0], result.poses[:, 1], color="tab:blue", lw=1.2, label="driven")
     for k in range(0, len(result.poses), 150):
-        _body(ax, result, result.poses[k], "tab:blue")
+        ax.plot(*_outline(result, result.poses[k]).T, color="tab:blue", lw=0.8)
     for t, step in result.steps:
         if step.event in EVENT_COLOURS:
             k = int(np.searchsorted(result.times, t))
@@ -98,25 +82,11 @@ def run_animation(result: RunResult, path: str | Path, frames: int = 40) -> Path
     (planned,) = ax.plot([], [], color="tab:orange", lw=1.0, ls="--")
     body = ax.plot([], [], color="tab:blue", lw=0.8)[0]
     times = np.linspace(0.0, float(result.times[-1]), frames)
-    v = result.scenario.vehicle
-    outline = np.array(
-        [
-            (-v.rear_overhang, -v.width / 2),
-            (v.length - v.rear_overhang, -v.width / 2),
-            (v.length - v.rear_overhang, v.width / 2),
-            (-v.rear_overhang, v.width / 2),
-            (-v.rear_overhang, -v.width / 2),
-        ]
-    )
 
     def draw(i: int) -> list[Artist]:
         k = min(int(np.searchsorted(result.times, times[i])), len(result.poses) - 1)
         driven.set_data(result.poses[: k + 1, 0], result.poses[: k + 1, 1])
-        x, y, yaw = result.poses[k]
-        c, s = np.cos(yaw), np.sin(yaw)
-        body.set_data(
-            x + c * outline[:, 0] - s * outline[:, 1], y + s * outline[:, 0] + c * outline[:, 1]
-        )
+        body.set_data(*_outline(result, result.poses[k]).T)
         current = [
             st.trajectory for t, st in result.steps if t <= times[i] and st.trajectory is not None
         ]
