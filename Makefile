@@ -59,6 +59,7 @@ bench: install
 	$(PY) benchmarks/stage_timing.py --repeats 9 --out docs/benchmarks/stages.md
 	$(PY) benchmarks/peers.py --repeats 9 --out docs/benchmarks/peers.md
 	$(PY) benchmarks/tight_manoeuvres.py --repeats 3 --out docs/benchmarks/tight-manoeuvres.md
+	$(PY) benchmarks/tight_manoeuvres.py --scenes yards --repeats 3 --out docs/benchmarks/open-yards.md
 	$(PY) benchmarks/targets.py --repeats 5 --out docs/benchmarks/targets.md
 	$(PY) benchmarks/closed_loop.py --seeds 10 --out docs/benchmarks/closed-loop.md
 

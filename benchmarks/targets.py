@@ -320,6 +320,36 @@ def tpcap_rows(repeats: int) -> list[Row]:
     ]
 
 
+def yard_rows(repeats: int, count: int) -> list[Row]:
+    """The kinematic one-shot for a car on open walled yards: PythonRobotics' Hybrid A* scene
+    and seeded ones like it, where a wall's end must be swung wide round."""
+    from tight_manoeuvres import yard_queries
+
+    times, expansions, ok = [], [], 0
+    for q in yard_queries(count):
+        plans = []
+        one_shot = lambda: plans.append(
+            bevplan.Planner(q.grid, q.config).plan_pose(q.start, q.goal)
+        )
+        times.append(median_of_runs(one_shot, repeats)[0])
+        ok += plans[-1].ok
+        expansions.append(plans[-1].expansions)
+    median = statistics.median(times)
+    return [
+        Row(
+            "`kinematic` one-shot for a car on open walled yards of 50-80 m (PythonRobotics' "
+            "scene and seeded ones): median ≤ 100 ms",
+            f"{1e3 * median:.1f} ms",
+            f"{1e3 * min(times):.0f}-{1e3 * max(times):.0f} ms over {len(times)} yards, "
+            f"{ok} succeed",
+            median <= 0.100,
+            f"median {statistics.median(expansions):.0f} expansions, at most {max(expansions)}; "
+            "open-yards.md gives each yard beside OMPL",
+            over(median, 0.100),
+        )
+    ]
+
+
 def kinematic_reason(parts: list[tuple[float, float, float]], times: list[float]) -> str:
     """Where a one-shot kinematic plan's time goes: medians over the roads, and the slowest."""
     set_up, search, smoothing = (1e3 * statistics.median(p[i] for p in parts) for i in range(3))
@@ -442,7 +472,7 @@ def main() -> int:
     sections = [
         ("astar", lambda: astar_rows(args.repeats, args.per_map)),
         ("paper", lambda: paper_rows(args.repeats, python_time)),
-        ("kinematic", lambda: kinematic_rows(20, 8) + tpcap_rows(3)),
+        ("kinematic", lambda: kinematic_rows(20, 8) + tpcap_rows(3) + yard_rows(3, 15)),
         ("threads", lambda: thread_rows(40)),
         ("memory", memory_rows),
     ]

@@ -1,6 +1,7 @@
 """Tight manoeuvres, side by side: bevplan's kinematic profile and OMPL (RRTConnect over
 Reeds-Shepp curves, the same footprint rule as its validity checker) on the shared TPCAP parking
-cases and on bevplan's loading areas. Every path either planner returns is checked by bevplan's
+cases, on bevplan's loading areas and on open walled yards for a car (PythonRobotics' Hybrid A*
+scene and seeded ones like it). Every path either planner returns is checked by bevplan's
 verifier between its samples. Writes a dated markdown report.
 
     python benchmarks/tight_manoeuvres.py --out docs/benchmarks/tight-manoeuvres.md
@@ -221,6 +222,21 @@ def pocket_queries(count: int) -> list[Query]:
     return out
 
 
+def yard_queries(count: int) -> list[Query]:
+    yards = [scenarios.python_robotics()] + [scenarios.walled_yard(s) for s in range(count)]
+    return [
+        Query(
+            y.name,
+            y.grid,
+            y.resolution,
+            y.start,
+            Goal(y.goal),
+            y.config().replace(max_planning_time=BUDGET),
+        )
+        for y in yards
+    ]
+
+
 def percentile(values: list[float], q: float) -> float:
     return float(np.percentile(values, q)) if values else math.nan
 
@@ -348,6 +364,13 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--pockets", type=int, default=10, help="seeded loading areas")
     parser.add_argument("--resolution", type=float, default=0.1, help="TPCAP raster (m)")
+    parser.add_argument("--yards", type=int, default=15, help="seeded walled yards")
+    parser.add_argument(
+        "--scenes",
+        choices=("tight", "yards"),
+        default="tight",
+        help="TPCAP and loading areas, or the walled yards",
+    )
     args = parser.parse_args()
     try:
         import ompl  # noqa: F401
@@ -356,7 +379,8 @@ def main() -> int:
     except ImportError:
         with_ompl = False
     text = [
-        f"# Tight manoeuvres: bevplan against OMPL ({datetime.date.today().isoformat()})",
+        f"# {'Tight manoeuvres' if args.scenes == 'tight' else 'Open walled yards'}: bevplan "
+        f"against OMPL ({datetime.date.today().isoformat()})",
         "",
         "Written by `benchmarks/tight_manoeuvres.py` (`make bench`) on this machine. Every "
         f"query has a budget of {BUDGET:.0f} s and counts, failures included, in the "
@@ -379,23 +403,34 @@ def main() -> int:
         "the smoothed one, driven slowing down for the steering rate instead of stopping.",
         "",
     ]
-    text.append(
-        section(
-            f"TPCAP cases 1-10 ({args.resolution} m raster, the competition's car)",
-            tpcap_queries(args.resolution),
-            args.repeats,
-            with_ompl,
+    if args.scenes == "tight":
+        text.append(
+            section(
+                f"TPCAP cases 1-10 ({args.resolution} m raster, the competition's car)",
+                tpcap_queries(args.resolution),
+                args.repeats,
+                with_ompl,
+            )
         )
-    )
-    text.append(
-        section(
-            f"Loading areas (seeds 0-{args.pockets - 1}, the default truck; pocket "
-            "and dump edge, straight reverse approach)",
-            pocket_queries(args.pockets),
-            args.repeats,
-            with_ompl,
+        text.append(
+            section(
+                f"Loading areas (seeds 0-{args.pockets - 1}, the default truck; pocket "
+                "and dump edge, straight reverse approach)",
+                pocket_queries(args.pockets),
+                args.repeats,
+                with_ompl,
+            )
         )
-    )
+    else:
+        text.append(
+            section(
+                f"Open walled yards (PythonRobotics' scene and seeds 0-{args.yards - 1}, its "
+                "4.3 m car of radius 5.2 m, reverse allowed)",
+                yard_queries(args.yards),
+                args.repeats,
+                with_ompl,
+            )
+        )
     write_report(args.out, text)
     return 0
 

@@ -172,6 +172,7 @@ void bind_configs(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("heading_bins", &bevplan::KinematicConfig::heading_bins)
       .def_readwrite("steering_samples", &bevplan::KinematicConfig::steering_samples)
+      .def_readwrite("open_space_levels", &bevplan::KinematicConfig::open_space_levels)
       .def_readwrite("steer_fraction", &bevplan::KinematicConfig::steer_fraction)
       .def_readwrite("step_length", &bevplan::KinematicConfig::step_length)
       .def_readwrite("allow_reverse", &bevplan::KinematicConfig::allow_reverse)

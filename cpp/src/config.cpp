@@ -84,6 +84,9 @@ void KinematicConfig::validate() const {
           heading_bins, ("an integer in [8, " + std::to_string(kMaxHeadingBins) + "]").c_str());
   require(steering_samples >= 0 && steering_samples <= 10, "kinematic.steering_samples",
           steering_samples, "an integer in [0, 10]");
+  require(open_space_levels >= 0 && open_space_levels <= kMaxOpenSpaceLevels,
+          "kinematic.open_space_levels", open_space_levels,
+          ("an integer in [0, " + std::to_string(kMaxOpenSpaceLevels) + "]").c_str());
   require(std::isfinite(steer_fraction) && steer_fraction > 0.0 && steer_fraction <= 1.0,
           "kinematic.steer_fraction", steer_fraction, "in (0, 1]");
   for (const auto& [name, value] :

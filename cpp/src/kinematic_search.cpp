@@ -26,6 +26,32 @@ constexpr double kSearchResolution = 0.01;
 constexpr int kShotCandidates = 3;
 /// Expansions each of the two searches makes in its turn.
 constexpr int kTurn = 16;
+/// Once the two searches have made this many expansions without a path (the heuristic
+/// misleads them round an obstacle: each floods the near side of a wall whose end the truck
+/// must swing wide round), each tree tries to join the other...
+constexpr std::int64_t kJoinAfter = 2000;
+/// ...every this many of its expansions...
+constexpr int kJoinEvery = 4;
+/// ...through the cheapest (cost so far plus distance) of the other's nodes near it, of which
+/// it tries this many.
+constexpr int kJoinCandidates = 2;
+/// Side of the buckets that file a tree's expanded nodes for joining, in planning radii: a
+/// node is offered the nodes of its own bucket and the eight round it...
+constexpr double kBucketRadii = 1.5;
+/// ...and never more buckets than this along a side of the map, which bounds their memory.
+constexpr double kMaxBucketsPerSide = 256;
+/// After the first path is found the searches go on for this share of the expansions made
+/// so far (at least kSettleMin more), and the cheapest path found is kept: the first, often a
+/// junction round an obstacle, is seldom the cheapest one near it.
+constexpr double kSettleShare = 0.25;
+constexpr std::int64_t kSettleMin = 64;
+/// Heading sectors per bucket, each keeping its cheapest node.
+constexpr int kSectors = 8;
+/// The obstacle heuristics' difference is a lower bound only up to their discretisation: a
+/// shot is taken to cross an obstacle when it is shorter than this share of the difference
+/// less this many metres.
+constexpr double kDetourShare = 0.9;
+constexpr double kDetourSlack = 2.0;
 /// A tree sealed in at its root (it runs out of bins without a node a body length away, while
 /// the other still grows) starts again, once, on a lattice this many times finer in position
 /// and heading wherever the body comes within a bin of its margin: there, poses a few
@@ -33,6 +59,8 @@ constexpr int kTurn = 16;
 /// and a coarse bin keeps only the cheapest of them. Everywhere else the coarse lattice alone
 /// is searched.
 constexpr int kTightRefinement = 6;
+/// The most open-space lattices beyond the base one (see Context::open_lattice).
+constexpr int kOpenLattices = KinematicConfig::kMaxOpenSpaceLevels;
 
 constexpr auto wrap = detail::wrap_angle;
 int sign(double v) { return v < 0 ? -1 : 1; }
@@ -41,6 +69,8 @@ int sign(double v) { return v < 0 ? -1 : 1; }
 struct Run {
   int direction = 0;
   double metres = 0.0;
+  bool cusp = false;  ///< a gear change bounds it at its far end (where a run before a shot
+                      ///< began, or where one after it ends)
 };
 
 /// One motion of the real trajectory: from a pose on a curvature for a signed distance.
@@ -117,6 +147,18 @@ struct Context {
   }
   /// Whether a pose of this approximate clearance is keyed on the fine lattice.
   bool tight(double clearance) const { return clearance < s.margin + s.bin_size; }
+  /// The primitive length of lattice `lattice` (0: the base one; the fine lattice drives the
+  /// base primitives).
+  double step_at(int lattice) const { return s.step * (1 << std::max(0, lattice)); }
+  /// The coarsest lattice for a pose of this approximate clearance: lattice k has bins and
+  /// primitives 2^k times the base ones, and is used where the grown body is farther from every
+  /// obstacle than its primitive is long. Open ground is crossed in a few long moves while a
+  /// tight place keeps the short ones; every motion is still checked in full.
+  int open_lattice(double clearance) const {
+    int lattice = 0;
+    while (lattice < k.open_space_levels && clearance - s.margin >= step_at(lattice + 1)) ++lattice;
+    return lattice;
+  }
   bool motion_free(const Pose& from, double curvature, double distance) const {
     return !fp.arc_collides(from, curvature, distance, kSearchSlack, kSearchResolution);
   }
@@ -130,24 +172,69 @@ struct Context {
     return m * (distance < 0 ? k.reverse_penalty : 1.0) +
            k.steer_penalty * std::abs(curvature) * s.radius * m + safety;
   }
-  /// Whether a path's gear changes keep min_segment apart, given the runs before and after it.
+  /// Whether a path's gear changes keep min_segment apart, given the runs before and after it:
+  /// every run with a gear change at either end is at least min_segment long.
   bool runs_ok(const CurvePath& path, Run before, const Run& after) const {
     const double need = s.min_segment - 1e-9;
-    bool cusp = false;
     for (const auto& seg : path.segments) {
       if (std::abs(seg.length) <= 1e-9) continue;
       const int d = sign(seg.length);
       if (before.direction != 0 && d != before.direction) {
         if (before.metres < need) return false;
-        before.metres = 0.0;
-        cusp = true;
+        before = {d, 0.0, true};
       }
       before.direction = d;
       before.metres += std::abs(seg.length);
     }
-    if (after.direction != 0 && after.direction != before.direction)
-      return before.metres >= need && after.metres >= need;
-    return !cusp || before.metres >= need;
+    if (after.direction == 0) return !before.cusp || before.metres >= need;
+    if (after.direction != before.direction) return before.metres >= need && after.metres >= need;
+    return !(before.cusp || after.cusp) || before.metres + after.metres >= need;
+  }
+  /// What driving `path` from `at` costs, with its gear changes inside and where it meets the
+  /// runs before and after it.
+  double shot_cost(Pose at, const CurvePath& path, const Run& before, const Run& after) const {
+    double cost = 0.0;
+    drive_segments(at, path, s.radius,
+                   [&](const Pose& from, double curvature, double length, const Pose&) {
+                     cost += motion_cost(from, curvature, length);
+                     return true;
+                   });
+    Run run = before;
+    for (const auto& seg : path.segments) {
+      if (std::abs(seg.length) <= 1e-12) continue;
+      if (run.direction != 0 && sign(seg.length) != run.direction) cost += s.gear_penalty;
+      run.direction = sign(seg.length);
+    }
+    if (after.direction != 0 && run.direction != 0 && after.direction != run.direction)
+      cost += s.gear_penalty;
+    return cost;
+  }
+  /// Whether every segment of a shot driven from `at` is free.
+  bool shot_free(Pose at, const CurvePath& path) const {
+    // A segment's check tests its end pose first: all the ends are tested before any segment
+    // is followed through, so that a shot blocked at a later end costs no check of the
+    // segments before it. The answer is the segments' own.
+    return drive_segments(at, path, s.radius,
+                          [&](const Pose&, double, double, const Pose& to) {
+                            return !fp.collides(to, kSearchSlack);
+                          }) &&
+           drive_segments(at, path, s.radius,
+                          [&](const Pose& from, double curvature, double length, const Pose&) {
+                            return motion_free(from, curvature, length);
+                          });
+  }
+  /// The cheapest of the first kShotCandidates shots from `from` to `to` that keep the runs
+  /// and are free; empty when none is.
+  std::optional<CurvePath> free_shot(const Pose& from, const Pose& to, const Run& before,
+                                     const Run& after) const {
+    int checked = 0;
+    for (CurvePath& path : curve_paths(from, to)) {
+      if (path.length > s.shot_max_length || !runs_ok(path, before, after)) continue;
+      if (++checked > kShotCandidates) break;
+      // Most shots collide: their costs are summed only once every segment is found free.
+      if (shot_free(from, path)) return std::move(path);
+    }
+    return std::nullopt;
   }
   /// The goal test on the pose after the approach.
   bool within_tolerance(const Pose& p) const {
@@ -171,6 +258,8 @@ struct Node {
   int parent = -1;
   int direction = 0;        ///< search-time direction of the motion that reached it; 0 at the root
   double curvature = 0;     ///< of that motion
+  double distance = 0.0;    ///< its signed search-time length
+  int lattice = 0;          ///< where it is keyed: -1 fine, 0 base, k > 0 open (Tree::key)
   double run = 0.0;         ///< metres in the current direction
   bool after_cusp = false;  ///< the current run began at a change of gear
   bool closed = false;
@@ -199,7 +288,9 @@ class Tree {
   Tree(const Context& ctx, bool backward, const ObstacleHeuristic& h, bool refine_tight)
       : ctx_(ctx), backward_(backward), refine_tight_(refine_tight), h_(h) {
     const double r = ctx.grid.resolution();
-    bin_cols_ = static_cast<std::int64_t>(std::ceil(ctx.grid.cols() * r / ctx.s.bin_size)) + 2;
+    for (int lattice = -1; lattice <= kOpenLattices; ++lattice)
+      bin_cols_[lattice + 1] =
+          static_cast<std::int64_t>(std::ceil(ctx.grid.cols() * r / bin_at(lattice))) + 2;
     Node root;
     root.pose = backward ? ctx.target : ctx.start;
     if (backward && ctx.approach.direction != 0) {
@@ -207,13 +298,47 @@ class Tree {
       root.run = ctx.approach.metres;
       root.after_cusp = true;  // nothing before it in search time
     }
+    root.lattice = lattice_at(ctx.fp.approximate_clearance(root.pose));
+    const double extent = std::max(ctx.grid.rows(), ctx.grid.cols()) * r;
+    bucket_size_ = std::max(kBucketRadii * ctx.s.radius, extent / kMaxBucketsPerSide);
+    bucket_rows_ = static_cast<int>(std::ceil(ctx.grid.rows() * r / bucket_size_)) + 1;
+    bucket_cols_ = static_cast<int>(std::ceil(ctx.grid.cols() * r / bucket_size_)) + 1;
+    buckets_.assign(static_cast<std::size_t>(bucket_rows_) * bucket_cols_ * kSectors, -1);
     nodes_.push_back(root);
-    best_.set(key(root.pose, fine_at(ctx.fp.approximate_clearance(root.pose))), 0);
+    best_.set(key(root.pose, root.lattice), 0);
     push(0);
   }
 
   Step expand_one();
   bool refines_tight() const { return refine_tight_; }
+  bool backward() const { return backward_; }
+  const ObstacleHeuristic& heuristic() const { return h_; }
+  const Node& node(int index) const { return nodes_[index]; }
+  /// The node the last expand_one() expanded (-1 before any).
+  int last() const { return last_; }
+  /// The run a node stands in, in real time: the gear the truck drives there and the metres
+  /// of it driven (forward tree) or still to drive (backward tree) before a change.
+  Run run_at(int index) const {
+    const Node& n = nodes_[index];
+    return {real(n.direction), n.run, n.after_cusp};
+  }
+  /// The real trajectory between the root and a node: root to node in the forward tree, node
+  /// to root (the target) in the backward one.
+  void chain(int index, std::vector<Motion>& out) const;
+  /// Calls visit(index) for the cheapest expanded node of each heading sector in the buckets
+  /// round (x, y).
+  template <class Visit>
+  void near(double x, double y, const Visit& visit) const {
+    const int b = bucket_of(x, y);
+    if (b < 0) return;
+    const int row = b / bucket_cols_, col = b % bucket_cols_;
+    for (int r = std::max(0, row - 1); r <= std::min(bucket_rows_ - 1, row + 1); ++r)
+      for (int c = std::max(0, col - 1); c <= std::min(bucket_cols_ - 1, col + 1); ++c)
+        for (int sector = 0; sector < kSectors; ++sector) {
+          const int index = buckets_[(r * bucket_cols_ + c) * kSectors + sector];
+          if (index >= 0) visit(index);
+        }
+  }
   /// The farthest (m) a node of the tree lies from its root.
   double reach() const { return reach_; }
   /// The real trajectory of the path found, and its cost.
@@ -222,19 +347,28 @@ class Tree {
   bool analytic() const { return !shot_.segments.empty(); }
 
  private:
-  /// Whether this tree keys a pose of this approximate clearance on the fine lattice.
-  bool fine_at(double clearance) const { return refine_tight_ && ctx_.tight(clearance); }
-  /// The state bin of a pose, on the fine lattice (keys < 0) or the coarse one (keys >= 0).
-  std::int64_t key(const Pose& p, bool fine) const {
-    const int refine = fine ? kTightRefinement : 1;
-    const double half = 0.5 * ctx_.grid.resolution(), bin = ctx_.s.bin_size / refine;
+  /// The lattice this tree keys a pose of this approximate clearance on: the fine one (-1)
+  /// near obstacles when it refines them, else the coarsest open one the clearance allows.
+  int lattice_at(double clearance) const {
+    if (refine_tight_ && ctx_.tight(clearance)) return -1;
+    return ctx_.open_lattice(clearance);
+  }
+  /// Whether a pose's lattice depends on its clearance in this tree.
+  bool lattice_varies() const { return refine_tight_ || ctx_.k.open_space_levels > 0; }
+  /// The side (m) of a position bin on a lattice.
+  double bin_at(int lattice) const {
+    return lattice < 0 ? ctx_.s.bin_size / kTightRefinement : ctx_.s.bin_size * (1 << lattice);
+  }
+  /// The state bin of a pose on a lattice; the lattices' keys never meet.
+  std::int64_t key(const Pose& p, int lattice) const {
+    const double half = 0.5 * ctx_.grid.resolution(), bin = bin_at(lattice);
     const auto row = static_cast<std::int64_t>(std::floor((p.y + half) / bin)) + 1;
     const auto col = static_cast<std::int64_t>(std::floor((p.x + half) / bin)) + 1;
-    const int bins = ctx_.k.heading_bins * refine;
+    const int bins = ctx_.k.heading_bins * (lattice < 0 ? kTightRefinement : 1);
     const double t = detail::wrap_positive(p.yaw);
     const auto heading = static_cast<std::int64_t>(std::lround(t / (2 * M_PI / bins))) % bins;
-    const std::int64_t k = (row * bin_cols_ * refine + col) * bins + heading;
-    return fine ? -1 - k : k;
+    const std::int64_t k = (row * bin_cols_[lattice + 1] + col) * bins + heading;
+    return k * (kOpenLattices + 2) + lattice + 1;
   }
   /// The curve half of the heuristic: the obstacle-free Dubins / Reeds-Shepp cost.
   double curve_heuristic(const Pose& p) const {
@@ -253,22 +387,28 @@ class Tree {
   int real(int search_direction) const { return backward_ ? -search_direction : search_direction; }
   bool arrives(int index);
   bool try_shot(int index);
-  /// Whether every segment of a shot driven from `at` is free, and what driving it costs.
-  bool shot_free(Pose at, const CurvePath& path) const;
-  double shot_cost(Pose at, const CurvePath& path) const;
   void expand(int index);
+  /// Files an expanded node under its place and heading sector, where it is kept if it is the
+  /// cheapest there.
+  void record(int index);
+  /// The bucket of a position, or -1 off the map.
+  int bucket_of(double x, double y) const;
 
   const Context& ctx_;
   bool backward_;
   bool refine_tight_;
   const ObstacleHeuristic& h_;
-  std::int64_t bin_cols_ = 0;
+  std::int64_t bin_cols_[kOpenLattices + 2] = {};  ///< per lattice, the fine one first
   std::vector<Node> nodes_;
   std::vector<Open> open_;
   detail::BinTable best_;
   std::int64_t expanded_ = 0;
   double reach_ = 0.0;
   int found_ = -1;
+  int last_ = -1;
+  double bucket_size_ = 1.0;
+  int bucket_rows_ = 0, bucket_cols_ = 0;
+  std::vector<int> buckets_;  ///< per bucket and heading sector, the cheapest expanded node
   CurvePath shot_;
   double cost_ = 0.0;
 };
@@ -294,59 +434,19 @@ bool Tree::try_shot(int index) {
   // the node, whose tree then drives the real path on to the goal.
   const Pose from = backward_ ? ctx_.start : n.pose;
   const Pose to = backward_ ? n.pose : ctx_.target;
-  const Run here{real(n.direction), n.run};
-  const Run before = backward_ ? Run{} : here;
-  const Run after = backward_ ? here : ctx_.approach;
-  int checked = 0;
-  for (CurvePath& path : ctx_.curve_paths(from, to)) {
-    if (path.length > ctx_.s.shot_max_length || !ctx_.runs_ok(path, before, after)) continue;
-    if (++checked > kShotCandidates) return false;
-    // Most shots collide: their costs are summed only once every segment is found free.
-    if (!shot_free(from, path)) continue;
-    shot_ = std::move(path);
-    cost_ = n.g + shot_cost(from, shot_);
-    // Gear changes inside the shot and where it meets the tree.
-    Run run = before;
-    for (const auto& seg : shot_.segments) {
-      if (std::abs(seg.length) <= 1e-12) continue;
-      if (run.direction != 0 && sign(seg.length) != run.direction) cost_ += ctx_.s.gear_penalty;
-      run.direction = sign(seg.length);
-    }
-    if (after.direction != 0 && run.direction != 0 && after.direction != run.direction)
-      cost_ += ctx_.s.gear_penalty;
-    return true;
-  }
-  return false;
-}
-
-bool Tree::shot_free(Pose at, const CurvePath& path) const {
-  // A segment's check tests its end pose first: all the ends are tested before any segment is
-  // followed through, so that a shot blocked at a later end costs no check of the segments
-  // before it. The answer is the segments' own.
-  return drive_segments(at, path, ctx_.s.radius,
-                        [&](const Pose&, double, double, const Pose& to) {
-                          return !ctx_.fp.collides(to, kSearchSlack);
-                        }) &&
-         drive_segments(at, path, ctx_.s.radius,
-                        [&](const Pose& from, double curvature, double length, const Pose&) {
-                          return ctx_.motion_free(from, curvature, length);
-                        });
-}
-
-double Tree::shot_cost(Pose at, const CurvePath& path) const {
-  double cost = 0.0;
-  drive_segments(at, path, ctx_.s.radius,
-                 [&](const Pose& from, double curvature, double length, const Pose&) {
-                   cost += ctx_.motion_cost(from, curvature, length);
-                   return true;
-                 });
-  return cost;
+  const Run before = backward_ ? Run{} : run_at(index);
+  const Run after = backward_ ? run_at(index) : ctx_.approach;
+  std::optional<CurvePath> shot = ctx_.free_shot(from, to, before, after);
+  if (!shot) return false;
+  shot_ = std::move(*shot);
+  cost_ = n.g + ctx_.shot_cost(from, shot_, before, after);
+  return true;
 }
 
 void Tree::expand(int index) {
   const Node node = nodes_[index];
   const KinematicConfig& k = ctx_.k;
-  const double step = ctx_.s.step;
+  const double step = ctx_.step_at(node.lattice);
   for (int real_direction : {1, -1}) {
     if (real_direction < 0 && !k.allow_reverse) continue;
     const int direction = backward_ ? -real_direction : real_direction;
@@ -359,8 +459,9 @@ void Tree::expand(int index) {
       // cheaper than the bin's node: the cheap tests go first, the collision check last.
       // The clearance is read before the bin's tests only where it picks the lattice.
       std::optional<double> clearance;
-      if (refine_tight_) clearance = ctx_.fp.approximate_clearance(end);
-      const std::int64_t bin = key(end, clearance && fine_at(*clearance));
+      if (lattice_varies()) clearance = ctx_.fp.approximate_clearance(end);
+      const int lattice = clearance ? lattice_at(*clearance) : 0;
+      const std::int64_t bin = key(end, lattice);
       const int* const found = best_.find(bin);
       Node* const other = found != nullptr ? &nodes_[*found] : nullptr;
       if (other != nullptr && other->closed) continue;
@@ -374,14 +475,16 @@ void Tree::expand(int index) {
       if (other != nullptr && other->g <= g) continue;
       if (!ctx_.motion_free(node.pose, curvature, distance)) continue;
       if (other != nullptr) other->closed = true;  // superseded: its open-list entry is skipped
-      Node child{end,
-                 g,
-                 index,
-                 direction,
-                 curvature,
-                 gear_change ? step : node.run + step,
-                 gear_change || node.after_cusp,
-                 false};
+      Node child;
+      child.pose = end;
+      child.g = g;
+      child.parent = index;
+      child.direction = direction;
+      child.curvature = curvature;
+      child.distance = distance;
+      child.lattice = lattice;
+      child.run = gear_change ? step : node.run + step;
+      child.after_cusp = gear_change || node.after_cusp;
       nodes_.push_back(child);
       const Pose& root = nodes_.front().pose;
       reach_ = std::max(reach_, std::hypot(end.x - root.x, end.y - root.y));
@@ -411,6 +514,8 @@ Tree::Step Tree::expand_one() {
       return Step::Found;
     }
     nodes_[index].closed = true;
+    last_ = index;
+    record(index);
     // Shots: every expansion close to the target, every few farther away.
     const Pose& p = nodes_[index].pose;
     const Pose& aim = backward_ ? ctx_.start : ctx_.target;
@@ -427,36 +532,147 @@ Tree::Step Tree::expand_one() {
   return Step::Exhausted;
 }
 
+void Tree::record(int index) {
+  const Node& n = nodes_[index];
+  const int b = bucket_of(n.pose.x, n.pose.y);
+  if (b < 0) return;
+  const auto sector = static_cast<int>(detail::wrap_positive(n.pose.yaw) / (2 * M_PI) * kSectors);
+  int& held = buckets_[static_cast<std::size_t>(b) * kSectors + std::min(sector, kSectors - 1)];
+  if (held < 0 || n.g < nodes_[held].g) held = index;
+}
+
+int Tree::bucket_of(double x, double y) const {
+  const double row = std::floor(y / bucket_size_), col = std::floor(x / bucket_size_);
+  if (!(row >= 0 && col >= 0 && row < bucket_rows_ && col < bucket_cols_)) return -1;
+  return static_cast<int>(row) * bucket_cols_ + static_cast<int>(col);
+}
+
+void Tree::chain(int index, std::vector<Motion>& out) const {
+  std::vector<int> nodes;
+  for (int i = index; i >= 0; i = nodes_[i].parent) nodes.push_back(i);  // index .. root
+  if (!backward_) {
+    for (std::size_t c = nodes.size() - 1; c-- > 0;) {
+      const Node& to = nodes_[nodes[c]];
+      out.push_back({nodes_[to.parent].pose, to.curvature, to.distance});
+    }
+  } else {
+    for (std::size_t c = 0; c + 1 < nodes.size(); ++c) {
+      const Node& from = nodes_[nodes[c]];  // driven from here back to its parent
+      out.push_back({from.pose, from.curvature, -from.distance});
+    }
+  }
+}
+
+/// Appends the motions of `shot` driven from `at`.
+void append_shot(const Context& ctx, Pose at, const CurvePath& shot, std::vector<Motion>& out) {
+  drive_segments(at, shot, ctx.s.radius,
+                 [&](const Pose& from, double curvature, double length, const Pose&) {
+                   out.push_back({from, curvature, length});
+                   return true;
+                 });
+}
+
+/// Appends the straight approach onto the goal, from where `out` ends (`from` when empty).
+void append_approach(const Context& ctx, const Pose& from, std::vector<Motion>& out) {
+  if (ctx.approach.direction == 0) return;
+  const Pose at =
+      out.empty() ? from : drive(out.back().from, out.back().curvature, out.back().distance);
+  out.push_back({at, 0.0, ctx.approach.direction * ctx.approach.metres});
+}
+
 std::vector<Motion> Tree::motions() const {
   std::vector<Motion> out;
-  std::vector<int> chain;
-  for (int i = found_; i >= 0; i = nodes_[i].parent) chain.push_back(i);  // found .. root
-  const auto shot = [&](Pose at) {
-    drive_segments(at, shot_, ctx_.s.radius,
-                   [&](const Pose& from, double curvature, double length, const Pose&) {
-                     out.push_back({from, curvature, length});
-                     return true;
-                   });
-  };
   if (!backward_) {
-    for (std::size_t c = chain.size() - 1; c-- > 0;) {
-      const Node& to = nodes_[chain[c]];
-      out.push_back({nodes_[to.parent].pose, to.curvature, to.direction * ctx_.s.step});
-    }
-    shot(nodes_[found_].pose);
+    chain(found_, out);
+    append_shot(ctx_, nodes_[found_].pose, shot_, out);
+    append_approach(ctx_, nodes_[found_].pose, out);
   } else {
-    shot(ctx_.start);
-    for (std::size_t c = 0; c + 1 < chain.size(); ++c) {
-      const Node& from = nodes_[chain[c]];  // driven from here back to its parent
-      out.push_back({from.pose, from.curvature, -from.direction * ctx_.s.step});
-    }
+    append_shot(ctx_, ctx_.start, shot_, out);
+    chain(found_, out);
+    append_approach(ctx_, ctx_.target, out);
   }
-  if (ctx_.approach.direction != 0) {
-    const Pose from = out.empty()
-                          ? (backward_ ? ctx_.target : nodes_[found_].pose)
-                          : drive(out.back().from, out.back().curvature, out.back().distance);
-    out.push_back({from, 0.0, ctx_.approach.direction * ctx_.approach.metres});
+  return out;
+}
+
+/// A path found, and what it costs.
+struct Found {
+  std::vector<Motion> motions;
+  double cost = kInf;
+  bool analytic = false;
+};
+
+/// A path through both trees: the forward tree's path to one of its nodes, a shot, and the
+/// backward tree's path from one of its nodes to the target.
+struct Junction {
+  int forward = -1;
+  int backward = -1;
+  CurvePath shot;
+  double cost = 0.0;
+};
+
+/// Tries to join the node the tree `t` last expanded to the cheapest nodes the other tree has
+/// expanded near it: the two trees, grown towards each other round an obstacle, meet there
+/// long before either reaches the other's root.
+std::optional<Junction> join(const Context& ctx, const std::optional<Tree> (&trees)[2], int t) {
+  const Tree& mine = *trees[t];
+  const Tree& other = *trees[1 - t];
+  const int index = mine.last();
+  if (index < 0) return std::nullopt;
+  const Node& here = mine.node(index);
+  // The two obstacle heuristics bound the cost between two places from below (as the
+  // difference of their costs to the goal, or to the start): a candidate that must go round an
+  // obstacle to be reached ranks by that, and a shot shorter than it would cross the obstacle.
+  const ObstacleHeuristic& to_goal = trees[0]->heuristic();
+  const ObstacleHeuristic& to_start = trees[1]->heuristic();
+  const auto apart = [&](const Pose& a, const Pose& b) {
+    return std::max(std::abs(to_goal(a.x, a.y) - to_goal(b.x, b.y)),
+                    std::abs(to_start(a.x, a.y) - to_start(b.x, b.y)));
+  };
+  struct Candidate {
+    double score;
+    double apart;
+    int index;
+  };
+  std::vector<Candidate> candidates;
+  other.near(here.pose.x, here.pose.y, [&](int o) {
+    const Node& n = other.node(o);
+    const double d = std::hypot(n.pose.x - here.pose.x, n.pose.y - here.pose.y);
+    const double around = apart(here.pose, n.pose);
+    if (d <= ctx.s.shot_max_length && around <= ctx.s.shot_max_length)
+      candidates.push_back({n.g + std::max(d, around), around, o});
+  });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+  int tried = 0;
+  for (const Candidate& c : candidates) {
+    if (tried == kJoinCandidates) break;
+    Junction j;
+    j.forward = t == 0 ? index : c.index;
+    j.backward = t == 0 ? c.index : index;
+    const Tree& fwd = *trees[0];
+    const Tree& bwd = *trees[1];
+    const Pose& from = fwd.node(j.forward).pose;
+    const Pose& to = bwd.node(j.backward).pose;
+    if (ctx.curve_cost(from, to) < kDetourShare * c.apart - kDetourSlack) continue;
+    ++tried;
+    const Run before = fwd.run_at(j.forward), after = bwd.run_at(j.backward);
+    std::optional<CurvePath> shot = ctx.free_shot(from, to, before, after);
+    if (!shot) continue;
+    j.shot = std::move(*shot);
+    j.cost =
+        fwd.node(j.forward).g + ctx.shot_cost(from, j.shot, before, after) + bwd.node(j.backward).g;
+    return j;
   }
+  return std::nullopt;
+}
+
+std::vector<Motion> junction_motions(const Context& ctx, const std::optional<Tree> (&trees)[2],
+                                     const Junction& j) {
+  std::vector<Motion> out;
+  trees[0]->chain(j.forward, out);
+  append_shot(ctx, trees[0]->node(j.forward).pose, j.shot, out);
+  trees[1]->chain(j.backward, out);
+  append_approach(ctx, ctx.target, out);
   return out;
 }
 
@@ -535,6 +751,116 @@ KinematicOutcome& sealed_in(KinematicOutcome& out, const Tree& tree, int t, cons
   return out;
 }
 
+/// The two trees grown in turns, and the cheapest path they have found.
+class Bidirectional {
+ public:
+  Bidirectional(const Context& ctx, const KinematicHeuristics& heuristics,
+                const SearchLimits& limits, KinematicOutcome& out)
+      : ctx_(ctx),
+        heuristic_{&heuristics.to_goal, &heuristics.to_start},
+        limits_(limits),
+        limit_(limits, 1),  // an expansion checks many footprints
+        out_(out) {
+    for (int t = 0; t < 2; ++t) trees_[t].emplace(ctx, t == 1, *heuristic_[t], false);
+  }
+
+  /// Grows the trees until a path is settled on, the limits stop them or neither can grow.
+  KinematicOutcome& run() {
+    while (active_[0] || active_[1])
+      for (int t = 0; t < 2; ++t)
+        for (int i = 0; i < kTurn && active_[t]; ++i)
+          if (!expand(t, i)) return out_;
+    return best_ ? success() : exhausted();
+  }
+
+ private:
+  /// One expansion of tree `t`, the `i`th of its turn; false when the search has ended (out_
+  /// then holds its outcome).
+  bool expand(int t, int i) {
+    if (best_ && limit_.expansions() >= settle_until_) {
+      success();
+      return false;
+    }
+    if (limit_.stopped(out_)) {
+      if (best_ && !limits_.cancelled()) success();
+      return false;
+    }
+    const Tree::Step step = trees_[t]->expand_one();
+    if (step == Tree::Step::Exhausted && sealed_in_for_good(t)) {
+      if (best_)
+        success();
+      else
+        sealed_in(out_, *trees_[t], t, ctx_, limit_.expansions());
+      return false;
+    }
+    if (step == Tree::Step::Running && i % kJoinEvery == 0 && limit_.expansions() >= kJoinAfter)
+      if (std::optional<Junction> j = join(ctx_, trees_, t))
+        offer({junction_motions(ctx_, trees_, *j), j->cost, false});
+    if (step == Tree::Step::Found)
+      offer({trees_[t]->motions(), trees_[t]->cost(), trees_[t]->analytic()});
+    return true;
+  }
+
+  /// Tree `t` ran out of bins: whether its end is sealed in on every lattice this pass tries.
+  bool sealed_in_for_good(int t) {
+    // Sealed in at its root while the other tree still grows: the fine lattice, once.
+    active_[t] = active_[1 - t] && !trees_[t]->refines_tight() &&
+                 trees_[t]->reach() < ctx_.config.vehicle.length;
+    if (active_[t]) {
+      trees_[t].emplace(ctx_, t == 1, *heuristic_[t], true);
+      return false;
+    }
+    // Sealed in on the fine lattice as well: this end cannot get a body length away on any
+    // lattice this pass searches, so the other tree, however far it grows, would meet nothing.
+    // (A tree that did get away but ran out of bins proves less: its bins may have pruned the
+    // way on, which the other tree can still find.)
+    return active_[1 - t] && trees_[t]->refines_tight();
+  }
+
+  void offer(Found found) {
+    if (!best_) {
+      const auto share = static_cast<std::int64_t>(kSettleShare * limit_.expansions());
+      settle_until_ = limit_.expansions() + std::max(kSettleMin, share);
+    }
+    if (!best_ || found.cost < best_->cost) best_ = std::move(found);
+  }
+
+  KinematicOutcome& success() {
+    out_.status = Status::Success;
+    out_.message.clear();
+    out_.samples = sample(ctx_.start, best_->motions, ctx_.k.collision_step);
+    out_.cost = best_->cost + approach_cost(ctx_);
+    out_.analytic = best_->analytic;
+    out_.expansions = limit_.expansions();
+    return out_;
+  }
+
+  KinematicOutcome& exhausted() {
+    out_.status = Status::NoPath;
+    out_.exhausted = true;
+    out_.message =
+        "no drivable path found: the searches from the start and back from the goal "
+        "expanded every reachable bin under these limits: " +
+        ctx_.s.describe() +
+        ". The binning and the limits prune motions; a finer bin_size, a shorter "
+        "min_segment_length" +
+        std::string(ctx_.k.allow_reverse ? "" : ", allow_reverse") +
+        " or a smaller footprint_margin may find one" + short_primitive_hint(ctx_.s);
+    out_.expansions = limit_.expansions();
+    return out_;
+  }
+
+  const Context& ctx_;
+  const ObstacleHeuristic* heuristic_[2];
+  const SearchLimits& limits_;
+  detail::LimitCheck limit_;
+  KinematicOutcome& out_;
+  std::optional<Tree> trees_[2];
+  bool active_[2] = {true, true};
+  std::optional<Found> best_;
+  std::int64_t settle_until_ = std::numeric_limits<std::int64_t>::max();
+};
+
 }  // namespace
 
 std::string KinematicSettings::describe() const {
@@ -597,52 +923,7 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
         "footprint margin) connects the start to the goal";
     return out;
   }
-  const ObstacleHeuristic* tree_heuristic[2] = {&heuristics.to_goal, &heuristics.to_start};
-  std::optional<Tree> trees[2];
-  for (int t = 0; t < 2; ++t) trees[t].emplace(ctx, t == 1, *tree_heuristic[t], false);
-  bool active[2] = {true, true};
-  detail::LimitCheck limit(limits, 1);  // an expansion checks many footprints
-  while (active[0] || active[1]) {
-    for (int t = 0; t < 2; ++t) {
-      for (int i = 0; i < kTurn && active[t]; ++i) {
-        if (limit.stopped(out)) return out;
-        const Tree::Step step = trees[t]->expand_one();
-        if (step == Tree::Step::Exhausted) {
-          // Sealed in at its root while the other tree still grows: the fine lattice, once.
-          active[t] = active[1 - t] && !trees[t]->refines_tight() &&
-                      trees[t]->reach() < config.vehicle.length;
-          if (active[t]) {
-            trees[t].emplace(ctx, t == 1, *tree_heuristic[t], true);
-          } else if (active[1 - t] && trees[t]->refines_tight()) {
-            // Sealed in on the fine lattice as well: this end cannot get a body length away on
-            // any lattice this pass searches, so the other tree, however far it grows, would
-            // meet nothing. (A tree that did get away but ran out of bins proves less: its
-            // bins may have pruned the way on, which the other tree can still find.)
-            return sealed_in(out, *trees[t], t, ctx, limit.expansions());
-          }
-        }
-        if (step != Tree::Step::Found) continue;
-        out.status = Status::Success;
-        out.samples = sample(start, trees[t]->motions(), config.kinematic.collision_step);
-        out.cost = trees[t]->cost() + approach_cost(ctx);
-        out.analytic = trees[t]->analytic();
-        out.expansions = limit.expansions();
-        return out;
-      }
-    }
-  }
-  out.status = Status::NoPath;
-  out.exhausted = true;
-  out.message =
-      "no drivable path found: the searches from the start and back from the goal "
-      "expanded every reachable bin under these limits: " +
-      ctx.s.describe() +
-      ". The binning and the limits prune motions; a finer bin_size, a shorter "
-      "min_segment_length" +
-      std::string(config.kinematic.allow_reverse ? "" : ", allow_reverse") +
-      " or a smaller footprint_margin may find one" + short_primitive_hint(ctx.s);
-  out.expansions = limit.expansions();
-  return out;
+  return Bidirectional(ctx, heuristics, limits, out).run();
 }
 
 }  // namespace bevplan

@@ -50,6 +50,7 @@ class VehicleConfig:
 class KinematicConfig:
     heading_bins: int
     steering_samples: int
+    open_space_levels: int
     steer_fraction: float
     step_length: float | None
     bin_size: float | None

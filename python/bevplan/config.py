@@ -206,10 +206,13 @@ class KinematicConfig:
     ``analytic_max_length`` (8 planning radii, at least 30 m);
     :meth:`bevplan.Planner.kinematic_settings` gives the values used. A ``step_length`` shorter
     than a bin's diagonal, or turning less than half a heading bin, holds the search in its bins
-    (a NO_PATH then says so)."""
+    (a NO_PATH then says so). Where the body is farther from every obstacle than a doubled
+    primitive is long, the search drives doubled primitives in doubled bins, up to
+    ``open_space_levels`` times."""
 
     heading_bins: int = _KINEMATIC.heading_bins
     steering_samples: int = _KINEMATIC.steering_samples
+    open_space_levels: int = _KINEMATIC.open_space_levels
     steer_fraction: float = _KINEMATIC.steer_fraction
     step_length: float | None = _KINEMATIC.step_length
     bin_size: float | None = _KINEMATIC.bin_size

@@ -91,10 +91,12 @@ TEST(KinematicSearch, NoPathWithShortPrimitivesSaysWhyAndWhatStepMovesOn) {
   Map map(250, 500, 0.2);  // the rock before the offset lane, as above
   map.block(35, 10, 45, 32);
   const Pose start{8, 20, 0}, goal{85, 38, 0};
-  const auto plan_with = [&](double step, int heading_bins) {
+  // On one lattice everywhere: in the open the primitives would double until they move on.
+  const auto plan_with = [&](double step, int heading_bins, int open_space_levels = 0) {
     PlannerConfig c = kinematic();
     c.kinematic.step_length = step;
     c.kinematic.heading_bins = heading_bins;
+    c.kinematic.open_space_levels = open_space_levels;
     return Planner(map.view(), c).plan_pose(start, goal);
   };
   // 0.1 m stays within a 0.2 m bin's diagonal and turns 0.1 / 12.16 rad, 0.09 of a 5° bin.
@@ -117,6 +119,8 @@ TEST(KinematicSearch, NoPathWithShortPrimitivesSaysWhyAndWhatStepMovesOn) {
       << stays.message;
   EXPECT_EQ(stays.message.find("heading bin at"), std::string::npos) << stays.message;
   EXPECT_EQ(plan_with(0.29, 600).status, Status::Success);
+  // Doubled twice where the truck is clear of the rock by 0.4 m, 0.1 m primitives move on.
+  EXPECT_EQ(plan_with(0.1, 600, 2).status, Status::Success);
 }
 
 TEST(KinematicSearch, DeadEndNeedsReverse) {
@@ -151,8 +155,8 @@ TEST(KinematicSearch, KeepsTheSameNodesOnCraftedMaps) {
   rock.block(35, 10, 45, 32);
   const PlanResult around = Planner(rock.view(), config).plan_pose({8, 20, 0}, {85, 38, 0});
   ASSERT_EQ(around.status, Status::Success) << around.message;
-  EXPECT_EQ(around.expansions, 146);
-  EXPECT_NEAR(around.cost, 107.884795620766, 1e-9);
+  EXPECT_EQ(around.expansions, 111);
+  EXPECT_NEAR(around.cost, 105.008623882375, 1e-9);
 
   Map dead_end(150, 400, 0.2);
   dead_end.block(0, 0, 80, 10);
@@ -160,7 +164,7 @@ TEST(KinematicSearch, KeepsTheSameNodesOnCraftedMaps) {
   dead_end.block(70, 0, 80, 30);
   const PlanResult stuck = Planner(dead_end.view(), config).plan_pose({40, 15, 0}, {15, 15, 0});
   EXPECT_EQ(stuck.status, Status::NoPath) << stuck.message;
-  EXPECT_EQ(stuck.expansions, 1520);
+  EXPECT_EQ(stuck.expansions, 2214);
 }
 
 namespace {
@@ -217,7 +221,7 @@ TEST(KinematicSearch, ParksExactlyInASlotWithSixtyCentimetresToSpareAtEachEnd) {
   const Eigen::Index last = r.poses.rows() - 1;
   EXPECT_LE(std::hypot(r.poses(last, 0) - 12.0, r.poses(last, 1) - 20.0), 0.05);
   EXPECT_TRUE((r.directions.array() == -1).any());
-  EXPECT_EQ(r.expansions, 251);
+  EXPECT_EQ(r.expansions, 315);
 }
 
 TEST(KinematicSearch, AGoalSealedInOnEveryLatticeIsANoPathAtOnce) {
@@ -283,6 +287,38 @@ PlannerConfig truck_with_reverse() {
 }
 
 }  // namespace
+
+TEST(KinematicSearch, ACarCrossesAnOpenYardRoundTwoWallsInFewExpansions) {
+  // PythonRobotics' Hybrid A* scene: 62 m square, walls from the bottom at x = 20 m and from
+  // the top at x = 40 m, start and goal 57 m apart facing opposite ways. On one lattice of
+  // 0.27 m bins and 0.53 m primitives, without joining the trees, it took 114,394 expansions:
+  // each tree flooded the near side of a wall whose end the car must swing wide round.
+  Map map(620, 620, 0.1);
+  map.block(0, 0, 62, 0.2);
+  map.block(0, 61.7, 62, 62);
+  map.block(0, 0, 0.2, 62);
+  map.block(61.7, 0, 62, 62);
+  map.block(20, 0, 20.2, 40);
+  map.block(40, 20, 40.2, 62);
+  PlannerConfig config = kinematic();
+  config.max_planning_time = 60.0;
+  config.vehicle.length = 4.3;
+  config.vehicle.width = 2.0;
+  config.vehicle.wheelbase = 3.0;
+  config.vehicle.rear_overhang = 1.0;
+  config.vehicle.max_steer_deg = std::atan(3.0 / 5.2) * 180.0 / M_PI;  // R = 5.2 m
+  config.kinematic.allow_reverse = true;
+  const Planner planner(map.view(), config);
+  const Pose goal{50, 50, -M_PI / 2};
+  const PlanResult r = planner.plan_pose({10, 10, M_PI / 2}, goal);
+  expect_drivable(planner, r, goal);
+  const auto& fp = planner.footprint();
+  for (Eigen::Index i = 1; i < r.poses.rows(); ++i)  // the continuous motion, between samples too
+    ASSERT_FALSE(fp.motion_collides({r.poses(i - 1, 0), r.poses(i - 1, 1), r.poses(i - 1, 2)},
+                                    {r.poses(i, 0), r.poses(i, 1), r.poses(i, 2)}))
+        << "motion into sample " << i;
+  EXPECT_LT(r.expansions, 5000);
+}
 
 TEST(KinematicSearch, ReverseApproachEndsStraightAndExactlyOnTheSpot) {
   const Map map = yard();

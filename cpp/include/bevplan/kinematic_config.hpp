@@ -9,6 +9,10 @@ struct KinematicConfig {
   static constexpr int kMaxHeadingBins = 720;  ///< the finest heading_bins accepted
   int heading_bins = 72;                       ///< heading discretisation of the state bins
   int steering_samples = 1;  ///< steering values per side besides full lock (0 = full lock only)
+  static constexpr int kMaxOpenSpaceLevels = 4;  ///< the most open_space_levels accepted
+  int open_space_levels = 2;     ///< times the primitive and the bin may double where the body is
+                                 ///< farther from every obstacle than the longer primitive is long
+                                 ///< (0: the same lattice everywhere)
   double steer_fraction = 0.85;  ///< the search steers at most this share of full lock, leaving
                                  ///< headroom so that the smoothed curve stays within 1/R
   std::optional<double> step_length;  ///< primitive arc length (m); unset: one heading bin at the

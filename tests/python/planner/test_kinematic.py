@@ -277,3 +277,19 @@ def test_nested_config_round_trip(tmp_path) -> None:
     assert loaded.vehicle.width == 5.5 and loaded.kinematic.allow_reverse
     with pytest.raises(bevplan.InvalidConfigError, match="vehicle.colour"):
         PlannerConfig.from_dict({"vehicle": {"colour": "yellow"}})
+
+
+def test_a_car_crosses_open_walled_yards_in_few_expansions() -> None:
+    """PythonRobotics' scene and seeded yards like it. The obstacle heuristic does not see that
+    a car must swing wide round a wall's end, so each tree used to flood the near side of the
+    wall (114,394 expansions on PythonRobotics' scene); now the trees join there, and the open
+    ground is crossed in doubled primitives."""
+    yards = [scenarios.python_robotics()] + [scenarios.walled_yard(seed) for seed in range(8)]
+    expansions = []
+    for yard in yards:
+        planner = bevplan.Planner(yard.grid, yard.config().replace(max_planning_time=60.0))
+        plan = planner.plan_pose(yard.start, yard.goal)
+        assert plan.ok, (yard.name, plan.message)
+        assert drivability_problems(planner, plan, yard.start, yard.goal) == [], yard.name
+        expansions.append(plan.expansions)
+    assert max(expansions) < 10_000 and float(np.median(expansions)) < 3_000, expansions

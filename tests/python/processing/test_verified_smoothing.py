@@ -179,8 +179,10 @@ def test_a_stretch_that_cannot_be_smoothed_is_kept_and_the_rest_smoothed() -> No
     limit = planner.config.vehicle.max_curvature
     result = make_drivable(raw, 1.0, refuses_smoothed_poses_mid_way, limit, goal, deadline=math.inf)
     assert result.source == "partly smoothed", result.attempts
-    assert result.attempts and all("footprint collides" in a for a in result.attempts)
-    # Only the stretches round it failed (and the pieces they were split into).
+    # The refusal is what failed them (a spline through the search's arcs can also overshoot
+    # the curvature limit, as smoothing less closely does), and only the stretches round it
+    # failed (and the pieces they were split into).
+    assert any("footprint collides" in a for a in result.attempts), result.attempts
     for attempt in result.attempts:
         begin, end = (float(v) for v in attempt.split(" m,")[0].split("-"))
         assert begin < middle + 3.0 and end > middle - 3.0, attempt
