@@ -62,6 +62,7 @@ bench: install
 	$(PY) benchmarks/tight_manoeuvres.py --scenes yards --repeats 3 --out docs/benchmarks/open-yards.md
 	$(PY) benchmarks/targets.py --repeats 5 --out docs/benchmarks/targets.md
 	$(PY) benchmarks/closed_loop.py --seeds 10 --out docs/benchmarks/closed-loop.md
+	$(PY) benchmarks/cancel_latency.py --repeats 3 --out docs/benchmarks/cancel-latency.md
 
 ## The C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer, then the threaded ones under
 ## ThreadSanitizer, then valgrind memcheck. valgrind runs one thread at a time, and without

@@ -1,9 +1,8 @@
 #pragma once
 // The kinematic search's record of which node holds each state bin: an open-addressing hash
-// table in one flat array. A search of millions of bins frees it at once, where a node-based
-// map would free its entries one by one after a cancel or a timeout.
+// table in one flat array, emptied at once by a new generation, so that a table kept for the
+// next query costs nothing to clear however large the last one made it.
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 namespace bevplan::detail {
@@ -14,8 +13,17 @@ class BinTable {
   int* find(std::int64_t bin) {
     if (slots_.empty()) return nullptr;
     for (std::size_t i = home(bin);; i = (i + 1) & mask_) {
+      if (slots_[i].generation != generation_) return nullptr;  // an empty slot
       if (slots_[i].bin == bin) return &slots_[i].node;
-      if (slots_[i].bin == kEmpty) return nullptr;
+    }
+  }
+
+  /// Holds no bin from now on; keeps its memory.
+  void clear() {
+    size_ = 0;
+    if (++generation_ == 0) {  // every slot's mark is ambiguous once the count wraps
+      slots_.assign(slots_.size(), Slot{});
+      generation_ = 1;
     }
   }
 
@@ -31,10 +39,10 @@ class BinTable {
 
  private:
   struct Slot {
-    std::int64_t bin = kEmpty;
+    std::int64_t bin = 0;
     int node = -1;
+    std::uint32_t generation = 0;  ///< the table's generation when filled; any other: empty
   };
-  static constexpr std::int64_t kEmpty = std::numeric_limits<std::int64_t>::min();
 
   std::size_t home(std::int64_t bin) const {
     auto x = static_cast<std::uint64_t>(bin);  // splitmix64's finaliser
@@ -45,8 +53,8 @@ class BinTable {
 
   void insert(std::int64_t bin, int node) {
     std::size_t i = home(bin);
-    while (slots_[i].bin != kEmpty) i = (i + 1) & mask_;
-    slots_[i] = {bin, node};
+    while (slots_[i].generation == generation_) i = (i + 1) & mask_;
+    slots_[i] = {bin, node, generation_};
     ++size_;
   }
 
@@ -56,12 +64,13 @@ class BinTable {
     mask_ = slots_.size() - 1;
     size_ = 0;
     for (const Slot& s : old)
-      if (s.bin != kEmpty) insert(s.bin, s.node);
+      if (s.generation == generation_) insert(s.bin, s.node);
   }
 
   std::vector<Slot> slots_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;
+  std::uint32_t generation_ = 1;
 };
 
 }  // namespace bevplan::detail

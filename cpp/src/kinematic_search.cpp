@@ -8,8 +8,8 @@
 
 #include "angles.hpp"
 #include "bevplan/errors.hpp"
-#include "bin_table.hpp"
 #include "search_common.hpp"
+#include "tree_buffers.hpp"
 
 namespace bevplan {
 
@@ -252,25 +252,8 @@ struct Context {
   }
 };
 
-struct Node {
-  Pose pose;
-  double g = 0.0;
-  int parent = -1;
-  int direction = 0;        ///< search-time direction of the motion that reached it; 0 at the root
-  double curvature = 0;     ///< of that motion
-  double distance = 0.0;    ///< its signed search-time length
-  int lattice = 0;          ///< where it is keyed: -1 fine, 0 base, k > 0 open (Tree::key)
-  double run = 0.0;         ///< metres in the current direction
-  bool after_cusp = false;  ///< the current run began at a change of gear
-  bool closed = false;
-  bool keyed = false;  ///< its open-list key holds the full heuristic, not only the obstacle part
-};
-
-struct Open {
-  double f;
-  double g;
-  int node;
-};
+using Node = detail::TreeNode;
+using Open = detail::OpenEntry;
 
 bool worse(const Open& a, const Open& b) {
   if (a.f != b.f) return a.f > b.f;
@@ -285,8 +268,17 @@ class Tree {
   enum class Step { Running, Found, Exhausted };
 
   /// `refine_tight`: key the poses near obstacles on the fine lattice (kTightRefinement).
-  Tree(const Context& ctx, bool backward, const ObstacleHeuristic& h, bool refine_tight)
-      : ctx_(ctx), backward_(backward), refine_tight_(refine_tight), h_(h) {
+  Tree(const Context& ctx, bool backward, const ObstacleHeuristic& h, bool refine_tight,
+       detail::TreeBuffers& buffers)
+      : ctx_(ctx),
+        backward_(backward),
+        refine_tight_(refine_tight),
+        h_(h),
+        nodes_(buffers.nodes),
+        open_(buffers.open),
+        best_(buffers.best),
+        buckets_(buffers.buckets) {
+    buffers.clear();
     const double r = ctx.grid.resolution();
     for (int lattice = -1; lattice <= kOpenLattices; ++lattice)
       bin_cols_[lattice + 1] =
@@ -399,16 +391,16 @@ class Tree {
   bool refine_tight_;
   const ObstacleHeuristic& h_;
   std::int64_t bin_cols_[kOpenLattices + 2] = {};  ///< per lattice, the fine one first
-  std::vector<Node> nodes_;
-  std::vector<Open> open_;
-  detail::BinTable best_;
+  std::vector<Node>& nodes_;
+  std::vector<Open>& open_;
+  detail::BinTable& best_;
   std::int64_t expanded_ = 0;
   double reach_ = 0.0;
   int found_ = -1;
   int last_ = -1;
   double bucket_size_ = 1.0;
   int bucket_rows_ = 0, bucket_cols_ = 0;
-  std::vector<int> buckets_;  ///< per bucket and heading sector, the cheapest expanded node
+  std::vector<int>& buckets_;  ///< per bucket and heading sector, the cheapest expanded node
   CurvePath shot_;
   double cost_ = 0.0;
 };
@@ -755,13 +747,15 @@ KinematicOutcome& sealed_in(KinematicOutcome& out, const Tree& tree, int t, cons
 class Bidirectional {
  public:
   Bidirectional(const Context& ctx, const KinematicHeuristics& heuristics,
-                const SearchLimits& limits, KinematicOutcome& out)
+                detail::KinematicBuffers& buffers, const SearchLimits& limits,
+                KinematicOutcome& out)
       : ctx_(ctx),
         heuristic_{&heuristics.to_goal, &heuristics.to_start},
+        buffers_(buffers),
         limits_(limits),
         limit_(limits, 1),  // an expansion checks many footprints
         out_(out) {
-    for (int t = 0; t < 2; ++t) trees_[t].emplace(ctx, t == 1, *heuristic_[t], false);
+    for (int t = 0; t < 2; ++t) plant(t, false);
   }
 
   /// Grows the trees until a path is settled on, the limits stop them or neither can grow.
@@ -807,7 +801,7 @@ class Bidirectional {
     active_[t] = active_[1 - t] && !trees_[t]->refines_tight() &&
                  trees_[t]->reach() < ctx_.config.vehicle.length;
     if (active_[t]) {
-      trees_[t].emplace(ctx_, t == 1, *heuristic_[t], true);
+      plant(t, true);
       return false;
     }
     // Sealed in on the fine lattice as well: this end cannot get a body length away on any
@@ -815,6 +809,12 @@ class Bidirectional {
     // (A tree that did get away but ran out of bins proves less: its bins may have pruned the
     // way on, which the other tree can still find.)
     return active_[1 - t] && trees_[t]->refines_tight();
+  }
+
+  /// Starts tree `t` afresh at its root, in its buffers.
+  void plant(int t, bool refine_tight) {
+    trees_[t].reset();  // a tree's buffers are cleared only once it is gone
+    trees_[t].emplace(ctx_, t == 1, *heuristic_[t], refine_tight, buffers_.trees[t]);
   }
 
   void offer(Found found) {
@@ -852,6 +852,7 @@ class Bidirectional {
 
   const Context& ctx_;
   const ObstacleHeuristic* heuristic_[2];
+  detail::KinematicBuffers& buffers_;
   const SearchLimits& limits_;
   detail::LimitCheck limit_;
   KinematicOutcome& out_;
@@ -899,7 +900,8 @@ double primitive_length(const PlannerConfig& config, double resolution) {
 }
 
 KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& footprint,
-                                  KinematicHeuristics& heuristics, const PlannerConfig& config,
+                                  KinematicHeuristics& heuristics,
+                                  detail::KinematicBuffers& buffers, const PlannerConfig& config,
                                   const Pose& start, const ResolvedGoal& goal,
                                   const SearchLimits& limits) {
   KinematicOutcome out;
@@ -923,7 +925,7 @@ KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& 
         "footprint margin) connects the start to the goal";
     return out;
   }
-  return Bidirectional(ctx, heuristics, limits, out).run();
+  return Bidirectional(ctx, heuristics, buffers, limits, out).run();
 }
 
 }  // namespace bevplan

@@ -15,6 +15,7 @@
 #include "bevplan/goal.hpp"
 #include "obstacle_heuristic.hpp"
 #include "search.hpp"
+#include "tree_buffers.hpp"
 
 namespace bevplan {
 
@@ -42,9 +43,11 @@ struct KinematicHeuristics {
 };
 
 /// Plans from `start` to `goal`. `footprint` and `heuristics` belong to the same grid; their
-/// targets are set here (and kept for the next query to the same ends).
+/// targets are set here (and kept for the next query to the same ends). The trees grow in
+/// `buffers`, which the next query reuses.
 KinematicOutcome kinematic_search(const GridView& grid, const FootprintChecker& footprint,
-                                  KinematicHeuristics& heuristics, const PlannerConfig& config,
+                                  KinematicHeuristics& heuristics,
+                                  detail::KinematicBuffers& buffers, const PlannerConfig& config,
                                   const Pose& start, const ResolvedGoal& goal,
                                   const SearchLimits& limits);
 

@@ -135,6 +135,7 @@ struct Planner::State {
   std::once_flag footprint_once;
   std::unique_ptr<FootprintChecker> footprint;  // points into grid and field
   KinematicHeuristics heuristics;               // cached per goal and start
+  detail::KinematicBuffers kinematic_buffers;   // the trees' storage, reused
 
   State(const GridView& view, const PlannerConfig& cfg)
       : cells(copy_rows(view)),
@@ -228,8 +229,8 @@ struct Planner::State {
       }
       limits.max_expansions -= first.expansions;
     }
-    KinematicOutcome second =
-        kinematic_search(grid, checker(), heuristics, finer, start, goal, limits);
+    KinematicOutcome second = kinematic_search(grid, checker(), heuristics, kinematic_buffers,
+                                               finer, start, goal, limits);
     if (second.exhausted) {
       second.message += " (so did a first pass with primitives of " + metres(step) + ")";
     } else if (second.status == Status::Timeout) {
@@ -394,8 +395,8 @@ PlanResult Planner::plan_pose(const Pose& start, const Goal& goal, double max_pl
   KinematicOutcome outcome;
   {
     const std::lock_guard<std::mutex> lock(s.workspace_mutex);
-    outcome =
-        kinematic_search(s.grid, s.checker(), s.heuristics, s.config, start, resolved, limits);
+    outcome = kinematic_search(s.grid, s.checker(), s.heuristics, s.kinematic_buffers, s.config,
+                               start, resolved, limits);
     if (outcome.exhausted) outcome = s.finer_pass(std::move(outcome), start, resolved, limits);
   }
   PlanResult result = kinematic_result(std::move(outcome), s.grid.resolution(), s.config.vehicle);

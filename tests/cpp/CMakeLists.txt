@@ -10,7 +10,8 @@ target_link_libraries(bevplan_test_reference PUBLIC bevplan::bevplan)
 
 foreach(component safety_field grid_astar jump_point_search heading_astar planner config curves
         footprint kinematic_search random_sweep open_list speed_profile
-        path_clearance trajectory_check obstacle_heuristic point_motion rolling_planner)
+        path_clearance trajectory_check obstacle_heuristic point_motion rolling_planner
+        bin_table)
   add_executable(test_${component} test_${component}.cpp)
   target_link_libraries(test_${component} PRIVATE bevplan_test_reference GTest::gtest
                                                   GTest::gtest_main)

@@ -288,11 +288,11 @@ PlannerConfig truck_with_reverse() {
 
 }  // namespace
 
-TEST(KinematicSearch, ACarCrossesAnOpenYardRoundTwoWallsInFewExpansions) {
-  // PythonRobotics' Hybrid A* scene: 62 m square, walls from the bottom at x = 20 m and from
-  // the top at x = 40 m, start and goal 57 m apart facing opposite ways. On one lattice of
-  // 0.27 m bins and 0.53 m primitives, without joining the trees, it took 114,394 expansions:
-  // each tree flooded the near side of a wall whose end the car must swing wide round.
+namespace {
+
+/// PythonRobotics' Hybrid A* scene: 62 m square, walls from the bottom at x = 20 m and from the
+/// top at x = 40 m.
+Map python_robotics_yard() {
   Map map(620, 620, 0.1);
   map.block(0, 0, 62, 0.2);
   map.block(0, 61.7, 62, 62);
@@ -300,15 +300,30 @@ TEST(KinematicSearch, ACarCrossesAnOpenYardRoundTwoWallsInFewExpansions) {
   map.block(61.7, 0, 62, 62);
   map.block(20, 0, 20.2, 40);
   map.block(40, 20, 40.2, 62);
+  return map;
+}
+
+/// Its car: 4.3 m long, a turning radius of 5.2 m, reverse allowed.
+PlannerConfig python_robotics_car() {
   PlannerConfig config = kinematic();
   config.max_planning_time = 60.0;
   config.vehicle.length = 4.3;
   config.vehicle.width = 2.0;
   config.vehicle.wheelbase = 3.0;
   config.vehicle.rear_overhang = 1.0;
-  config.vehicle.max_steer_deg = std::atan(3.0 / 5.2) * 180.0 / M_PI;  // R = 5.2 m
+  config.vehicle.max_steer_deg = std::atan(3.0 / 5.2) * 180.0 / M_PI;
   config.kinematic.allow_reverse = true;
-  const Planner planner(map.view(), config);
+  return config;
+}
+
+}  // namespace
+
+TEST(KinematicSearch, ACarCrossesAnOpenYardRoundTwoWallsInFewExpansions) {
+  // Start and goal 57 m apart facing opposite ways. On one lattice of 0.27 m bins and 0.53 m
+  // primitives, without joining the trees, it took 114,394 expansions: each tree flooded the
+  // near side of a wall whose end the car must swing wide round.
+  const Map map = python_robotics_yard();
+  const Planner planner(map.view(), python_robotics_car());
   const Pose goal{50, 50, -M_PI / 2};
   const PlanResult r = planner.plan_pose({10, 10, M_PI / 2}, goal);
   expect_drivable(planner, r, goal);
@@ -318,6 +333,21 @@ TEST(KinematicSearch, ACarCrossesAnOpenYardRoundTwoWallsInFewExpansions) {
                                     {r.poses(i, 0), r.poses(i, 1), r.poses(i, 2)}))
         << "motion into sample " << i;
   EXPECT_LT(r.expansions, 5000);
+}
+
+TEST(KinematicSearch, AReusedPlannerAnswersAsAFreshOne) {
+  // The trees' buffers are kept from query to query: what a long search left in them must not
+  // show in the next answer.
+  const Map map = python_robotics_yard();
+  const Planner reused(map.view(), python_robotics_car());
+  ASSERT_EQ(reused.plan_pose({10, 10, M_PI / 2}, Pose{50, 50, -M_PI / 2}).status, Status::Success);
+  const Pose start{30, 10, 0}, goal{30, 50, M_PI};
+  const PlanResult again = reused.plan_pose(start, goal);
+  const PlanResult fresh = Planner(map.view(), python_robotics_car()).plan_pose(start, goal);
+  ASSERT_EQ(again.status, Status::Success) << again.message;
+  EXPECT_EQ(again.expansions, fresh.expansions);
+  EXPECT_EQ(again.cost, fresh.cost);
+  EXPECT_TRUE(again.poses == fresh.poses);
 }
 
 TEST(KinematicSearch, ReverseApproachEndsStraightAndExactlyOnTheSpot) {
