@@ -32,9 +32,9 @@ constexpr int kTurn = 16;
 constexpr std::int64_t kJoinAfter = 2000;
 /// ...every this many of its expansions...
 constexpr int kJoinEvery = 4;
-/// ...through the cheapest (cost so far plus distance) of the other's nodes near it, of which
-/// it tries this many.
-constexpr int kJoinCandidates = 2;
+/// ...through the other's nodes near it that promise the cheapest path (cost so far plus the
+/// larger of distance and detour), of which it tries this many.
+constexpr int kJoinCandidates = 4;
 /// Side of the buckets that file a tree's expanded nodes for joining, in planning radii: a
 /// node is offered the nodes of its own bucket and the eight round it...
 constexpr double kBucketRadii = 1.5;
@@ -45,7 +45,8 @@ constexpr double kMaxBucketsPerSide = 256;
 /// junction round an obstacle, is seldom the cheapest one near it.
 constexpr double kSettleShare = 0.25;
 constexpr std::int64_t kSettleMin = 64;
-/// Heading sectors per bucket, each keeping its cheapest node.
+/// Heading sectors per bucket, each keeping the node last expanded there: a tree's frontier,
+/// which faces the other tree.
 constexpr int kSectors = 8;
 /// The obstacle heuristics' difference is a lower bound only up to their discretisation: a
 /// shot is taken to cross an obstacle when it is shorter than this share of the difference
@@ -317,8 +318,8 @@ class Tree {
   /// The real trajectory between the root and a node: root to node in the forward tree, node
   /// to root (the target) in the backward one.
   void chain(int index, std::vector<Motion>& out) const;
-  /// Calls visit(index) for the cheapest expanded node of each heading sector in the buckets
-  /// round (x, y).
+  /// Calls visit(index) for the node last expanded in each heading sector of the buckets round
+  /// (x, y).
   template <class Visit>
   void near(double x, double y, const Visit& visit) const {
     const int b = bucket_of(x, y);
@@ -380,8 +381,7 @@ class Tree {
   bool arrives(int index);
   bool try_shot(int index);
   void expand(int index);
-  /// Files an expanded node under its place and heading sector, where it is kept if it is the
-  /// cheapest there.
+  /// Files an expanded node under its place and heading sector, in place of the one there.
   void record(int index);
   /// The bucket of a position, or -1 off the map.
   int bucket_of(double x, double y) const;
@@ -400,7 +400,7 @@ class Tree {
   int last_ = -1;
   double bucket_size_ = 1.0;
   int bucket_rows_ = 0, bucket_cols_ = 0;
-  std::vector<int>& buckets_;  ///< per bucket and heading sector, the cheapest expanded node
+  std::vector<int>& buckets_;  ///< per bucket and heading sector, the node last expanded
   CurvePath shot_;
   double cost_ = 0.0;
 };
@@ -529,8 +529,7 @@ void Tree::record(int index) {
   const int b = bucket_of(n.pose.x, n.pose.y);
   if (b < 0) return;
   const auto sector = static_cast<int>(detail::wrap_positive(n.pose.yaw) / (2 * M_PI) * kSectors);
-  int& held = buckets_[static_cast<std::size_t>(b) * kSectors + std::min(sector, kSectors - 1)];
-  if (held < 0 || n.g < nodes_[held].g) held = index;
+  buckets_[static_cast<std::size_t>(b) * kSectors + std::min(sector, kSectors - 1)] = index;
 }
 
 int Tree::bucket_of(double x, double y) const {

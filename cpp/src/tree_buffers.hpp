@@ -34,7 +34,7 @@ struct TreeBuffers {
   std::vector<TreeNode> nodes;
   std::vector<OpenEntry> open;
   BinTable best;             ///< the node holding each state bin
-  std::vector<int> buckets;  ///< per bucket and heading sector, the cheapest expanded node
+  std::vector<int> buckets;  ///< per bucket and heading sector, the node last expanded
 
   /// Empties every buffer and keeps its memory.
   void clear() {
