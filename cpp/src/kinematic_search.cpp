@@ -40,9 +40,10 @@ constexpr int kJoinCandidates = 4;
 constexpr double kBucketRadii = 1.5;
 /// ...and never more buckets than this along a side of the map, which bounds their memory.
 constexpr double kMaxBucketsPerSide = 256;
-/// After the first path is found the searches go on for this share of the expansions made
-/// so far (at least kSettleMin more), and the cheapest path found is kept: the first, often a
-/// junction round an obstacle, is seldom the cheapest one near it.
+/// After a first path through a junction the searches go on for this share of the expansions
+/// made so far (at least kSettleMin more), and the cheapest path found is kept: the first
+/// junction round an obstacle is seldom the cheapest one near it. A first path that reaches a
+/// tree's root ends the search, as in a one-way Hybrid A*.
 constexpr double kSettleShare = 0.25;
 constexpr std::int64_t kSettleMin = 64;
 /// Heading sectors per bucket, each keeping the node last expanded there: a tree's frontier,
@@ -601,9 +602,9 @@ struct Junction {
   double cost = 0.0;
 };
 
-/// Tries to join the node the tree `t` last expanded to the cheapest nodes the other tree has
-/// expanded near it: the two trees, grown towards each other round an obstacle, meet there
-/// long before either reaches the other's root.
+/// Tries to join the node the tree `t` last expanded to the other tree's frontier near it, the
+/// most promising nodes first: the two trees, grown towards each other round an obstacle, meet
+/// there long before either reaches the other's root.
 std::optional<Junction> join(const Context& ctx, const std::optional<Tree> (&trees)[2], int t) {
   const Tree& mine = *trees[t];
   const Tree& other = *trees[1 - t];
@@ -788,9 +789,9 @@ class Bidirectional {
     }
     if (step == Tree::Step::Running && i % kJoinEvery == 0 && limit_.expansions() >= kJoinAfter)
       if (std::optional<Junction> j = join(ctx_, trees_, t))
-        offer({junction_motions(ctx_, trees_, *j), j->cost, false});
+        offer({junction_motions(ctx_, trees_, *j), j->cost, false}, true);
     if (step == Tree::Step::Found)
-      offer({trees_[t]->motions(), trees_[t]->cost(), trees_[t]->analytic()});
+      offer({trees_[t]->motions(), trees_[t]->cost(), trees_[t]->analytic()}, false);
     return true;
   }
 
@@ -816,10 +817,12 @@ class Bidirectional {
     trees_[t].emplace(ctx_, t == 1, *heuristic_[t], refine_tight, buffers_.trees[t]);
   }
 
-  void offer(Found found) {
+  /// A path found; the search ends with the cheapest when it is not a junction, or once the
+  /// settling after the first junction is over.
+  void offer(Found found, bool junction) {
     if (!best_) {
       const auto share = static_cast<std::int64_t>(kSettleShare * limit_.expansions());
-      settle_until_ = limit_.expansions() + std::max(kSettleMin, share);
+      settle_until_ = limit_.expansions() + (junction ? std::max(kSettleMin, share) : 0);
     }
     if (!best_ || found.cost < best_->cost) best_ = std::move(found);
   }

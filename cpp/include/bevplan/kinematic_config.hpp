@@ -10,7 +10,7 @@ struct KinematicConfig {
   int heading_bins = 72;                       ///< heading discretisation of the state bins
   int steering_samples = 1;  ///< steering values per side besides full lock (0 = full lock only)
   static constexpr int kMaxOpenSpaceLevels = 4;  ///< the most open_space_levels accepted
-  int open_space_levels = 2;     ///< times the primitive and the bin may double where the body is
+  int open_space_levels = 3;     ///< times the primitive and the bin may double where the body is
                                  ///< farther from every obstacle than the longer primitive is long
                                  ///< (0: the same lattice everywhere)
   double steer_fraction = 0.85;  ///< the search steers at most this share of full lock, leaving

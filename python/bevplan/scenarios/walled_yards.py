@@ -11,7 +11,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import check_seed
+from .._checks import check_seed, is_real, shown
+from .._core import InvalidInputError
 from ..config import KinematicConfig, PlannerConfig, Profile, VehicleConfig
 from ..planner import Planner
 
@@ -27,6 +28,8 @@ CAR = VehicleConfig(
 END_CLEARANCE = 1.5
 #: Wall thickness in cells.
 WALL_CELLS = 3
+#: Draws of a random pose before a yard gives up on finding a clear one.
+POSE_DRAWS = 10_000
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,6 +53,12 @@ class WalledYard:
         )
 
 
+def _check_resolution(resolution: float) -> float:
+    if not (is_real(resolution) and 0.02 <= float(resolution) <= 0.5):
+        raise InvalidInputError(f"resolution must be in [0.02, 0.5] m, got {shown(resolution)}")
+    return float(resolution)
+
+
 def _boxed(rows: int, cols: int) -> NDArray[np.bool_]:
     grid = np.zeros((rows, cols), dtype=bool)
     grid[:WALL_CELLS] = grid[-WALL_CELLS:] = True
@@ -61,6 +70,7 @@ def python_robotics(resolution: float = 0.1) -> WalledYard:
     """PythonRobotics' scene: 62 m square, a wall from the bottom at x = 20 m up to y = 40 m and
     one from the top at x = 40 m down to y = 20 m; start (10, 10) facing north, goal (50, 50)
     facing south."""
+    resolution = _check_resolution(resolution)
     side = round(62.0 / resolution)
     grid = _boxed(side, side)
     wall = round(20.0 / resolution), round(40.0 / resolution)
@@ -75,6 +85,7 @@ def walled_yard(seed: int, resolution: float = 0.1) -> WalledYard:
     """A seeded yard of 50-80 m a side with two or three walls, each from alternate sides over
     60-75 % of the yard; the start lies before the first wall, the goal beyond the last."""
     check_seed(seed)
+    resolution = _check_resolution(resolution)
     rng = np.random.default_rng([seed, 3000])
     width, height = rng.uniform(50.0, 80.0, 2)
     rows, cols = round(height / resolution), round(width / resolution)
@@ -90,11 +101,12 @@ def walled_yard(seed: int, resolution: float = 0.1) -> WalledYard:
     )
 
     def free_pose(x0: float, x1: float) -> tuple[float, float, float]:
-        while True:  # a yard is mostly open: a free pose comes within a few draws
+        for _ in range(POSE_DRAWS):  # a yard is mostly open: one of the first few draws is clear
             yaw = rng.choice([0.0, math.pi / 2, math.pi, -math.pi / 2]) + rng.uniform(-0.3, 0.3)
             pose = (rng.uniform(x0, x1), rng.uniform(6.0, height - 6.0), float(yaw))
             if probe.footprint_clearance(np.array([pose]))[0] > END_CLEARANCE:
                 return pose
+        raise RuntimeError(f"no clear pose in yard {seed}")  # pragma: no cover
 
     start = free_pose(4.0, float(xs[0]) - 4.0)
     goal = free_pose(float(xs[-1]) + 4.0, width - 4.0)

@@ -34,6 +34,11 @@ def test_ends_are_clear_and_walls_lie_between_them() -> None:
         assert yard.start[0] < wall_x.min() and wall_x.max() < yard.goal[0], seed
 
 
-def test_a_bad_seed_is_refused() -> None:
-    with pytest.raises(InvalidInputError):
+def test_bad_arguments_are_refused() -> None:
+    with pytest.raises(InvalidInputError, match="seed"):
         scenarios.walled_yard(-1)
+    for bad in (0.0, float("nan"), 2.0):
+        with pytest.raises(InvalidInputError, match="resolution"):
+            scenarios.walled_yard(1, resolution=bad)
+        with pytest.raises(InvalidInputError, match="resolution"):
+            scenarios.python_robotics(resolution=bad)
