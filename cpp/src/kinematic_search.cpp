@@ -305,7 +305,6 @@ class Tree {
 
   Step expand_one();
   bool refines_tight() const { return refine_tight_; }
-  bool backward() const { return backward_; }
   const ObstacleHeuristic& heuristic() const { return h_; }
   const Node& node(int index) const { return nodes_[index]; }
   /// The node the last expand_one() expanded (-1 before any).

@@ -4,7 +4,9 @@
 // safety cost on the body's clearance, and Dubins / Reeds-Shepp shots that end exactly on the
 // target pose. Two searches run in turns, one from the start and one backwards from the goal
 // (the motion reversed in time), and the first to connect wins: whichever end is tight (a
-// loading pocket, a parking slot) is the easier one to leave.
+// loading pocket, a parking slot) is the easier one to leave. A search that goes on long joins
+// the two trees where they meet round an obstacle, and open ground is crossed in primitives
+// and bins doubled up to `open_space_levels` times.
 #include <cstdint>
 #include <string>
 #include <vector>
