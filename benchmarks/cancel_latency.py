@@ -24,7 +24,8 @@ from pathlib import Path
 import numpy as np
 
 import bevplan
-from bevplan import PlannerConfig, scenarios
+from bevplan import KinematicConfig, PlannerConfig
+from bevplan.scenarios.walled_yards import CAR
 
 sys.path.insert(0, str(Path(__file__).parent))
 from measuring import write_report
@@ -58,8 +59,13 @@ def bent_doorway_yard(resolution: float = 0.1) -> np.ndarray:
 
 
 def config() -> PlannerConfig:
-    yard = scenarios.python_robotics()
-    return yard.config().replace(max_planning_time=60.0)
+    """PythonRobotics' car, reverse allowed, with a budget longer than any stop comes."""
+    return PlannerConfig(
+        profile="kinematic",
+        vehicle=CAR,
+        max_planning_time=60.0,
+        kinematic=KinematicConfig(allow_reverse=True),
+    )
 
 
 def cancel_latency(planner: bevplan.Planner, delay: float) -> tuple[float, str]:

@@ -1,6 +1,7 @@
 #include "kinematic_search.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -620,23 +621,27 @@ std::optional<Junction> join(const Context& ctx, const std::optional<Tree> (&tre
                     std::abs(to_start(a.x, a.y) - to_start(b.x, b.y)));
   };
   struct Candidate {
-    double score;
-    double apart;
-    int index;
+    double score = 0.0;
+    double apart = 0.0;
+    int index = -1;
   };
-  std::vector<Candidate> candidates;
+  // near() offers at most a node per sector of nine buckets: held on the stack, a join made
+  // every few expansions allocates nothing.
+  std::array<Candidate, 9 * kSectors> candidates;
+  std::size_t count = 0;
   other.near(here.pose.x, here.pose.y, [&](int o) {
     const Node& n = other.node(o);
     const double d = std::hypot(n.pose.x - here.pose.x, n.pose.y - here.pose.y);
     const double around = apart(here.pose, n.pose);
     if (d <= ctx.s.shot_max_length && around <= ctx.s.shot_max_length)
-      candidates.push_back({n.g + std::max(d, around), around, o});
+      candidates[count++] = {n.g + std::max(d, around), around, o};
   });
-  std::sort(candidates.begin(), candidates.end(),
+  const auto end = candidates.begin() + static_cast<std::ptrdiff_t>(count);
+  std::sort(candidates.begin(), end,
             [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
   int tried = 0;
-  for (const Candidate& c : candidates) {
-    if (tried == kJoinCandidates) break;
+  for (auto it = candidates.begin(); it != end && tried < kJoinCandidates; ++it) {
+    const Candidate& c = *it;
     Junction j;
     j.forward = t == 0 ? index : c.index;
     j.backward = t == 0 ? c.index : index;

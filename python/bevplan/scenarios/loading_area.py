@@ -17,13 +17,13 @@ import numpy as np
 from numpy.typing import NDArray
 from PIL import Image, ImageDraw
 
-from .._checks import check_seed, is_real, shown
-from .._core import InvalidInputError
+from .._checks import check_seed
 from ..angles import wrap
 from ..config import KinematicConfig, PlannerConfig, Profile, VehicleConfig
 from ..goal import Goal
 from ..planner import Planner
 from ..processing.arcs import drive_segments
+from ._common import check_resolution, reversing_config
 
 #: Extra clearance (m) the witnesses keep from every obstacle beyond the footprint margin.
 WITNESS_CLEARANCE = 0.3
@@ -52,12 +52,7 @@ class LoadingArea:
 
     def config(self, **kinematic: Any) -> PlannerConfig:
         """The planner configuration these areas are made for: the truck, reverse allowed."""
-        return PlannerConfig(
-            profile=Profile.KINEMATIC,
-            resolution=self.resolution,
-            vehicle=self.vehicle,
-            kinematic=KinematicConfig(allow_reverse=True, **kinematic),
-        )
+        return reversing_config(self.resolution, self.vehicle, **kinematic)
 
 
 def _rectangle(
@@ -110,13 +105,10 @@ def pocket(
     straight approach."""
     check_seed(seed)
     vehicle = vehicle or VehicleConfig()
-    if not (is_real(resolution) and 0.02 <= float(resolution) <= 0.5):
-        raise InvalidInputError(f"resolution must be in [0.02, 0.5] m, got {shown(resolution)}")
+    resolution = check_resolution(resolution)
     for attempt in range(40):
         rng = np.random.default_rng([seed, 2000 + attempt])
-        area = _try_loading_area(
-            rng, seed, float(resolution), vehicle, margin, name or f"pocket{seed}"
-        )
+        area = _try_loading_area(rng, seed, resolution, vehicle, margin, name or f"pocket{seed}")
         if area is not None:
             return area
     raise RuntimeError(f"could not generate a loading area for seed {seed}")  # pragma: no cover

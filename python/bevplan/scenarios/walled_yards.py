@@ -11,10 +11,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._checks import check_seed, is_real, shown
-from .._core import InvalidInputError
-from ..config import KinematicConfig, PlannerConfig, Profile, VehicleConfig
+from .._checks import check_seed
+from ..config import PlannerConfig, Profile, VehicleConfig
 from ..planner import Planner
+from ._common import check_resolution, reversing_config
 
 #: The demo's car: 4.3 m long, 2 m wide, a turning radius of 5.2 m.
 CAR = VehicleConfig(
@@ -45,18 +45,7 @@ class WalledYard:
 
     def config(self, **kinematic: Any) -> PlannerConfig:
         """The configuration these yards are made for: the car, reverse allowed."""
-        return PlannerConfig(
-            profile=Profile.KINEMATIC,
-            resolution=self.resolution,
-            vehicle=self.vehicle,
-            kinematic=KinematicConfig(allow_reverse=True, **kinematic),
-        )
-
-
-def _check_resolution(resolution: float) -> float:
-    if not (is_real(resolution) and 0.02 <= float(resolution) <= 0.5):
-        raise InvalidInputError(f"resolution must be in [0.02, 0.5] m, got {shown(resolution)}")
-    return float(resolution)
+        return reversing_config(self.resolution, self.vehicle, **kinematic)
 
 
 def _boxed(rows: int, cols: int) -> NDArray[np.bool_]:
@@ -70,7 +59,7 @@ def python_robotics(resolution: float = 0.1) -> WalledYard:
     """PythonRobotics' scene: 62 m square, a wall from the bottom at x = 20 m up to y = 40 m and
     one from the top at x = 40 m down to y = 20 m; start (10, 10) facing north, goal (50, 50)
     facing south."""
-    resolution = _check_resolution(resolution)
+    resolution = check_resolution(resolution)
     side = round(62.0 / resolution)
     grid = _boxed(side, side)
     wall = round(20.0 / resolution), round(40.0 / resolution)
@@ -85,7 +74,7 @@ def walled_yard(seed: int, resolution: float = 0.1) -> WalledYard:
     """A seeded yard of 50-80 m a side with two or three walls, each from alternate sides over
     60-75 % of the yard; the start lies before the first wall, the goal beyond the last."""
     check_seed(seed)
-    resolution = _check_resolution(resolution)
+    resolution = check_resolution(resolution)
     rng = np.random.default_rng([seed, 3000])
     width, height = rng.uniform(50.0, 80.0, 2)
     rows, cols = round(height / resolution), round(width / resolution)

@@ -5,6 +5,7 @@ the topic."""
 import math
 import shutil
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -58,6 +59,30 @@ def test_a_bag_written_by_bevplan_reads_back_equal(tmp_path: Path, name: str) ->
     assert poses[1].pose == pytest.approx((2.0, 2.0, 0.3)) and poses[1].speed == -0.5
 
 
+def grid_message(
+    stamp: int,
+    resolution: float,
+    width: int,
+    height: int,
+    origin: tuple[float, float],
+    data: np.ndarray,
+    frame: str = bags.FRAME,
+) -> Any:
+    """An OccupancyGrid built field by field, as another stack's recorder writes it."""
+    t = bags._STORE.types
+    return t[bags.GRID_TYPE](
+        header=bags._header(stamp, frame),
+        info=t["nav_msgs/msg/MapMetaData"](
+            map_load_time=bags._header(stamp).stamp,
+            resolution=resolution,
+            width=width,
+            height=height,
+            origin=bags._pose(*origin, 0.0),
+        ),
+        data=data,
+    )
+
+
 def foreign_bag(path: Path, grid_type: str = bags.GRID_TYPE, empty: bool = False) -> None:
     """A bag as another stack records it: its own topic names, QoS, sqlite3."""
     qos = Qos(
@@ -72,17 +97,8 @@ def foreign_bag(path: Path, grid_type: str = bags.GRID_TYPE, empty: bool = False
         False,
     )
     store = bags._STORE
-    t = store.types
-    grid = t[bags.GRID_TYPE](
-        header=bags._header(42, "odom"),
-        info=t["nav_msgs/msg/MapMetaData"](
-            map_load_time=bags._header(42).stamp,
-            resolution=0.5,
-            width=4,
-            height=2,
-            origin=bags._pose(10.0, 20.0, 0.0),
-        ),
-        data=np.array([0, 100, -1, 30, 0, 0, 70, 0], dtype=np.int8),
+    grid = grid_message(
+        42, 0.5, 4, 2, (10.0, 20.0), np.array([0, 100, -1, 30, 0, 0, 70, 0], np.int8), "odom"
     )
     with Writer(path, version=8, storage_plugin=StoragePlugin.SQLITE3) as writer:
         c = writer.add_connection(
@@ -91,7 +107,9 @@ def foreign_bag(path: Path, grid_type: str = bags.GRID_TYPE, empty: bool = False
         if not empty and grid_type == bags.GRID_TYPE:
             writer.write(c, 42, store.serialize_cdr(grid, bags.GRID_TYPE))
         p = writer.add_connection("/truck/pose", bags.POSE_TYPE, typestore=store)
-        pose = t[bags.POSE_TYPE](header=bags._header(40), pose=bags._pose(1.0, 2.0, math.pi / 2))
+        pose = store.types[bags.POSE_TYPE](
+            header=bags._header(40), pose=bags._pose(1.0, 2.0, math.pi / 2)
+        )
         writer.write(p, 40, store.serialize_cdr(pose, bags.POSE_TYPE))
 
 
@@ -129,18 +147,8 @@ def test_malformed_bags_are_typed_errors_naming_the_topic(tmp_path: Path) -> Non
     with BagWriter(short) as bag:
         bag.grid("/bev", 1, sample_map())
     bad = tmp_path / "bad"
-    store, t = bags._STORE, bags._STORE.types
-    msg = t[bags.GRID_TYPE](
-        header=bags._header(1),
-        info=t["nav_msgs/msg/MapMetaData"](
-            map_load_time=bags._header(1).stamp,
-            resolution=0.1,
-            width=10,
-            height=10,
-            origin=bags._pose(0, 0, 0),
-        ),
-        data=np.zeros(99, dtype=np.int8),
-    )
+    store = bags._STORE
+    msg = grid_message(1, 0.1, 10, 10, (0.0, 0.0), np.zeros(99, dtype=np.int8))
     with Writer(bad, version=8) as writer:
         c = writer.add_connection("/bev", bags.GRID_TYPE, typestore=store)
         writer.write(c, 1, store.serialize_cdr(msg, bags.GRID_TYPE))
